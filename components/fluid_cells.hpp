@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+// Gas-phase components (structure of arrays): the sparse staggered (MAC) grid built from
+// the analytic pipe geometry, the gas fields on it, and the solver's own scratch / warm
+// start data. No behaviour lives here; the systems in systems/gas/ act on these.
+//
+// Storage convention. Only cells in or cut by the pipe are stored, plus one layer of
+// ghost cells beyond the inlet and outlet planes. Cell c owns the three faces on its
+// minus sides: the x-velocity of cell c lives on the face between c and its -x
+// neighbour, and so on. Pressure, turbulent viscosity, eps_g and the momentum sink S
+// are cell-centred. Fluid cells (the pressure unknowns) come first: [0, n_fluid); ghost
+// cells follow.
+#pragma once
+#include "components/vec3.hpp"
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace elbow {
+
+enum class FluidCellKind : std::uint8_t { fluid = 0, inlet_ghost = 1, outlet_ghost = 2 };
+
+// What a (minus) face is, for the projection and the boundary conditions.
+enum class FaceKind : std::uint8_t {
+  closed = 0,   // no open area (solid, or the neighbour is not stored): u = 0
+  interior = 1, // between two fluid cells, open fraction > 0: projected
+  inlet = 2,    // on the inlet plane: prescribed velocity
+  outlet = 3,   // on the outlet plane (fluid | outlet ghost): projected, p = 0 beyond
+  ghost = 4,    // owned by a ghost cell, off the end planes: set by the boundary system
+};
+
+// Neighbour directions: 0 -x, 1 +x, 2 -y, 3 +y, 4 -z, 5 +z. Direction 2a is -axis a.
+inline constexpr int dir_minus(int axis) {
+  return 2 * axis;
+}
+inline constexpr int dir_plus(int axis) {
+  return 2 * axis + 1;
+}
+
+// Near-wall data of one momentum unknown (one face velocity): for each of the six
+// directions, the distance to the wall along that direction in cell sizes (theta in
+// (0,1]; 0 means "no wall that way"), the wall-normal components and the normal wall
+// distance at the face centre.
+struct WallLinks {
+  std::vector<std::int32_t> cell;          // owner cell of the face
+  std::vector<std::uint8_t> axis;          // velocity component / face axis
+  std::array<std::vector<float>, 6> theta; // 0: regular neighbour that way
+  std::vector<double> normal_distance;     // m, > 0
+  Vec3Array normal;                        // unit wall normal, into the fluid
+  std::size_t size() const { return cell.size(); }
+};
+
+// Static grid: geometry, topology, face fractions, wall data. Built once per scene by
+// build_fluid_grid() from the shared PipeSystem.
+struct FluidGrid {
+  double h = 0;         // cell size, m
+  Vec3 origin{0, 0, 0}; // corner of dense cell (0,0,0)
+  std::array<int, 3> dims{0, 0, 0};
+  int periodic_axis = -1;          // -1: none; else the straight pipe wraps along that axis
+  double pipe_radius = 0;          // m
+  std::vector<std::int32_t> dense; // dense (i + nx (j + ny k)) -> cell index, -1 absent
+
+  std::size_t n_fluid = 0;                     // pressure unknowns: cells [0, n_fluid)
+  std::size_t n_cells = 0;                     // fluid + ghost cells
+  std::vector<std::int32_t> ci, cj, ck;        // dense index of each cell
+  std::vector<std::uint8_t> kind;              // FluidCellKind
+  std::array<std::vector<std::int32_t>, 6> nb; // neighbour cell, -1 when not stored
+
+  // Per cell, per axis a: the minus face of the cell normal to a.
+  std::array<std::vector<double>, 3> open;       // open area fraction in [0,1]
+  std::array<std::vector<std::uint8_t>, 3> face; // FaceKind
+  std::array<std::vector<double>, 3> face_phi;   // signed wall distance at face centre (<0 fluid)
+  // Momentum unknown flag: face is interior/outlet and its centre lies in the fluid.
+  std::array<std::vector<std::uint8_t>, 3> active;
+  // Index into `walls` for faces with a wall within one cell in some direction, else -1.
+  std::array<std::vector<std::int32_t>, 3> wall_link;
+  WallLinks walls;
+
+  std::vector<double> wall_distance;   // cell centre distance to the wall, m (> 0 inside)
+  std::vector<double> volume_fraction; // fluid fraction of the cell volume
+  std::vector<std::uint8_t> near_wall; // cell has a closed or absent face neighbour
+
+  // Boundary faces: owner cell and axis; sign = +1 when the inflow / outflow direction is
+  // +axis.
+  std::vector<std::int32_t> inlet_cell, outlet_cell;
+  std::vector<std::uint8_t> inlet_axis_of, outlet_axis_of;
+  int inlet_axis = 0, outlet_axis = 0; // grid axis of the inlet / outlet normal
+  int inlet_sign = 1, outlet_sign = 1; // inflow along +axis (1) or -axis (-1)
+  Vec3 inlet_point{0, 0, 0}, outlet_point{0, 0, 0};
+  // Ghost cells: the fluid cell they copy from (outlet) or face (inlet).
+  std::vector<std::int32_t> ghost_source; // size n_cells - n_fluid
+
+  double inlet_area = 0;  // discrete open area of the inlet plane, m^2
+  double outlet_area = 0; // same for the outlet
+  double fluid_volume = 0;
+
+  std::size_t size() const { return n_cells; }
+};
+
+// Gas fields. Velocities live on the cells' minus faces (see above).
+struct FluidCells {
+  Vec3Array u;                    // face-normal velocities: u.x[c] on c's -x face, m/s
+  std::vector<double> p;          // pressure, Pa (outlet ghosts hold the fixed value 0)
+  std::vector<double> nu_t;       // turbulent kinematic viscosity, m^2/s
+  std::vector<double> u_tau;      // local friction velocity estimate, m/s
+  std::vector<double> eps_g;      // gas volume fraction (traditional model), set by coupling
+  std::vector<double> eps_g_prev; // eps_g at the previous gas step (for d eps/dt)
+  Vec3Array S;                    // momentum sink per unit volume, N/m^3 (equations carry -S)
+  Vec3Array uc;                   // cell-centre velocity (derived; output, coupling)
+  std::size_t size() const { return p.size(); }
+};
+
+// One multigrid level of the pressure Poisson operator A x = b (7-point, symmetric).
+struct PoissonLevel {
+  std::size_t n = 0;
+  std::array<std::vector<std::int32_t>, 6> nb; // -1: no coupling
+  std::array<std::vector<double>, 6> w;        // off-diagonal weights (A_ij = -w)
+  std::vector<double> diag;
+  std::vector<double> inv_diag;
+  // Coarsening: parent of each cell on the next coarser level; children of each coarse
+  // cell in CSR form (fixed order -> deterministic restriction).
+  std::vector<std::int32_t> parent;
+  std::vector<std::int32_t> child_start, child;
+  std::vector<double> x, b, r; // V-cycle work vectors
+  std::array<int, 3> dims{0, 0, 0};
+};
+
+// Pressure solver state: multigrid hierarchy, Krylov vectors and the warm start.
+struct PressureSolverState {
+  std::vector<PoissonLevel> levels;
+  std::vector<double> coarse_factor; // dense Cholesky factor of the coarsest level
+  bool singular = false;             // no Dirichlet face (periodic): zero-mean system
+  std::vector<double> x, r, z, d, q; // PCG vectors (scaled pressure x = p dt h / rho)
+  std::vector<double> rhs;
+  bool has_warm_start = false;
+  double warm_dt = 0;
+};
+
+// Scratch of the momentum predictor (kept to avoid reallocation each step).
+struct GasWorkspace {
+  Vec3Array u_star;             // predicted face velocities
+  Vec3Array u_tmp;              // sub-step buffer
+  std::array<Vec3Array, 2> adv; // advecting velocity: the two tangential components per face
+  Vec3Array nu_face;            // effective (eps * nu) at each face, m^2/s
+  std::vector<double> partial;  // blocked partial sums for deterministic reductions
+};
+
+} // namespace elbow

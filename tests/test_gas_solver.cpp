@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: MIT
+// Gas solver verification (issue 4, "Done when" 1). Each case names its reference. The
+// straight-pipe cases use a short periodic pipe (8 cells long): fully developed pipe flow
+// does not change along the axis, so the period length does not matter and the test stays
+// fast. The bend cases use a shortened H-V bend (0.1 m in, 0.2 m out) with the default
+// 5 mm cells, dt = 5e-4 s and 16 m/s, i.e. the same CFL number (1.6) and cut-cell
+// geometry as the full case at a fifth of its cost.
+#include "systems/gas/gas_solver.hpp"
+#include <cmath>
+#include <cstring>
+#include <doctest/doctest.h>
+#include <tbb/global_control.h>
+
+using namespace elbow;
+
+namespace {
+
+constexpr double kD = 0.05, kR = 0.025;
+
+PipeSystem straight_pipe(double length) {
+  PipeSegmentSpec s;
+  s.kind = PipeSegmentSpec::Kind::straight;
+  s.length = length;
+  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
+}
+
+PipeSystem short_hv_bend() {
+  std::vector<PipeSegmentSpec> p(3);
+  p[0].kind = PipeSegmentSpec::Kind::straight;
+  p[0].length = 0.1;
+  p[1].kind = PipeSegmentSpec::Kind::bend;
+  p[1].bend_radius = 0.05;
+  p[1].angle = M_PI / 2;
+  p[1].turn = Vec3(0, 0, 1);
+  p[2].kind = PipeSegmentSpec::Kind::straight;
+  p[2].length = 0.2;
+  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+}
+
+struct Periodic {
+  FluidGrid grid;
+  FluidCells cells;
+  GasWorkspace work;
+  PressureSolverState pressure;
+};
+
+// Periodic straight pipe along x driven by a uniform body force G (Pa/m) through the
+// momentum-source field S (the equations carry -S, so S = -G x).
+Periodic make_periodic(const GasSolverSettings& s, bool centred, double G) {
+  Periodic P;
+  FluidGridOptions o;
+  o.cell_size = s.cell_size;
+  o.periodic = true;
+  o.axis_through_cell_centres = centred;
+  P.grid = build_fluid_grid(straight_pipe(0.04), o);
+  init_fluid_cells(P.grid, s, P.cells);
+  init_pressure_solver(P.grid, P.pressure);
+  for (std::size_t c = 0; c < P.grid.n_cells; ++c)
+    P.cells.S.x[c] = -G;
+  return P;
+}
+
+double bulk_velocity(const Periodic& P) {
+  return gas_plane_flux(P.grid, P.cells, 0, 0.02) / (M_PI * kR * kR);
+}
+
+double blasius_gradient(double U, const GasSolverSettings& s) {
+  const double Re = s.density * U * kD / s.viscosity;
+  return 0.316 * std::pow(Re, -0.25) * s.density * U * U / (2 * kD);
+}
+
+} // namespace
+
+TEST_CASE("gas grid: cut cells of the H-V bend from the shared geometry") {
+  std::vector<PipeSegmentSpec> p(3);
+  p[0].length = 0.5;
+  p[1].kind = PipeSegmentSpec::Kind::bend;
+  p[1].bend_radius = 0.05;
+  p[1].angle = M_PI / 2;
+  p[1].turn = Vec3(0, 0, 1);
+  p[2].length = 1.0;
+  const PipeSystem pipe = build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  FluidGridOptions o;
+  const FluidGrid g = build_fluid_grid(pipe, o);
+  // Only cells in or cut by the pipe are stored: about 10 % of the bounding box.
+  const double box = double(g.dims[0]) * g.dims[1] * g.dims[2];
+  CHECK(double(g.n_fluid) < 0.15 * box);
+  CHECK(g.n_fluid > 25000);
+  // Face fractions resolve the circle: open inlet area vs pi R^2, fluid volume vs the
+  // pipe volume (legs + torus section), both far better than a staircase (~5 %).
+  CHECK(g.inlet_area == doctest::Approx(M_PI * kR * kR).epsilon(0.002));
+  CHECK(g.outlet_area == doctest::Approx(M_PI * kR * kR).epsilon(0.002));
+  const double volume = M_PI * kR * kR * (1.5 + 0.05 * M_PI / 2);
+  CHECK(g.fluid_volume == doctest::Approx(volume).epsilon(0.005));
+  CHECK(g.walls.size() > 0);
+}
+
+TEST_CASE("gas: laminar pipe flow at Re = 100 against Poiseuille (10 cells per diameter)") {
+  // Reference: Hagen-Poiseuille, u_centre = 2 U, dp/dx = 32 mu U / D^2.
+  GasSolverSettings s;
+  s.turbulence = TurbulenceModel::laminar;
+  s.inlet_velocity = 1.0;                   // velocity scale (no inlet: periodic)
+  s.viscosity = s.density * 1.0 * kD / 100; // Re = rho U D / mu = 100 for U = 1
+  s.dt = 2e-3;                              // viscous time step limit is 4e-3 s here
+  s.cell_size = kD / 10;
+  const double G = 32 * s.viscosity * 1.0 / (kD * kD);
+  Periodic P = make_periodic(s, true, G);
+  double Ub_prev = 0;
+  for (int n = 0; n < 1250; ++n) { // 2.5 s = 12 decay times of the slowest viscous mode
+    gas_step(P.grid, s, P.cells, P.work, P.pressure);
+    if (n == 1199) Ub_prev = bulk_velocity(P);
+  }
+  const double Ub = bulk_velocity(P);
+  CHECK(std::abs(Ub - Ub_prev) < 1e-3 * Ub); // steady
+  const double uc = gas_sample_velocity(P.grid, P.cells, Vec3(0.02, 0, 0)).x();
+  MESSAGE("laminar: U_b = " << Ub << ", u_c / U_b = " << uc / Ub << ", G / (32 mu U_b / D^2) = "
+                            << G / (32 * s.viscosity * Ub / (kD * kD)));
+  CHECK(uc / Ub == doctest::Approx(2.0).epsilon(0.03));
+  CHECK(G == doctest::Approx(32 * s.viscosity * Ub / (kD * kD)).epsilon(0.05));
+}
+
+TEST_CASE("gas: turbulent pipe friction against Blasius on the default 5 mm grid") {
+  // Reference: Blasius f = 0.316 Re^-0.25, dp/dx = f rho U^2 / (2 D) (38.6 Pa/m at
+  // 11.9 m/s). The pipe is driven by the Blasius gradient at 11.9 m/s; the model's bulk
+  // velocity follows, and the driving gradient is compared with Blasius at that velocity.
+  GasSolverSettings s; // air, mixing length, 5 mm cells, dt = 5e-4
+  s.inlet_velocity = 11.9;
+  const double G = blasius_gradient(11.9, s);
+  CHECK(G == doctest::Approx(38.6).epsilon(0.01));
+  Periodic P = make_periodic(s, false, G);
+  // start from the 1/7 power law at 11.9 m/s
+  for (std::size_t c = 0; c < P.grid.n_cells; ++c) {
+    if (!P.grid.active[0][c]) continue;
+    const double y = P.grid.origin[1] + (P.grid.cj[c] + 0.5) * P.grid.h;
+    const double z = P.grid.origin[2] + (P.grid.ck[c] + 0.5) * P.grid.h;
+    P.cells.u.x[c] = 1.2245 * 11.9 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
+  }
+  double Ub_prev = 0;
+  for (int n = 0; n < 3000; ++n) { // 1.5 s: about 7 relaxation times of the bulk flow
+    gas_step(P.grid, s, P.cells, P.work, P.pressure);
+    if (n == 2799) Ub_prev = bulk_velocity(P);
+  }
+  const double Ub = bulk_velocity(P);
+  CHECK(std::abs(Ub - Ub_prev) < 2e-3 * Ub);
+  const double ref = blasius_gradient(Ub, s);
+  MESSAGE("turbulent: U_b = " << Ub << " m/s, dp/dx = " << G << " Pa/m, Blasius(U_b) = " << ref
+                              << " Pa/m, ratio " << G / ref);
+  CHECK(G == doctest::Approx(ref).epsilon(0.15));
+  CHECK(Ub == doctest::Approx(11.9).epsilon(0.1));
+  // a turbulent (flat) profile: centreline / bulk ~ 1.2, not the laminar 2
+  const double uc = gas_sample_velocity(P.grid, P.cells, Vec3(0.02, 0, 0)).x();
+  CHECK(uc / Ub > 1.1);
+  CHECK(uc / Ub < 1.35);
+}
+
+TEST_CASE("gas: mass conservation and a bounded flow at 16 m/s, dt 5e-4 (CFL 1.6) for 1 s") {
+  // Reference: continuity (outlet volume flow = inlet within 0.1 % at every step, cell
+  // divergence below the solver tolerance) and stability over 1 s simulated time.
+  GasSolverSettings s;
+  s.inlet_velocity = 16.0;
+  FluidGridOptions o;
+  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
+  FluidCells c;
+  init_fluid_cells(g, s, c);
+  GasWorkspace w;
+  PressureSolverState ps;
+  init_pressure_solver(g, ps);
+  double worst_mass = 0, worst_div = 0, worst_res = 0, max_cfl = 0, p_in_early = 0;
+  int max_sub = 0;
+  const int steps = 2000;
+  for (int n = 0; n < steps; ++n) {
+    const GasStepReport r = gas_step(g, s, c, w, ps);
+    worst_mass = std::max(worst_mass, std::abs(r.outlet_flux - r.inlet_flux) / r.inlet_flux);
+    worst_div = std::max(worst_div, r.max_divergence);
+    worst_res = std::max(worst_res, r.poisson_residual);
+    max_cfl = std::max(max_cfl, r.max_cfl);
+    max_sub = std::max(max_sub, r.convective_substeps);
+    if (n == steps / 2) p_in_early = gas_sample_pressure(g, c, Vec3(0.01, 0, 0));
+    REQUIRE(std::isfinite(r.outlet_flux));
+  }
+  const double p_in = gas_sample_pressure(g, c, Vec3(0.01, 0, 0));
+  double umax = 0;
+  for (std::size_t q = 0; q < g.n_cells; ++q)
+    umax = std::max({umax, std::abs(c.u.x[q]), std::abs(c.u.y[q]), std::abs(c.u.z[q])});
+  MESSAGE("bend 16 m/s: worst |Qout-Qin|/Qin "
+          << worst_mass << ", worst div " << worst_div << ", max CFL " << max_cfl << ", sub-steps "
+          << max_sub << ", |u|max " << umax << ", p_in " << p_in);
+  CHECK(g.inlet_cell.size() > 0);
+  CHECK(worst_mass < 1e-3);
+  CHECK(worst_div <= s.tolerance);
+  CHECK(worst_res <= s.tolerance);
+  CHECK(max_cfl > 1.5); // the step really runs at the paper's CFL
+  CHECK(max_sub >= 2);  // ... with convective sub-steps
+  CHECK(umax < 2.5 * s.inlet_velocity);
+  CHECK(std::isfinite(p_in));
+  CHECK(p_in > 0);
+  CHECK(std::abs(p_in - p_in_early) < 0.1 * p_in); // settled, not drifting or growing
+}
+
+TEST_CASE("gas: 1 and 2 threads give bitwise identical fields") {
+  GasSolverSettings s;
+  s.inlet_velocity = 16.0;
+  FluidGridOptions o;
+  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
+  auto run = [&](int threads) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+    FluidCells c;
+    init_fluid_cells(g, s, c);
+    GasWorkspace w;
+    PressureSolverState ps;
+    init_pressure_solver(g, ps);
+    for (int n = 0; n < 15; ++n)
+      gas_step(g, s, c, w, ps);
+    return c;
+  };
+  const FluidCells a = run(1), b = run(2);
+  const std::size_t bytes = a.p.size() * sizeof(double);
+  CHECK(std::memcmp(a.u.x.data(), b.u.x.data(), bytes) == 0);
+  CHECK(std::memcmp(a.u.y.data(), b.u.y.data(), bytes) == 0);
+  CHECK(std::memcmp(a.u.z.data(), b.u.z.data(), bytes) == 0);
+  CHECK(std::memcmp(a.p.data(), b.p.data(), bytes) == 0);
+  CHECK(std::memcmp(a.nu_t.data(), b.nu_t.data(), bytes) == 0);
+}
+
+TEST_CASE("gas: traditional model with uniform eps_g < 1 equals the simplified model") {
+  // With a uniform eps_g the traditional equations reduce exactly to the simplified ones
+  // (eps cancels); its gas volume flow is eps U A at the inlet and at the outlet.
+  GasSolverSettings s;
+  s.inlet_velocity = 11.9;
+  FluidGridOptions o;
+  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
+  auto run = [&](GasModel m, double eps, double& worst_mass) {
+    GasSolverSettings t = s;
+    t.model = m;
+    FluidCells c;
+    init_fluid_cells(g, t, c);
+    std::fill(c.eps_g.begin(), c.eps_g.end(), eps);
+    std::fill(c.eps_g_prev.begin(), c.eps_g_prev.end(), eps);
+    GasWorkspace w;
+    PressureSolverState ps;
+    init_pressure_solver(g, ps);
+    worst_mass = 0;
+    for (int n = 0; n < 40; ++n) {
+      const GasStepReport r = gas_step(g, t, c, w, ps);
+      worst_mass = std::max(worst_mass, std::abs(r.outlet_flux - r.inlet_flux) / r.inlet_flux);
+      CHECK(r.inlet_flux == doctest::Approx(eps * 11.9 * g.inlet_area).epsilon(1e-12));
+      CHECK(r.max_divergence <= t.tolerance);
+    }
+    return c;
+  };
+  double m_simple = 0, m_trad = 0;
+  const FluidCells a = run(GasModel::simplified, 1.0, m_simple);
+  const FluidCells b = run(GasModel::traditional, 0.8, m_trad);
+  CHECK(m_simple < 1e-3);
+  CHECK(m_trad < 1e-3);
+  double du = 0, umax = 0;
+  for (std::size_t q = 0; q < g.n_cells; ++q) {
+    du = std::max(du, std::abs(a.u.x[q] - b.u.x[q]) + std::abs(a.u.z[q] - b.u.z[q]));
+    umax = std::max(umax, std::abs(a.u.x[q]));
+  }
+  CHECK(du < 1e-3 * umax); // same flow (up to the solver tolerance)
+}
+
+TEST_CASE("gas: traditional model mass balance with eps_g varying in space and time") {
+  // Reference: d/dt (integral of eps_g) + (eps u)_out - (eps u)_in = 0 (gas continuity).
+  GasSolverSettings s;
+  s.model = GasModel::traditional;
+  s.inlet_velocity = 11.9;
+  FluidGridOptions o;
+  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
+  FluidCells c;
+  init_fluid_cells(g, s, c);
+  GasWorkspace w;
+  PressureSolverState ps;
+  init_pressure_solver(g, ps);
+  for (int n = 0; n < 30; ++n) {
+    // a particle cloud moving through the inlet leg and filling up (eps down to 0.7)
+    c.eps_g_prev = c.eps_g;
+    const double xc = 0.02 + 10.0 * (n + 1) * s.dt, amp = 0.3 * (n + 1) / 30.0;
+    for (std::size_t q = 0; q < g.n_fluid; ++q) {
+      const double x = g.origin[0] + (g.ci[q] + 0.5) * g.h;
+      c.eps_g[q] = 1.0 - amp * std::exp(-std::pow((x - xc) / 0.01, 2));
+    }
+    const GasStepReport r = gas_step(g, s, c, w, ps);
+    double dvol = 0;
+    for (std::size_t q = 0; q < g.n_fluid; ++q)
+      dvol += g.volume_fraction[q] * g.h * g.h * g.h * (c.eps_g[q] - c.eps_g_prev[q]) / s.dt;
+    CHECK(r.max_divergence <= s.tolerance);
+    CHECK(std::abs(r.inlet_flux - r.outlet_flux - dvol) < 1e-3 * r.inlet_flux);
+    if (n == 5) CHECK(std::abs(dvol) > 1e-3 * r.inlet_flux); // the test has teeth
+  }
+}
