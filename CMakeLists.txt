@@ -1,0 +1,60 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
+project(elbow VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(doctest REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# Warnings on everywhere; no fast-math, so 1 and N threads stay bitwise identical.
+add_compile_options(-Wall -Wextra)
+
+file(GLOB_RECURSE ELBOW_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/engine/*.cpp ${CMAKE_SOURCE_DIR}/systems/*.cpp
+  ${CMAKE_SOURCE_DIR}/components/*.cpp)
+list(FILTER ELBOW_CORE_SOURCES EXCLUDE REGEX ".*/engine/main\\.cpp$")
+
+add_library(elbow_core STATIC ${ELBOW_CORE_SOURCES})
+target_include_directories(elbow_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(elbow_core PUBLIC ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(elbow_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
+  tomlplusplus::tomlplusplus CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(elbow engine/main.cpp)
+target_link_libraries(elbow PRIVATE elbow_core)
+
+file(GLOB ELBOW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(src ${ELBOW_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE elbow_core)
+endforeach()
+
+enable_testing()
+file(GLOB ELBOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+add_executable(elbow_tests ${ELBOW_TEST_SOURCES})
+target_link_libraries(elbow_tests PRIVATE elbow_core doctest::doctest)
+target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>")
+add_dependencies(elbow_tests elbow)
+# One ctest entry per test file (doctest filters by source file), so ctest -j runs
+# files concurrently and test-case names may contain any character.
+foreach(src ${ELBOW_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^test_")
+    add_test(NAME ${name} COMMAND elbow_tests --source-file=*${name}.cpp --duration=true
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  endif()
+endforeach()

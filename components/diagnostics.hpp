@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+// Numerical-trouble records: every event carries what is needed to diagnose it.
+#pragma once
+#include "components/vec3.hpp"
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace elbow {
+
+struct TroubleEvent {
+  std::string kind; // "nan", "overlap", "escape"
+  std::uint64_t particle_id = 0;
+  std::uint64_t step = 0;
+  double time = 0;
+  Vec3 position{0, 0, 0}, velocity{0, 0, 0};
+  std::string where; // e.g. wall name
+  double value = 0;  // overlap ratio, ...
+};
+
+struct Diagnostics {
+  std::uint64_t nan_count = 0;
+  std::uint64_t overlap_warnings = 0; // contact-steps with overlap above the threshold
+  std::uint64_t escapes = 0;          // particle centres that crossed a wall surface
+  double max_overlap_ratio = 0;       // max over all contacts of overlap / radius
+  std::vector<TroubleEvent> events;   // first events of each kind (capped)
+  static constexpr std::size_t max_events_per_kind = 20;
+  bool fatal = false; // NaN/Inf: the run stops
+  void add(const TroubleEvent& e);
+};
+
+// Collisions of particle 0 with any wall (single-particle studies).
+struct Collision {
+  double t_begin = 0, t_end = 0;
+  double speed_in = 0, speed_out = 0; // normal speed before and after, m/s
+  double max_overlap = 0;             // m
+};
+
+struct ImpactMonitor {
+  bool enabled = false;
+  bool in_contact = false;
+  std::vector<Collision> collisions;
+  double max_overlap = 0; // m, over the run
+  bool plane_enabled = false;
+  Vec3 plane_point{0, 0, 0}, plane_normal{0, 0, 1};
+  double last_side = 0;
+  std::vector<double> crossing_speeds; // |v| of particle 0 at each plane crossing
+  std::vector<double> crossing_times;
+  Vec3 last_velocity{0, 0, 0};
+  double last_overlap = -1e300;
+  double initial_speed = 0; // |v| of particle 0 at t = 0
+};
+
+} // namespace elbow

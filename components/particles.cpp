@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+#include "components/particles.hpp"
+#include <numbers>
+
+namespace elbow {
+
+void append_particle(ParticleState& state, ParticleProperties& props, std::uint64_t id,
+                     const Vec3& position, const Vec3& velocity, const Vec3& angular_velocity,
+                     double radius, double density, std::uint16_t material) {
+  state.position.push_back(position);
+  state.velocity.push_back(velocity);
+  state.angular_velocity.push_back(angular_velocity);
+  const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  props.radius.push_back(radius);
+  props.mass.push_back(mass);
+  props.inertia.push_back(0.4 * mass * radius * radius);
+  props.material.push_back(material);
+  props.id.push_back(id);
+}
+
+namespace {
+template <class T>
+void compact(std::vector<T>& v, const std::vector<char>& remove_flag) {
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!remove_flag[i]) v[out++] = v[i];
+  v.resize(out);
+}
+void compact(Vec3Array& a, const std::vector<char>& remove_flag) {
+  compact(a.x, remove_flag);
+  compact(a.y, remove_flag);
+  compact(a.z, remove_flag);
+}
+} // namespace
+
+void remove_particles(ParticleState& state, ParticleProperties& props,
+                      const std::vector<char>& remove_flag) {
+  compact(state.position, remove_flag);
+  compact(state.velocity, remove_flag);
+  compact(state.angular_velocity, remove_flag);
+  compact(props.radius, remove_flag);
+  compact(props.mass, remove_flag);
+  compact(props.inertia, remove_flag);
+  compact(props.material, remove_flag);
+  compact(props.id, remove_flag);
+}
+
+} // namespace elbow

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+// Particle components (structure of arrays). Index i is the storage slot; `id` is the
+// stable identity used for outputs and contact history (slots change on reordering).
+#pragma once
+#include "components/vec3.hpp"
+#include <cstdint>
+#include <vector>
+
+namespace elbow {
+
+// Kinematic state, advanced by the integrator.
+struct ParticleState {
+  Vec3Array position;         // m
+  Vec3Array velocity;         // m/s
+  Vec3Array angular_velocity; // rad/s
+  std::size_t size() const { return position.size(); }
+};
+
+// Per-particle constants (spheres).
+struct ParticleProperties {
+  std::vector<double> radius;      // m
+  std::vector<double> mass;        // kg
+  std::vector<double> inertia;     // kg m^2, 2/5 m R^2
+  std::vector<std::uint16_t> material;
+  std::vector<std::uint64_t> id;
+  std::size_t size() const { return radius.size(); }
+};
+
+// Force and torque on each particle from one source. Each force source writes its own
+// buffer so that sources can run concurrently; the integrator sums them in fixed order.
+struct ForceBuffer {
+  Vec3Array force;  // N
+  Vec3Array torque; // N m
+  void reset(std::size_t n) {
+    force.assign(n);
+    torque.assign(n);
+  }
+};
+struct WallForces : ForceBuffer {};     // particle-wall contacts
+struct ContactForces : ForceBuffer {};  // particle-particle contacts
+struct FluidForces : ForceBuffer {};    // gas-particle forces (drag, pressure gradient)
+
+// Appends one particle to state and properties (density from its material).
+void append_particle(ParticleState& state, ParticleProperties& props, std::uint64_t id,
+                     const Vec3& position, const Vec3& velocity, const Vec3& angular_velocity,
+                     double radius, double density, std::uint16_t material);
+
+// Removes the particles whose slot is flagged, keeping the order of the others.
+void remove_particles(ParticleState& state, ParticleProperties& props,
+                      const std::vector<char>& remove_flag);
+
+} // namespace elbow

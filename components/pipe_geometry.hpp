@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// Analytic pipe system: straight legs (cylinders) and bends (torus sections) joined
+// end to end along a centreline. This one description serves DEM walls, gas cells,
+// particle insertion and probes. No triangulation: every query is exact.
+#pragma once
+#include "components/vec3.hpp"
+#include <cstdint>
+#include <vector>
+
+namespace elbow {
+
+// One piece of the centreline, as the scene describes it.
+struct PipeSegmentSpec {
+  enum class Kind { straight, bend };
+  Kind kind = Kind::straight;
+  double length = 0;      // straight: leg length along the axis, m
+  double bend_radius = 0; // bend: centreline radius R, m
+  double angle = 0;       // bend: turning angle, rad (0, pi]
+  Vec3 turn{0, 0, 0};     // bend: direction the axis turns towards (perpendicular to it)
+};
+
+// One resolved piece, with its frame. Arc length s runs along the centreline from the
+// inlet (s = 0) to the outlet (s = total_length).
+struct PipeSegment {
+  PipeSegmentSpec::Kind kind = PipeSegmentSpec::Kind::straight;
+  double s_begin = 0, s_end = 0;
+  Vec3 start{0, 0, 0};         // centreline point at s_begin
+  Vec3 axis_in{1, 0, 0};       // unit tangent at s_begin
+  Vec3 axis_out{1, 0, 0};      // unit tangent at s_end
+  // bend only:
+  Vec3 bend_centre{0, 0, 0};   // centre of the torus
+  Vec3 bend_normal{0, 0, 1};   // unit normal of the bend plane (axis_in x turn)
+  double bend_radius = 0;
+  double angle = 0;
+  // Derived data filled by build_pipe (extensions of the original declaration):
+  double length = 0;           // straight: leg length (s_end - s_begin as given), m
+  Vec3 end{0, 0, 0};           // centreline point at s_end
+  Vec3 radial_in{0, 0, 0};     // bend: unit vector bend_centre -> start
+  Vec3 radial_out{0, 0, 0};    // bend: unit vector bend_centre -> end
+};
+
+struct Aabb {
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+};
+
+// A point on the centreline with its local frame.
+struct CentrelineFrame {
+  Vec3 point;
+  Vec3 tangent; // unit, downstream
+};
+
+// The result of a wall query for a point p.
+struct PipeWallPoint {
+  double signed_distance = 0; // |p - closest| with sign: < 0 inside the pipe, > 0 outside
+  Vec3 normal{0, 0, 0};       // unit wall normal at `closest`, pointing into the pipe
+  Vec3 closest{0, 0, 0};      // closest point on the wall surface
+  int segment = -1;           // index of the piece that owns `closest`
+  double arc_length = 0;      // s of the centreline point nearest to p
+};
+
+struct PipeSystem {
+  double radius = 0;             // pipe radius D/2, m
+  std::uint16_t material = 0;    // wall material
+  std::vector<PipeSegment> segments;
+  double total_length = 0;
+  Vec3 inlet_point{0, 0, 0}, inlet_axis{1, 0, 0};   // inlet face centre, inward axis
+  Vec3 outlet_point{0, 0, 0}, outlet_axis{1, 0, 0}; // outlet face centre, outward axis
+};
+
+// Builds the resolved pipe from the inlet face centre, inlet axis and the piece list.
+// Throws std::invalid_argument with a message naming the offending piece.
+PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inlet_axis,
+                      const std::vector<PipeSegmentSpec>& pieces, std::uint16_t material);
+
+// Exact closest point on the pipe wall (the union of all pieces' lateral surfaces; the
+// open inlet and outlet faces are not walls). At seams the nearest piece wins, so a
+// particle gets exactly one wall contact from the pipe.
+PipeWallPoint pipe_wall_query(const PipeSystem& pipe, const Vec3& p);
+
+// Signed distance only (< 0 inside), for gas-cell classification and sampling.
+double pipe_signed_distance(const PipeSystem& pipe, const Vec3& p);
+
+// Centreline point and tangent at arc length s (clamped to [0, total_length]).
+CentrelineFrame centreline_at(const PipeSystem& pipe, double s);
+
+// Bounding box of the pipe volume.
+Aabb pipe_bounds(const PipeSystem& pipe);
+
+} // namespace elbow

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+// Run-wide constants and the clock, as components so systems declare that they read them.
+#pragma once
+#include "components/vec3.hpp"
+#include <cstdint>
+
+namespace elbow {
+
+struct DemSettings {
+  double dt = 5e-6;            // s
+  Vec3 gravity{0, 0, -9.81};   // m/s^2
+  double overlap_warning = 0.05; // overlap / radius that raises a warning
+};
+
+struct SimClock {
+  std::uint64_t step = 0;
+  double time = 0; // s, time at the end of the step being computed
+};
+
+} // namespace elbow

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+// The `elbow` command line: run, check, graph, keys, study.
+#include "engine/params.hpp"
+#include "engine/scene_keys.hpp"
+#include "engine/simulation.hpp"
+#include "engine/studies.hpp"
+#include "engine/timestep_check.hpp"
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <thread>
+
+namespace {
+
+using namespace elbow;
+
+std::string default_scene(const char* name) {
+  return fmt::format("{}/scenes/{}", ELBOW_SOURCE_DIR, name);
+}
+
+int run_main(int argc, char** argv) {
+  CLI::App app{"Elbow: CFD-DEM for dilute pneumatic conveying through pipe bends"};
+  app.require_subcommand(1);
+  std::string scene;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  std::string out_dir;
+  bool quiet = false;
+
+  auto* run = app.add_subcommand("run", "Run a scene");
+  run->add_option("scene", scene, "Scene file (TOML)")->required();
+  run->add_option("--set", overrides, "Override a scene key: key=value (TOML value)");
+  run->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--out", out_dir, "Output directory (default: out/<scene name>)");
+  run->add_flag("--quiet", quiet, "No progress output");
+
+  auto* check = app.add_subcommand("check", "Assess the scene's DEM time step");
+  check->add_option("scene", scene, "Scene file (TOML)")->required();
+  check->add_option("--set", overrides, "Override a scene key: key=value");
+
+  auto* graph = app.add_subcommand("graph", "Print the task graph a scene runs");
+  graph->add_option("scene", scene, "Scene file (TOML)")->required();
+  graph->add_option("--set", overrides, "Override a scene key: key=value");
+
+  auto* keys = app.add_subcommand("keys", "Print the reference of all scene keys (markdown)");
+
+  auto* study = app.add_subcommand("study", "Run a Section 3 study of the paper");
+  study->require_subcommand(1);
+  std::vector<double> shear_moduli, speeds, fractions;
+  auto* overlap = study->add_subcommand("overlap", "Max overlap against shear modulus (Fig. 1)");
+  overlap->add_option("--scene", scene, "Scene")->default_str("scenes/wall_impact.toml");
+  overlap->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)");
+  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)");
+  overlap->add_option("--out", out_dir, "Output directory (default out/study_overlap)");
+  overlap->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
+  auto* timestep = study->add_subcommand("timestep", "Energy-conservation test (Fig. 3)");
+  int collisions = 500;
+  timestep->add_option("--scene", scene, "Scene")->default_str("scenes/energy_test.toml");
+  timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)");
+  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)");
+  timestep->add_option("--collisions", collisions, "Collisions per case")->check(CLI::Range(1, 100000));
+  timestep->add_option("--out", out_dir, "Output directory (default out/study_timestep)");
+  timestep->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "elbow: command line: {}\n", e.what());
+    return 2;
+  }
+  const int n_threads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(n_threads));
+
+  if (*keys) {
+    fmt::print("{}", scene_keys_markdown());
+    return 0;
+  }
+  if (*study) {
+    if (*overlap) {
+      OverlapStudyOptions o;
+      o.scene = scene.empty() ? default_scene("wall_impact.toml") : scene;
+      o.out_dir = out_dir.empty() ? "out/study_overlap" : out_dir;
+      o.speeds = speeds.empty() ? std::vector<double>{1, 4, 7} : speeds;
+      if (shear_moduli.empty())
+        for (double decade = 1e3; decade < 2e9; decade *= 10)
+          for (double m : {1.0, 2.0, 5.0})
+            if (decade * m <= 1e9 * 1.0001) shear_moduli.push_back(decade * m);
+      o.shear_moduli = shear_moduli;
+      const auto cases = run_overlap_study(o);
+      fmt::print("Max normal overlap / particle diameter (Du et al. 2015, Fig. 1)\n{}", overlap_table(cases));
+      fmt::print("paper: < 2 % for G > 5e6 Pa at 1 m/s; ~25 % at G = 1e4 Pa (1 m/s); passes through "
+                 "below 1e4 (1 m/s), 5e4 (4 m/s), 1e5 Pa (7 m/s)\n");
+      fmt::print("wrote {0}/overlap.csv and {0}/overlap.png\n", o.out_dir);
+      return 0;
+    }
+    TimestepStudyOptions o;
+    o.scene = scene.empty() ? default_scene("energy_test.toml") : scene;
+    o.out_dir = out_dir.empty() ? "out/study_timestep" : out_dir;
+    o.shear_moduli = shear_moduli.empty() ? std::vector<double>{1e9, 1e7} : shear_moduli;
+    o.fractions = fractions.empty()
+                      ? std::vector<double>{0.1, 0.2, 0.4, 0.6, 0.8, 0.9, 1.0, 1.1, 1.2, 1.4, 1.6, 2.0}
+                      : fractions;
+    std::sort(o.fractions.begin(), o.fractions.end());
+    o.collisions = collisions;
+    const auto result = run_timestep_study(o);
+    fmt::print("Energy-conservation test, {} collisions, v0 = 7 m/s, e = 1 (Du et al. 2015, Fig. 3)\n{}",
+               o.collisions, timestep_table(result, o));
+    fmt::print("wrote {0}/timestep.csv and {0}/timestep.png\n", o.out_dir);
+    return 0;
+  }
+
+  if (*check) overrides.push_back("dem.allow_unstable=true"); // check reports, never refuses
+  const Params params = Params::load(scene, overrides);
+  Simulation sim(params);
+  if (*graph) {
+    fmt::print("scene {} ({})\n{}{}", sim.info().name, scene, sim.setup_stage().describe(),
+               sim.step_stage().describe());
+    return 0;
+  }
+  if (*check) {
+    if (sim.timestep_report().verdict.empty())
+      throw InputError(fmt::format("{}: nothing to check: the scene has no particles", scene));
+    fmt::print("{}", sim.timestep_report().text());
+    return 0;
+  }
+  // run
+  if (out_dir.empty()) out_dir = "out/" + sim.info().name;
+  RunOptions options;
+  options.out_dir = out_dir;
+  options.threads = n_threads;
+  options.progress = !quiet;
+  const RunResult result = sim.run(options);
+  if (!quiet) {
+    fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",
+               sim.info().name, result.steps, result.simulated_time, result.wall_seconds, n_threads);
+    fmt::print("{}", sim.profiler().table(result.wall_seconds));
+    for (const auto& w : result.summary["stability"]["warnings"])
+      fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+    fmt::print("wrote {}/summary.json, particles.h5, particles.xdmf\n", out_dir);
+  }
+  if (!result.completed) {
+    fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
+    return 3;
+  }
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const elbow::InputError& e) {
+    fmt::print(stderr, "elbow: {}\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: MIT
+// Initial particles from a file: CSV with a header naming x, y, z, vx, vy, vz, radius
+// and optionally wx, wy, wz, id; or an Elbow HDF5 snapshot (.h5, last snapshot).
+#pragma once
+#include "components/vec3.hpp"
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace elbow {
+
+struct InitialParticle {
+  Vec3 position, velocity, angular_velocity;
+  double radius = 0;
+  std::uint64_t id = 0;
+};
+
+// Throws InputError "FILE:LINE: column: what is wrong" on any bad row.
+std::vector<InitialParticle> read_particle_file(const std::string& path);
+
+} // namespace elbow

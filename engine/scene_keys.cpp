@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+#include "engine/scene_keys.hpp"
+#include <array>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace elbow {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+KeySpec real(std::string_view name, std::string_view unit, std::string_view def, double lo,
+             double hi, bool lo_ex, bool hi_ex, std::string_view desc) {
+  KeySpec k;
+  k.name = name;
+  k.type = KeyType::real;
+  k.unit = unit;
+  k.default_value = def;
+  k.min = lo;
+  k.max = hi;
+  k.min_exclusive = lo_ex;
+  k.max_exclusive = hi_ex;
+  k.description = desc;
+  return k;
+}
+KeySpec positive(std::string_view name, std::string_view unit, std::string_view def,
+                 std::string_view desc) {
+  return real(name, unit, def, 0.0, inf, true, false, desc);
+}
+KeySpec non_negative(std::string_view name, std::string_view unit, std::string_view def,
+                     std::string_view desc) {
+  return real(name, unit, def, 0.0, inf, false, false, desc);
+}
+KeySpec typed(std::string_view name, KeyType type, std::string_view unit, std::string_view def,
+              std::string_view desc) {
+  KeySpec k;
+  k.name = name;
+  k.type = type;
+  k.unit = unit;
+  k.default_value = def;
+  k.description = desc;
+  return k;
+}
+KeySpec integer(std::string_view name, std::string_view def, double lo, double hi,
+                std::string_view desc) {
+  KeySpec k = typed(name, KeyType::integer, "-", def, desc);
+  k.min = lo;
+  k.max = hi;
+  return k;
+}
+[[maybe_unused]] KeySpec choice(std::string_view name, std::string_view def, std::string_view choices,
+               std::string_view desc) {
+  KeySpec k = typed(name, KeyType::choice, "-", def, desc);
+  k.choices = choices;
+  return k;
+}
+KeySpec optional(KeySpec k) {
+  k.optional = true;
+  return k;
+}
+KeySpec nonzero(KeySpec k) {
+  k.nonzero = true;
+  return k;
+}
+
+// Material keys (Du et al. 2015, Tables 3-4). Walls use the same six keys.
+#define ELBOW_MATERIAL_KEYS(prefix, what)                                                   \
+  positive(prefix ".density", "kg/m^3", "1123", "Density of the " what "."),              \
+      positive(prefix ".shear_modulus", "Pa", "1e7",                                        \
+               "Shear modulus G; Young's modulus is E = 2(1+nu)G (Table 1)."),              \
+      real(prefix ".poisson", "-", "0.3", -1.0, 0.5, true, true, "Poisson ratio nu."),    \
+      real(prefix ".restitution", "-", "0.4", 0.0, 1.0, true, false,                        \
+           "Coefficient of restitution e; the pair value is the mean of both materials."), \
+      non_negative(prefix ".friction", "-", "0.3", "Static (Coulomb) friction mu_s."),     \
+      non_negative(prefix ".rolling_friction", "-", "0.005",                                \
+                   "Rolling friction mu_r of the constant directional torque model.")
+
+const std::array keys{
+    typed("scene.name", KeyType::text, "-", "\"\"", "Name written into outputs."),
+    positive("scene.duration", "s", "1.0", "Simulated time."),
+    typed("scene.gravity", KeyType::vec3, "m/s^2", "[0.0, 0.0, -9.81]", "Gravity vector."),
+    integer("scene.seed", "1", 0, 9.007199254740992e15, "Seed of every random draw."),
+    positive("dem.dt", "s", "5e-6", "DEM time step."),
+    typed("dem.pair_contacts", KeyType::boolean, "-", "true",
+          "Compute particle-particle contacts (false: no broadphase is scheduled)."),
+    typed("dem.allow_unstable", KeyType::boolean, "-", "false",
+          "Run even when `elbow check` finds the time step unstable (for demonstrations)."),
+    real("dem.overlap_warning", "-", "0.05", 0.0, 1.0, true, false,
+         "Overlap / radius above which an excessive-overlap warning is raised."),
+    ELBOW_MATERIAL_KEYS("material.particle", "particles"),
+    ELBOW_MATERIAL_KEYS("material.wall", "walls"),
+    optional(typed("particles.file", KeyType::text, "-", "",
+                   "Initial particles from a CSV file (header: x, y, z, vx, vy, vz, radius; "
+                   "optional wx, wy, wz, id) or an Elbow HDF5 snapshot (.h5); relative to the "
+                   "scene file.")),
+    typed("particle", KeyType::table_array, "-", "",
+          "Explicit initial particles, one [[particle]] table each."),
+    typed("particle[].position", KeyType::vec3, "m", "", "Centre position."),
+    typed("particle[].velocity", KeyType::vec3, "m/s", "[0.0, 0.0, 0.0]", "Initial velocity."),
+    typed("particle[].angular_velocity", KeyType::vec3, "rad/s", "[0.0, 0.0, 0.0]",
+          "Initial angular velocity."),
+    positive("particle[].radius", "m", "", "Radius."),
+    typed("wall", KeyType::table_array, "-", "",
+          "Flat two-sided walls (infinite planes), one [[wall]] table each."),
+    typed("wall[].point", KeyType::vec3, "m", "", "A point on the plane."),
+    nonzero(typed("wall[].normal", KeyType::vec3, "-", "", "Plane normal (any length).")),
+    typed("wall[].name", KeyType::text, "-", "\"\"", "Label used in diagnostics."),
+    non_negative("output.snapshot_interval", "s", "0",
+                 "Time between HDF5 particle snapshots; 0 writes the first and last only."),
+    typed("output.monitor", KeyType::boolean, "-", "false",
+          "Record every wall collision of particle 0 (impact and energy studies)."),
+    optional(typed("output.monitor_plane_point", KeyType::vec3, "m", "",
+                   "Point of the plane at whose crossings particle 0's speed is sampled.")),
+    optional(nonzero(typed("output.monitor_plane_normal", KeyType::vec3, "-", "",
+                           "Normal of the speed-sampling plane."))),
+    non_negative("check.impact_speed", "m/s", "0",
+                 "Largest expected impact speed for `elbow check`; 0 takes the largest "
+                 "initial particle speed."),
+};
+#undef ELBOW_MATERIAL_KEYS
+
+std::string format_number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{:g}", v);
+}
+
+} // namespace
+
+std::span<const KeySpec> scene_keys() { return keys; }
+
+const KeySpec* find_key(std::string_view name) {
+  for (const auto& k : keys)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+std::string_view key_type_name(KeyType t) {
+  switch (t) {
+  case KeyType::real: return "number";
+  case KeyType::integer: return "integer";
+  case KeyType::boolean: return "boolean";
+  case KeyType::text: return "string";
+  case KeyType::vec3: return "array of 3 numbers";
+  case KeyType::choice: return "string";
+  case KeyType::table_array: return "array of tables";
+  }
+  return "?";
+}
+
+std::string describe_range(const KeySpec& k) {
+  if (k.type == KeyType::choice) return fmt::format("one of {}", k.choices);
+  if (k.type != KeyType::real && k.type != KeyType::integer) return k.nonzero ? "non-zero" : "";
+  const bool has_lo = !std::isinf(k.min), has_hi = !std::isinf(k.max);
+  if (!has_lo && !has_hi) return "";
+  if (has_lo && has_hi)
+    return fmt::format("{}{}, {}{}", k.min_exclusive ? "(" : "[", format_number(k.min),
+                       format_number(k.max), k.max_exclusive ? ")" : "]");
+  if (has_lo) return fmt::format("{} {}", k.min_exclusive ? ">" : ">=", format_number(k.min));
+  return fmt::format("{} {}", k.max_exclusive ? "<" : "<=", format_number(k.max));
+}
+
+std::string scene_keys_markdown() {
+  std::string out =
+      "# Scene keys\n\n"
+      "Generated by `elbow keys` from the one declaration in engine/scene_keys.cpp; a test\n"
+      "keeps this page in sync. A key with no default is required, unless marked optional.\n"
+      "`name[]` keys belong to each table of an array of tables (`[[name]]`).\n\n"
+      "| key | type | unit | default | range | description |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const auto& k : keys) {
+    std::string def(k.default_value);
+    if (def.empty()) def = k.optional ? "(optional)" : (k.type == KeyType::table_array ? "" : "(required)");
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name, key_type_name(k.type),
+                       k.unit, def, describe_range(k), k.description);
+  }
+  return out;
+}
+
+} // namespace elbow

@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: MIT
+#include "engine/simulation.hpp"
+#include "engine/particle_file.hpp"
+#include "engine/progress.hpp"
+#include "engine/snapshot_writer.hpp"
+#include "engine/summary.hpp"
+#include "systems/broadphase.hpp"
+#include "systems/impact_monitor.hpp"
+#include "systems/integrator.hpp"
+#include "systems/pair_contact.hpp"
+#include "systems/stability_guard.hpp"
+#include "systems/wall_contact.hpp"
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+
+namespace elbow {
+
+namespace {
+
+Material material_from(const Params& p, const std::string& prefix, const std::string& name) {
+  Material m;
+  m.name = name;
+  m.density = p.real(prefix + ".density");
+  m.shear_modulus = p.real(prefix + ".shear_modulus");
+  m.poisson = p.real(prefix + ".poisson");
+  m.restitution = p.real(prefix + ".restitution");
+  m.friction = p.real(prefix + ".friction");
+  m.rolling_friction = p.real(prefix + ".rolling_friction");
+  return m;
+}
+
+} // namespace
+
+Simulation::Simulation(const Params& params) {
+  build_world(params);
+  build_stages();
+  resolved_config_ = params.resolved_toml();
+}
+
+void Simulation::build_world(const Params& p) {
+  info_.file = p.file();
+  info_.name = p.text("scene.name");
+  if (info_.name.empty()) info_.name = std::filesystem::path(p.file()).stem().string();
+  info_.duration = p.real("scene.duration");
+  info_.snapshot_interval = p.real("output.snapshot_interval");
+  info_.monitor = p.boolean("output.monitor");
+
+  auto& settings = world_.get<DemSettings>();
+  settings.dt = p.real("dem.dt");
+  settings.gravity = p.vec3("scene.gravity");
+  settings.overlap_warning = p.real("dem.overlap_warning");
+  if (settings.dt > info_.duration)
+    p.fail("dem.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", settings.dt, info_.duration));
+
+  auto& materials = world_.get<MaterialTable>();
+  const std::uint16_t particle_material = materials.add(material_from(p, "material.particle", "particle"));
+  const std::uint16_t wall_material = materials.add(material_from(p, "material.wall", "wall"));
+  materials.build_pairs();
+
+  auto& walls = world_.get<Walls>();
+  for (std::size_t w = 0; w < p.count("wall"); ++w) {
+    Plane plane;
+    plane.point = p.vec3(Params::element("wall", w, "point"));
+    plane.normal = p.vec3(Params::element("wall", w, "normal")).normalized();
+    plane.material = wall_material;
+    plane.name = p.text(Params::element("wall", w, "name"));
+    if (plane.name.empty()) plane.name = fmt::format("wall[{}]", w);
+    walls.planes.push_back(plane);
+  }
+
+  auto& state = world_.get<ParticleState>();
+  auto& props = world_.get<ParticleProperties>();
+  const double density = materials.materials[particle_material].density;
+  double max_speed = 0;
+  for (std::size_t k = 0; k < p.count("particle"); ++k) {
+    const Vec3 v = p.vec3(Params::element("particle", k, "velocity"));
+    append_particle(state, props, k, p.vec3(Params::element("particle", k, "position")), v,
+                    p.vec3(Params::element("particle", k, "angular_velocity")),
+                    p.real(Params::element("particle", k, "radius")), density, particle_material);
+    max_speed = std::max(max_speed, v.norm());
+  }
+  if (p.has("particles.file")) {
+    const std::filesystem::path scene_dir = std::filesystem::path(p.file()).parent_path();
+    std::filesystem::path file = p.text("particles.file");
+    if (file.is_relative()) file = scene_dir / file;
+    const std::size_t explicit_count = state.size();
+    for (const auto& q : read_particle_file(file.string())) {
+      append_particle(state, props, explicit_count + q.id, q.position, q.velocity,
+                      q.angular_velocity, q.radius, density, particle_material);
+      max_speed = std::max(max_speed, q.velocity.norm());
+    }
+  }
+  info_.impact_speed = p.real("check.impact_speed") > 0 ? p.real("check.impact_speed") : max_speed;
+  info_.wall_contacts = walls.count() > 0;
+  info_.pair_contacts = p.boolean("dem.pair_contacts") && state.size() >= 2;
+
+  auto& monitor = world_.get<ImpactMonitor>();
+  monitor.enabled = info_.monitor;
+  if (info_.monitor && state.size() == 0)
+    p.fail("output.monitor", "needs at least one [[particle]] to follow");
+  if (monitor.enabled) {
+    monitor.last_velocity = state.velocity.get(0);
+    monitor.initial_speed = monitor.last_velocity.norm();
+    monitor.plane_enabled = p.has("output.monitor_plane_point");
+    if (monitor.plane_enabled != p.has("output.monitor_plane_normal"))
+      p.fail(monitor.plane_enabled ? "output.monitor_plane_point" : "output.monitor_plane_normal",
+             "output.monitor_plane_point and output.monitor_plane_normal go together");
+    if (monitor.plane_enabled) {
+      monitor.plane_point = p.vec3("output.monitor_plane_point");
+      monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
+    }
+  }
+  if (state.size() > 0) {
+    double r_min = props.radius[0];
+    for (double r : props.radius) r_min = std::min(r_min, r);
+    timestep_ = check_timestep(settings.dt, r_min, materials.materials[particle_material],
+                               materials.materials[wall_material], info_.wall_contacts,
+                               info_.pair_contacts, info_.impact_speed);
+    if (timestep_.verdict == "unstable" && !p.boolean("dem.allow_unstable"))
+      p.fail("dem.dt", fmt::format("{:g} s is unstable ({}); use dem.dt <= {:.3g} s, or set "
+                                   "dem.allow_unstable = true to run anyway",
+                                   settings.dt, timestep_.reason, timestep_.recommended_dt));
+  }
+  world_.get<WallContacts>().wall_count = walls.count();
+  world_.get<WallContacts>().resize(state.size());
+}
+
+void Simulation::build_stages() {
+  // Contact forces at t = 0, so the first half kick sees them.
+  if (info_.wall_contacts) setup_.add(system_node<&wall_contact>("wall_contact"));
+  if (info_.pair_contacts) {
+    setup_.add(system_node<&broadphase>("broadphase"));
+    setup_.add(system_node<&pair_contact>("pair_contact"));
+  }
+  step_.add(system_node<&integrate_kick_drift>("integrate_kick_drift"));
+  if (info_.wall_contacts) step_.add(system_node<&wall_contact>("wall_contact"));
+  if (info_.pair_contacts) {
+    step_.add(system_node<&broadphase>("broadphase"));
+    step_.add(system_node<&pair_contact>("pair_contact"));
+  }
+  step_.add(system_node<&integrate_kick>("integrate_kick"));
+  step_.add(system_node<&stability_guard>("stability_guard"));
+  if (info_.monitor) step_.add(system_node<&impact_monitor>("impact_monitor"));
+  setup_.build(world_, profiler_);
+  step_.build(world_, profiler_);
+}
+
+nlohmann::json Simulation::metrics() const {
+  nlohmann::json m = nlohmann::json::object();
+  const auto& monitor = world_.get<ImpactMonitor>();
+  const auto& props = world_.get<ParticleProperties>();
+  if (monitor.enabled && props.size() > 0) {
+    const double diameter = 2.0 * props.radius[0];
+    m["collisions"] = monitor.collisions.size();
+    m["max_overlap_m"] = monitor.max_overlap;
+    m["max_overlap_percent_of_diameter"] = 100.0 * monitor.max_overlap / diameter;
+    if (!monitor.collisions.empty()) {
+      const Collision& c = monitor.collisions.front();
+      const bool ended = c.t_end > c.t_begin;
+      m["first_collision"] = {{"t_begin", c.t_begin},
+                              {"t_end", ended ? nlohmann::json(c.t_end) : nlohmann::json()},
+                              {"duration", ended ? nlohmann::json(c.t_end - c.t_begin) : nlohmann::json()},
+                              {"speed_in", c.speed_in},
+                              {"speed_out", ended ? nlohmann::json(c.speed_out) : nlohmann::json()},
+                              {"restitution", ended && c.speed_in > 0 ? nlohmann::json(c.speed_out / c.speed_in) : nlohmann::json()},
+                              {"max_overlap_m", c.max_overlap}};
+    }
+    if (monitor.plane_enabled) {
+      const double initial = monitor.initial_speed;
+      double err = 0;
+      for (double v : monitor.crossing_speeds) err = std::max(err, std::abs(v - initial));
+      m["plane_crossings"] = monitor.crossing_speeds.size();
+      m["energy_error_percent"] = initial > 0 ? 100.0 * err / initial : 0.0;
+    }
+  }
+  return m;
+}
+
+bool Simulation::advance(std::uint64_t steps, bool sequential) {
+  const auto& settings = world_.get<DemSettings>();
+  auto& clock = world_.get<SimClock>();
+  auto run_stage = [&](Stage& s) { sequential ? s.run_sequential() : s.run(); };
+  if (!set_up_) {
+    run_stage(setup_);
+    set_up_ = true;
+  }
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    clock.step += 1;
+    clock.time = double(clock.step) * settings.dt;
+    run_stage(step_);
+    if (world_.get<Diagnostics>().fatal) return false;
+  }
+  return true;
+}
+
+RunResult Simulation::run(const RunOptions& options) {
+  RunResult result;
+  const auto& settings = world_.get<DemSettings>();
+  auto& clock = world_.get<SimClock>();
+  auto& diagnostics = world_.get<Diagnostics>();
+  const std::uint64_t steps = std::uint64_t(std::llround(info_.duration / settings.dt));
+  const std::uint64_t snapshot_every =
+      info_.snapshot_interval > 0
+          ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(info_.snapshot_interval / settings.dt)))
+          : 0;
+  std::unique_ptr<SnapshotWriter> snapshots;
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    std::filesystem::remove(options.out_dir + "/summary.json");
+    snapshots = std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
+    snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
+  }
+  Progress progress(options.progress, info_.duration);
+  const auto t0 = ProfileClock::now();
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    const bool ok = advance(1, options.sequential);
+    result.steps = k;
+    if (!ok) {
+      const auto& e = diagnostics.events.back();
+      result.failure = fmt::format(
+          "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
+          "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
+          e.particle_id, e.step, e.time);
+      break;
+    }
+    if (snapshots && ((snapshot_every && k % snapshot_every == 0) || k == steps))
+      snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
+    progress.update(clock.time, k);
+  }
+  progress.finish();
+  result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
+  result.simulated_time = clock.time;
+  result.completed = result.failure.empty();
+  result.summary = make_summary(*this, result, options);
+  if (!options.out_dir.empty()) {
+    if (result.completed) snapshots->finish();
+    snapshots.reset(); // an unfinished file is removed
+    write_json_atomically(options.out_dir + "/summary.json", result.summary);
+  }
+  return result;
+}
+
+} // namespace elbow

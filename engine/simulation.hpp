@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// A simulation: the world built from a validated scene, the stages the scene needs
+// (and nothing else), the profiler, and the run loop with outputs.
+#pragma once
+#include "engine/params.hpp"
+#include "engine/profiler.hpp"
+#include "engine/scheduler.hpp"
+#include "engine/timestep_check.hpp"
+#include "engine/world.hpp"
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace elbow {
+
+struct SceneInfo {
+  std::string file, name;
+  double duration = 1.0;
+  double snapshot_interval = 0;
+  double impact_speed = 0; // largest expected impact speed (check)
+  bool pair_contacts = false;
+  bool wall_contacts = false;
+  bool monitor = false;
+};
+
+struct RunOptions {
+  std::string out_dir;       // empty: no files written
+  int threads = 0;           // recorded in the summary (the caller limits TBB)
+  bool progress = true;      // progress on stderr
+  bool sequential = false;   // run nodes in declared order instead of the flow graph
+};
+
+struct RunResult {
+  bool completed = false;
+  std::uint64_t steps = 0;
+  double simulated_time = 0, wall_seconds = 0;
+  std::string failure; // why the run stopped early
+  nlohmann::json summary;
+};
+
+class Simulation {
+public:
+  explicit Simulation(const Params& params); // throws InputError for inconsistent scenes
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  RunResult run(const RunOptions& options);
+  // Advances `steps` DEM steps without outputs (tests, studies); false on fatal trouble.
+  bool advance(std::uint64_t steps, bool sequential = false);
+  const SceneInfo& info() const { return info_; }
+  World& world() { return world_; }
+  const World& world() const { return world_; }
+  const Profiler& profiler() const { return profiler_; }
+  const Stage& setup_stage() const { return setup_; }
+  const Stage& step_stage() const { return step_; }
+  // Scene metrics (collisions, restitution, energy error, ...), also in summary.json.
+  nlohmann::json metrics() const;
+  // The time-step assessment (`elbow check`); empty verdict if the scene has no particles.
+  const TimestepReport& timestep_report() const { return timestep_; }
+
+private:
+  SceneInfo info_;
+  TimestepReport timestep_;
+  std::string resolved_config_;
+  World world_;
+  Profiler profiler_;
+  Stage setup_{"setup"}, step_{"dem_step"};
+  bool set_up_ = false;
+  void build_world(const Params& params);
+  void build_stages();
+};
+
+} // namespace elbow

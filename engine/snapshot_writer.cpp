@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+#include "engine/snapshot_writer.hpp"
+#include "engine/params.hpp"
+#include <algorithm>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+#include <hdf5.h>
+#include <numeric>
+
+namespace elbow {
+namespace {
+
+// Property lists without modification times, so equal data give byte-identical files.
+hid_t untimed(hid_t cls) {
+  const hid_t p = H5Pcreate(cls);
+  H5Pset_obj_track_times(p, false);
+  return p;
+}
+
+void write_dataset(hid_t loc, const char* name, hid_t type, const void* data,
+                   std::vector<hsize_t> dims) {
+  if (dims[0] == 0) dims[0] = 0;
+  const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
+  const hid_t dcpl = untimed(H5P_DATASET_CREATE);
+  const hid_t set = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  if (dims[0] > 0) H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  H5Dclose(set);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+}
+
+void write_string_attribute(hid_t loc, const char* name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(attr, type, value.data());
+  H5Aclose(attr);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void write_double_attribute(hid_t loc, const char* name, double value) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(attr, H5T_NATIVE_DOUBLE, &value);
+  H5Aclose(attr);
+  H5Sclose(space);
+}
+
+} // namespace
+
+SnapshotWriter::SnapshotWriter(std::string dir, std::string stem, const std::string& resolved_config)
+    : dir_(std::move(dir)), stem_(std::move(stem)) {
+  const hid_t fcpl = untimed(H5P_FILE_CREATE);
+  file_ = H5Fcreate((h5_path() + ".part").c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  H5Pclose(fcpl);
+  if (file_ < 0) throw std::runtime_error("cannot create " + h5_path() + ".part");
+  write_string_attribute(hid_t(file_), "elbow_config", resolved_config);
+  const hid_t gcpl = untimed(H5P_GROUP_CREATE);
+  const hid_t g = H5Gcreate2(hid_t(file_), "snapshots", H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Gclose(g);
+  H5Pclose(gcpl);
+}
+
+SnapshotWriter::~SnapshotWriter() {
+  if (file_ >= 0) {
+    H5Fclose(hid_t(file_));
+    std::remove((h5_path() + ".part").c_str()); // unfinished: leave nothing behind
+  }
+}
+
+void SnapshotWriter::write(const ParticleState& state, const ParticleProperties& props,
+                           double time) {
+  const std::size_t n = state.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return props.id[a] < props.id[b]; });
+  auto pack = [&](const Vec3Array& a) {
+    std::vector<double> out(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      out[3 * k] = a.x[order[k]];
+      out[3 * k + 1] = a.y[order[k]];
+      out[3 * k + 2] = a.z[order[k]];
+    }
+    return out;
+  };
+  std::vector<double> radius(n);
+  std::vector<std::uint64_t> id(n);
+  for (std::size_t k = 0; k < n; ++k) radius[k] = props.radius[order[k]], id[k] = props.id[order[k]];
+
+  const std::string name = fmt::format("snapshots/{:06d}", times_.size());
+  const hid_t gcpl = untimed(H5P_GROUP_CREATE);
+  const hid_t g = H5Gcreate2(hid_t(file_), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  write_double_attribute(g, "time", time);
+  const auto p = pack(state.position), v = pack(state.velocity), w = pack(state.angular_velocity);
+  write_dataset(g, "position", H5T_NATIVE_DOUBLE, p.data(), {n, 3});
+  write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3});
+  write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3});
+  write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n});
+  write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n});
+  H5Gclose(g);
+  times_.push_back(time);
+  sizes_.push_back(n);
+}
+
+void SnapshotWriter::finish() {
+  if (file_ < 0) return;
+  H5Fclose(hid_t(file_));
+  file_ = -1;
+  std::rename((h5_path() + ".part").c_str(), h5_path().c_str());
+  const std::string h5 = stem_ + ".h5";
+  std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                  "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t s = 0; s < times_.size(); ++s) {
+    const std::size_t n = sizes_[s];
+    const std::string g = fmt::format("{}:/snapshots/{:06d}", h5, s);
+    auto item = [&](const char* dataset, int components, const char* type) {
+      return fmt::format("<DataItem Dimensions=\"{}{}\" NumberType=\"{}\" Precision=\"8\" "
+                         "Format=\"HDF\">{}/{}</DataItem>",
+                         n, components > 1 ? fmt::format(" {}", components) : "", type, g, dataset);
+    };
+    x += fmt::format("   <Grid Name=\"step{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.9g}\"/>\n", s,
+                     times_[s]);
+    x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
+    x += fmt::format("    <Geometry GeometryType=\"XYZ\">{}</Geometry>\n", item("position", 3, "Float"));
+    x += fmt::format("    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">{}"
+                     "</Attribute>\n", item("velocity", 3, "Float"));
+    x += fmt::format("    <Attribute Name=\"angular_velocity\" AttributeType=\"Vector\" "
+                     "Center=\"Node\">{}</Attribute>\n", item("angular_velocity", 3, "Float"));
+    x += fmt::format("    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">{}"
+                     "</Attribute>\n", item("radius", 1, "Float"));
+    x += fmt::format("    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">{}"
+                     "</Attribute>\n", item("id", 1, "UInt"));
+    x += "   </Grid>\n";
+  }
+  x += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  const std::string xdmf = dir_ + "/" + stem_ + ".xdmf";
+  std::ofstream(xdmf + ".part") << x;
+  std::rename((xdmf + ".part").c_str(), xdmf.c_str());
+}
+
+SnapshotData read_snapshot(const std::string& file, long index) {
+  H5E_auto2_t old_func;
+  void* old_data;
+  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  struct Restore {
+    H5E_auto2_t f;
+    void* d;
+    ~Restore() { H5Eset_auto2(H5E_DEFAULT, f, d); }
+  } restore{old_func, old_data};
+  auto fail = [&](const std::string& what) -> void {
+    throw InputError(fmt::format("{}: {}", file, what));
+  };
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) fail("not a readable HDF5 file");
+  struct Close {
+    hid_t f;
+    ~Close() { H5Fclose(f); }
+  } close{f};
+  hsize_t count = 0;
+  const hid_t snaps = H5Gopen2(f, "snapshots", H5P_DEFAULT);
+  if (snaps < 0) fail("no /snapshots group (not an Elbow snapshot file)");
+  H5Gget_num_objs(snaps, &count);
+  H5Gclose(snaps);
+  if (count == 0) fail("/snapshots is empty");
+  const long s = index < 0 ? long(count) - 1 : index;
+  if (s >= long(count)) fail(fmt::format("snapshot {} does not exist (file has {})", s, count));
+  const std::string g = fmt::format("snapshots/{:06d}", s);
+  SnapshotData d;
+  auto read = [&](const char* name, hid_t type, auto& out, std::size_t comps) {
+    const std::string path = g + "/" + name;
+    const hid_t set = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+    if (set < 0) fail(fmt::format("/{}: missing dataset", path));
+    const hid_t space = H5Dget_space(set);
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+    H5Sclose(space);
+    if (rank != (comps > 1 ? 2 : 1) || (comps > 1 && dims[1] != comps)) {
+      H5Dclose(set);
+      fail(fmt::format("/{}: expected shape (N{})", path, comps > 1 ? fmt::format(", {}", comps) : ""));
+    }
+    out.resize(dims[0] * comps);
+    if (!out.empty() && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+      H5Dclose(set);
+      fail(fmt::format("/{}: cannot read", path));
+    }
+    H5Dclose(set);
+  };
+  read("position", H5T_NATIVE_DOUBLE, d.position, 3);
+  read("velocity", H5T_NATIVE_DOUBLE, d.velocity, 3);
+  read("angular_velocity", H5T_NATIVE_DOUBLE, d.angular_velocity, 3);
+  read("radius", H5T_NATIVE_DOUBLE, d.radius, 1);
+  read("id", H5T_NATIVE_UINT64, d.id, 1);
+  const std::size_t n = d.radius.size();
+  if (d.position.size() != 3 * n || d.velocity.size() != 3 * n || d.id.size() != n)
+    fail(fmt::format("/{}: datasets disagree on the particle count", g));
+  return d;
+}
+
+} // namespace elbow

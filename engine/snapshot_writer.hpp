@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+// Particle snapshots in one HDF5 file with an XDMF index that ParaView opens
+// (Polyvertex points with velocity, angular velocity, radius and id as point data).
+// The file is written as NAME.part and renamed on close, so an interrupted run never
+// leaves a file that looks complete.
+#pragma once
+#include "components/particles.hpp"
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace elbow {
+
+class SnapshotWriter {
+public:
+  SnapshotWriter(std::string dir, std::string stem, const std::string& resolved_config);
+  ~SnapshotWriter();
+  SnapshotWriter(const SnapshotWriter&) = delete;
+  SnapshotWriter& operator=(const SnapshotWriter&) = delete;
+
+  // Snapshot of all particles, sorted by id (outputs never depend on storage order).
+  void write(const ParticleState& state, const ParticleProperties& props, double time);
+  // Closes the HDF5 file, renames it into place and writes the XDMF index.
+  void finish();
+  std::size_t count() const { return times_.size(); }
+  std::string h5_path() const { return dir_ + "/" + stem_ + ".h5"; }
+
+private:
+  std::string dir_, stem_;
+  std::int64_t file_ = -1;
+  std::vector<double> times_;
+  std::vector<std::size_t> sizes_;
+};
+
+// Reads particles (sorted by id) from snapshot `index` (-1 = last) of an Elbow HDF5 file.
+// Throws InputError naming the file and dataset if it is not a valid Elbow snapshot.
+struct SnapshotData {
+  std::vector<double> position, velocity, angular_velocity; // 3 per particle
+  std::vector<double> radius;
+  std::vector<std::uint64_t> id;
+  double time = 0;
+};
+SnapshotData read_snapshot(const std::string& file, long index = -1);
+
+} // namespace elbow

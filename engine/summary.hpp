@@ -1,0 +1,19 @@
+// SPDX-License-Identifier: MIT
+// DIR/summary.json: scene, model, threads, steps, times, the per-system profile,
+// particle counts, stability warnings and scene metrics (DESIGN §6).
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace elbow {
+
+class Simulation;
+struct RunResult;
+struct RunOptions;
+
+nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
+                            const RunOptions& options);
+// Writes PATH.part then renames it, so a reader never sees half a file.
+void write_json_atomically(const std::string& path, const nlohmann::json& j);
+
+} // namespace elbow

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// The world: one instance of every component type. Systems never see the world; the
+// scheduler hands each system exactly the components its signature names.
+#pragma once
+#include "components/contacts.hpp"
+#include "components/diagnostics.hpp"
+#include "components/materials.hpp"
+#include "components/particles.hpp"
+#include "components/settings.hpp"
+#include "components/walls.hpp"
+#include <array>
+#include <string_view>
+#include <tuple>
+
+namespace elbow {
+
+using ComponentTypes =
+    std::tuple<ParticleState, ParticleProperties, WallForces, ContactForces, FluidForces,
+               WallContacts, NeighbourPairs, PairContacts, Walls, MaterialTable, DemSettings,
+               SimClock, Diagnostics, ImpactMonitor>;
+
+inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
+    "ParticleState", "ParticleProperties", "WallForces",    "ContactForces", "FluidForces",
+    "WallContacts",  "NeighbourPairs",     "PairContacts",  "Walls",         "MaterialTable",
+    "DemSettings",   "SimClock",           "Diagnostics",   "ImpactMonitor"};
+
+template <class T, class Tuple>
+struct tuple_index;
+template <class T, class... Ts>
+struct tuple_index<T, std::tuple<Ts...>> {
+  static constexpr std::size_t value = [] {
+    constexpr bool same[] = {std::is_same_v<T, Ts>...};
+    for (std::size_t i = 0; i < sizeof...(Ts); ++i)
+      if (same[i]) return i;
+    return sizeof...(Ts);
+  }();
+  static_assert(value < sizeof...(Ts), "type is not a registered component");
+};
+
+template <class T>
+constexpr std::size_t component_index() {
+  return tuple_index<T, ComponentTypes>::value;
+}
+
+struct World {
+  ComponentTypes components;
+  template <class T>
+  T& get() {
+    return std::get<T>(components);
+  }
+  template <class T>
+  const T& get() const {
+    return std::get<T>(components);
+  }
+};
+
+} // namespace elbow

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// Hertz-Mindlin contact law with EDEM-style damping (Du et al. 2015, Table 1).
+// A pure kernel: scalars and vectors in, force out; systems gather and scatter.
+#pragma once
+#include "components/materials.hpp"
+#include "components/vec3.hpp"
+#include <cmath>
+
+namespace elbow {
+
+inline constexpr double damping_factor = 1.8257418583505538; // 2 sqrt(5/6), Table 1
+
+// Normal "stiffness" of the time-step rule, k_n = (4/3) E* sqrt(R*) (paper eq. 9).
+inline double hertz_stiffness(double effective_youngs, double effective_radius) {
+  return 4.0 / 3.0 * effective_youngs * std::sqrt(effective_radius);
+}
+
+struct ContactGeometry {
+  double overlap;      // delta_n > 0
+  Vec3 normal;         // unit, from j to i
+  Vec3 relative_velocity; // v_i - v_j at the contact point (incl. rotation)
+  double effective_radius; // R*
+  double effective_mass;   // m*
+};
+
+struct ContactForce {
+  Vec3 force;          // on i (j receives -force)
+  Vec3 tangential;     // tangential part of `force`
+  double normal_force; // signed normal force incl. damping (positive = repulsive)
+};
+
+// Advances the tangential displacement `delta_t` (rotated into the current tangent
+// plane, then incremented by v_t dt) and returns the contact force on i.
+// The normal force is not clamped at zero, so the damping gives the target e exactly.
+inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeometry& g,
+                                        Vec3& delta_t, double dt) {
+  const Vec3& n = g.normal;
+  const double sqrt_rd = std::sqrt(g.effective_radius * g.overlap);
+  const double normal_stiffness = 2.0 * c.effective_youngs * sqrt_rd;   // S_n
+  const double tangential_stiffness = 8.0 * c.effective_shear * sqrt_rd; // S_t
+
+  const double vn = g.relative_velocity.dot(n);
+  const Vec3 vt = g.relative_velocity - vn * n;
+
+  // Normal: (4/3) E* sqrt(R*) delta^1.5 plus damping 2 sqrt(5/6) beta sqrt(S_n m*) v_n
+  // (beta <= 0, so the damping opposes the normal relative velocity).
+  const double spring_n = 4.0 / 3.0 * c.effective_youngs * sqrt_rd * g.overlap;
+  const double damp_n = damping_factor * c.beta * std::sqrt(normal_stiffness * g.effective_mass) * vn;
+  const double fn = spring_n + damp_n;
+
+  // Tangential history: keep it in the tangent plane (preserving its length), then add v_t dt.
+  const double stored = delta_t.norm();
+  delta_t -= delta_t.dot(n) * n;
+  const double projected = delta_t.norm();
+  if (projected > 0.0) delta_t *= stored / projected;
+  delta_t += vt * dt;
+
+  Vec3 ft = -tangential_stiffness * delta_t +
+            damping_factor * c.beta * std::sqrt(tangential_stiffness * g.effective_mass) * vt;
+  const double cap = c.friction * std::abs(fn);
+  const double ft_norm = ft.norm();
+  if (ft_norm > cap) {
+    // Coulomb: scale to the cap and reset delta_t so the spring alone gives it.
+    ft *= ft_norm > 0.0 ? cap / ft_norm : 0.0;
+    delta_t = tangential_stiffness > 0.0 ? Vec3(-ft / tangential_stiffness) : Vec3::Zero();
+  }
+  return {fn * n + ft, ft, fn};
+}
+
+// Rolling resistance, EDEM constant directional torque: T = -mu_r |F_n| R_i w_rel/|w_rel|.
+inline Vec3 rolling_torque(double rolling_friction, double normal_force, double radius,
+                           const Vec3& relative_angular_velocity) {
+  const double w = relative_angular_velocity.norm();
+  if (w == 0.0 || rolling_friction == 0.0) return Vec3::Zero();
+  return (-rolling_friction * std::abs(normal_force) * radius / w) * relative_angular_velocity;
+}
+
+} // namespace elbow

@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include "components/contacts.hpp"
+#include "components/diagnostics.hpp"
+#include "components/particles.hpp"
+#include "components/settings.hpp"
+#include "components/walls.hpp"
+
+namespace elbow {
+
+// Detects NaN/Inf state (fatal), overlaps above the warning ratio and centres that
+// crossed a wall, and records each with the particle, step and place.
+void stability_guard(const ParticleState& state, const ParticleProperties& props,
+                     const WallContacts& wall_contacts, const PairContacts& pair_contacts,
+                     const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                     Diagnostics& diagnostics);
+
+} // namespace elbow

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+#include "tests/support.hpp"
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace elbow::test {
+
+std::string temp_dir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  const auto dir = std::filesystem::temp_directory_path() /
+                   fmt::format("elbow_test_{}_{}_{}", tag, getpid(), counter++);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string write_temp_file(const std::string& name, const std::string& text) {
+  const std::string path = temp_dir("file") + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+CliResult run_elbow(const std::string& args) {
+  CliResult r;
+  const std::string cmd = fmt::format("'{}' {} 2>&1", ELBOW_BINARY, args);
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+} // namespace elbow::test

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+// Helpers shared by the tests: scene paths, temporary directories, running the CLI.
+#pragma once
+#include "engine/params.hpp"
+#include <string>
+#include <vector>
+
+namespace elbow::test {
+
+inline std::string source_path(const std::string& relative) {
+  return std::string(ELBOW_SOURCE_DIR) + "/" + relative;
+}
+
+inline Params scene(const std::string& relative, const std::vector<std::string>& overrides = {}) {
+  return Params::load(source_path(relative), overrides);
+}
+
+// A fresh, empty directory under the system temp dir.
+std::string temp_dir(const std::string& tag);
+
+// Writes `text` into a file in a fresh temp dir and returns its path.
+std::string write_temp_file(const std::string& name, const std::string& text);
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output; // stdout and stderr together
+};
+// Runs the elbow binary with the given argument string (shell syntax).
+CliResult run_elbow(const std::string& args);
+
+std::string read_file(const std::string& path);
+
+} // namespace elbow::test

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+// The command line: check, graph, keys and run outputs.
+#include "tests/support.hpp"
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+using namespace elbow;
+
+TEST_CASE("check: a far too long time step on the stiff energy test is unstable") {
+  // G = 1e9, v = 7 m/s: the Hertz collision lasts 2.5e-5 s, so dt = 5e-5 s cannot
+  // resolve it; the step to use is 0.9 sqrt(m/k_n) = 5.98e-7 s.
+  const auto r = test::run_elbow(fmt::format(
+      "check '{}' --set dem.dt=5e-5 --set material.particle.shear_modulus=1e9 "
+      "--set material.wall.shear_modulus=1e9",
+      test::source_path("scenes/energy_test.toml")));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("verdict: unstable") != std::string::npos);
+  CHECK(r.output.find("use dem.dt <= 5.98e-07 s") != std::string::npos);
+  CHECK(r.output.find("sqrt(m/k_n)                      6.64") != std::string::npos);
+}
+
+TEST_CASE("check: the paper's soft-particle step is ok") {
+  const auto r = test::run_elbow(fmt::format(
+      "check '{}' --set dem.dt=5.98e-6 --set material.particle.shear_modulus=1e7 "
+      "--set material.wall.shear_modulus=1e7",
+      test::source_path("scenes/energy_test.toml")));
+  CHECK(r.output.find("verdict: ok") != std::string::npos);
+}
+
+TEST_CASE("graph prints the systems with their reads and writes") {
+  const auto r = test::run_elbow(fmt::format("graph '{}'", test::source_path("scenes/energy_test.toml")));
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("wall_contact") != std::string::npos);
+  CHECK(r.output.find("broadphase") == std::string::npos);
+  CHECK(r.output.find("writes WallContacts, WallForces") != std::string::npos);
+}
+
+TEST_CASE("run writes summary.json with the profile, and HDF5 + XDMF snapshots") {
+  const std::string out = test::temp_dir("run") + "/wi";
+  const auto r = test::run_elbow(
+      fmt::format("run '{}' --quiet --out '{}'", test::source_path("scenes/wall_impact.toml"), out));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  CHECK(s["status"] == "completed");
+  CHECK(s["steps"] == 20000);
+  CHECK(s["profile"].size() >= 4);
+  CHECK(s["metrics"]["collisions"] == 1);
+  CHECK(std::filesystem::exists(out + "/particles.h5"));
+  CHECK_FALSE(std::filesystem::exists(out + "/particles.h5.part"));
+  const std::string xdmf = test::read_file(out + "/particles.xdmf");
+  CHECK(xdmf.find("Polyvertex") != std::string::npos);
+  CHECK(xdmf.find("particles.h5:/snapshots/000001/velocity") != std::string::npos);
+}
+
+TEST_CASE("an unstable time step is refused with the step to use, or run with a warning") {
+  const std::string out = test::temp_dir("unstable") + "/run";
+  const std::string scene = test::source_path("scenes/energy_test.toml");
+  const std::string set = "--set dem.dt=2e-4 --set scene.duration=0.01 "
+                          "--set material.particle.shear_modulus=1e9 --set material.wall.shear_modulus=1e9";
+  auto r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' {}", scene, out, set));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--set dem.dt=2e-4: dem.dt: 0.0002 s is unstable") != std::string::npos);
+  CHECK(r.output.find("use dem.dt <= 5.98e-07 s") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
+  r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' {} --set dem.allow_unstable=true",
+                                  scene, out, set));
+  CHECK(r.exit_code == 0);
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  CHECK(s["timestep"]["verdict"] == "unstable");
+  CHECK(s["stability"]["overlap_warnings"].get<int>() > 0);
+  CHECK(s["stability"]["warnings"].size() >= 2);
+}
