@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Quick start 1: install what is missing, build (Release) and run the default scene.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+scene="${1:-scenes/wall_impact.toml}"
+./build/elbow run "$scene" --out "out/$(basename "$scene" .toml)"
