@@ -72,6 +72,9 @@ struct FluidGrid {
   std::array<std::vector<double>, 3> face_phi;   // signed wall distance at face centre (<0 fluid)
   // Momentum unknown flag: face is interior/outlet and its centre lies in the fluid.
   std::array<std::vector<std::uint8_t>, 3> active;
+  // The face carries a fluid velocity usable as a stencil neighbour: open (any kind but
+  // closed) and its centre in the fluid. Convection extrapolates across the others.
+  std::array<std::vector<std::uint8_t>, 3> usable;
   // Index into `walls` for faces with a wall within one cell in some direction, else -1.
   std::array<std::vector<std::int32_t>, 3> wall_link;
   WallLinks walls;

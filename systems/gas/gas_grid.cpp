@@ -268,6 +268,7 @@ FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) 
     g.face[a].assign(n, std::uint8_t(FaceKind::closed));
     g.face_phi[a].assign(n, 1.0);
     g.active[a].assign(n, 0);
+    g.usable[a].assign(n, 0);
     g.wall_link[a].assign(n, -1);
   }
   for (std::size_t q = 0; q < n; ++q) {
@@ -290,6 +291,7 @@ FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) 
       g.face[a][q] = std::uint8_t(fk);
       if ((fk == FaceKind::interior || fk == FaceKind::outlet) && g.face_phi[a][q] < 0)
         g.active[a][q] = 1;
+      if (g.face_phi[a][q] < 0) g.usable[a][q] = 1;
       if (fk == FaceKind::inlet) {
         g.inlet_cell.push_back(std::int32_t(q));
         g.inlet_axis_of.push_back(std::uint8_t(a));

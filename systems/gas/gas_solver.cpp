@@ -294,6 +294,7 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
           double* out = comp(*nxt, a);
           const double* vel_arr = d == a ? comp(u, a) : comp(w.adv[d == (a + 1) % 3 ? 0 : 1], a);
           const std::uint8_t* act = grid.active[a].data();
+          const std::uint8_t* ok = grid.usable[a].data();
           for (std::size_t c = b; c < e; ++c) {
             const double pc = phi[c];
             const double nu_c = vel_arr[c] * kd;
@@ -301,19 +302,23 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
               out[c] = pc;
               continue;
             }
+            // neighbours that are not fluid velocities (walls, cut faces centred in the
+            // wall) are extrapolated (zero gradient): the wall shear is the diffusion
+            // system's job, convection must not import the solid's zero velocity
             const std::int32_t m1 = nbm[c], p1 = nbp[c];
-            const double fm1 = m1 >= 0 ? phi[m1] : pc;
-            const double fp1 = p1 >= 0 ? phi[p1] : pc;
+            const bool okm1 = m1 >= 0 && ok[m1], okp1 = p1 >= 0 && ok[p1];
+            const double fm1 = okm1 ? phi[m1] : pc;
+            const double fp1 = okp1 ? phi[p1] : pc;
             double fplus, fminus;
             if (nu_c > 0) {
-              const std::int32_t m2 = m1 >= 0 ? nbm[m1] : -1;
-              const double fm2 = m2 >= 0 ? phi[m2] : fm1;
+              const std::int32_t m2 = okm1 ? nbm[m1] : -1;
+              const double fm2 = (m2 >= 0 && ok[m2]) ? phi[m2] : fm1;
               const double lw = 0.5 * (1.0 - nu_c);
               fplus = pc + lw * vl(fp1 - pc, pc - fm1);
               fminus = fm1 + lw * vl(pc - fm1, fm1 - fm2);
             } else {
-              const std::int32_t p2 = p1 >= 0 ? nbp[p1] : -1;
-              const double fp2 = p2 >= 0 ? phi[p2] : fp1;
+              const std::int32_t p2 = okp1 ? nbp[p1] : -1;
+              const double fp2 = (p2 >= 0 && ok[p2]) ? phi[p2] : fp1;
               const double lw = 0.5 * (1.0 + nu_c);
               fplus = fp1 - lw * vl(fp2 - fp1, fp1 - pc);
               fminus = pc - lw * vl(fp1 - pc, pc - fm1);
