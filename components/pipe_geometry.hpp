@@ -24,19 +24,19 @@ struct PipeSegmentSpec {
 struct PipeSegment {
   PipeSegmentSpec::Kind kind = PipeSegmentSpec::Kind::straight;
   double s_begin = 0, s_end = 0;
-  Vec3 start{0, 0, 0};         // centreline point at s_begin
-  Vec3 axis_in{1, 0, 0};       // unit tangent at s_begin
-  Vec3 axis_out{1, 0, 0};      // unit tangent at s_end
+  Vec3 start{0, 0, 0};    // centreline point at s_begin
+  Vec3 axis_in{1, 0, 0};  // unit tangent at s_begin
+  Vec3 axis_out{1, 0, 0}; // unit tangent at s_end
   // bend only:
-  Vec3 bend_centre{0, 0, 0};   // centre of the torus
-  Vec3 bend_normal{0, 0, 1};   // unit normal of the bend plane (axis_in x turn)
+  Vec3 bend_centre{0, 0, 0}; // centre of the torus
+  Vec3 bend_normal{0, 0, 1}; // unit normal of the bend plane (axis_in x turn)
   double bend_radius = 0;
   double angle = 0;
   // Derived data filled by build_pipe (extensions of the original declaration):
-  double length = 0;           // straight: leg length (s_end - s_begin as given), m
-  Vec3 end{0, 0, 0};           // centreline point at s_end
-  Vec3 radial_in{0, 0, 0};     // bend: unit vector bend_centre -> start
-  Vec3 radial_out{0, 0, 0};    // bend: unit vector bend_centre -> end
+  double length = 0;        // straight: leg length (s_end - s_begin as given), m
+  Vec3 end{0, 0, 0};        // centreline point at s_end
+  Vec3 radial_in{0, 0, 0};  // bend: unit vector bend_centre -> start
+  Vec3 radial_out{0, 0, 0}; // bend: unit vector bend_centre -> end
 };
 
 struct Aabb {
@@ -59,8 +59,8 @@ struct PipeWallPoint {
 };
 
 struct PipeSystem {
-  double radius = 0;             // pipe radius D/2, m
-  std::uint16_t material = 0;    // wall material
+  double radius = 0;          // pipe radius D/2, m
+  std::uint16_t material = 0; // wall material
   std::vector<PipeSegment> segments;
   double total_length = 0;
   Vec3 inlet_point{0, 0, 0}, inlet_axis{1, 0, 0};   // inlet face centre, inward axis
@@ -68,22 +68,39 @@ struct PipeSystem {
 };
 
 // Builds the resolved pipe from the inlet face centre, inlet axis and the piece list.
-// Throws std::invalid_argument with a message naming the offending piece.
+// Throws std::invalid_argument with a message naming the offending piece, e.g.
+// "geometry.segment[2]: bend radius 0.02 m must exceed pipe radius 0.025 m" (0-based index).
+// Rules: diameter > 0; a leg's length > 0; a bend's R > D/2, angle in (0, pi], turn non-zero
+// and perpendicular to the current axis (repaired if |cos| <= 1e-9, else an error). The inlet
+// axis is normalised. Self-intersection of the route is not checked (see docs/geometry.md).
 PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inlet_axis,
                       const std::vector<PipeSegmentSpec>& pieces, std::uint16_t material);
 
 // Exact closest point on the pipe wall (the union of all pieces' lateral surfaces; the
 // open inlet and outlet faces are not walls). At seams the nearest piece wins, so a
-// particle gets exactly one wall contact from the pipe.
+// particle gets exactly one wall contact from the pipe; exact ties go to the lower index.
+// The first and last legs continue beyond the open faces (a point past the outlet still
+// sees the outlet leg's cylinder; an end bend gets a straight continuation owned by it), and
+// arc_length continues with them (< 0 before the inlet, > total_length past the outlet).
+// p = closest - signed_distance * normal. On a centreline the normal is a fixed choice.
 PipeWallPoint pipe_wall_query(const PipeSystem& pipe, const Vec3& p);
 
-// Signed distance only (< 0 inside), for gas-cell classification and sampling.
+// The same answer, but the wall point, normal and arc length are only worked out when the
+// wall is within `reach` of p (|signed_distance| <= reach; returns true). Otherwise returns
+// false with only signed_distance and segment set (the cheap part of the query). For
+// contact detection with reach = the particle radius.
+bool pipe_wall_query_within(const PipeSystem& pipe, const Vec3& p, double reach,
+                            PipeWallPoint& out);
+
+// Signed distance only (< 0 inside), for gas-cell classification and sampling. Bitwise the
+// signed_distance of pipe_wall_query.
 double pipe_signed_distance(const PipeSystem& pipe, const Vec3& p);
 
 // Centreline point and tangent at arc length s (clamped to [0, total_length]).
 CentrelineFrame centreline_at(const PipeSystem& pipe, double s);
 
-// Bounding box of the pipe volume.
+// Bounding box of the pipe volume from the inlet face to the outlet face (exact: no padding,
+// not including the extensions beyond the open faces).
 Aabb pipe_bounds(const PipeSystem& pipe);
 
 } // namespace elbow
