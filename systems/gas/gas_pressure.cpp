@@ -388,7 +388,7 @@ PressureReport gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings
   });
   PressureReport rep;
   double rmax = max_abs(r);
-  if (rmax > rtol) {
+  if (rmax > rtol || settings.min_iterations > 0) {
     precondition(st, r, z);
     d = z;
     double rz = dot(r, z);
@@ -407,7 +407,7 @@ PressureReport gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings
         return v;
       });
       rep.iterations = it;
-      if (rmax <= rtol) break;
+      if (rmax <= rtol && it >= settings.min_iterations) break;
       precondition(st, r, z);
       const double rz_new = dot(r, z);
       const double beta = rz_new / rz;

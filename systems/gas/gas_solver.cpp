@@ -144,11 +144,14 @@ void gas_turbulence(const FluidGrid& grid, const GasSolverSettings& s, const Vec
     for (std::size_t c = b; c < e; ++c) {
       const double y = grid.wall_distance[c];
       const double speed = std::sqrt(uc.x[c] * uc.x[c] + uc.y[c] * uc.y[c] + uc.z[c] * uc.z[c]);
-      double ut = 0;
-      if (y < 3 * h) ut = friction_velocity(speed, std::max(y, 0.05 * h), nu, u_tau[c]);
+      // friction velocity and van Driest damping only in the wall cells: one cell further
+      // out y+ > 100 on the bend grids and the damping factor is 1 to 1e-3
+      double ut = 0, damp = 1.0;
+      if (grid.near_wall[c]) {
+        ut = friction_velocity(speed, std::max(y, 0.05 * h), nu, u_tau[c]);
+        damp = 1.0 - std::exp(-y * ut / (nu * kAplus));
+      }
       u_tau[c] = ut;
-      const double yplus = y * ut / nu;
-      const double damp = y < 3 * h ? 1.0 - std::exp(-yplus / kAplus) : 1.0;
       double nt;
       if (grid.near_wall[c]) {
         nt = kKappa * ut * std::max(y, 0.05 * h) * damp * damp;

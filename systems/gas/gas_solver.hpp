@@ -27,6 +27,7 @@ struct GasSolverSettings {
   InletProfile inlet_profile = InletProfile::uniform;
   double tolerance = 1e-4;      // Poisson: max |div u| h / U_ref per cell
   int max_iterations = 200;     // Poisson PCG iterations
+  int min_iterations = 1;       // at least this many, so p follows the flow every step
   double max_substep_cfl = 0.9; // convective sub-step CFL limit of each 1D sweep
   Vec3 gravity{0, 0, 0};        // m/s^2 (the scene passes its gravity)
   double reference_velocity() const { return inlet_velocity > 0 ? inlet_velocity : 1.0; }

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+// HDF5 + XDMF output of the gas fields (see gas_io.hpp).
+#include "systems/gas/gas_io.hpp"
+#include <cstdio>
+#include <fstream>
+#include <hdf5.h>
+#include <stdexcept>
+#include <type_traits>
+
+namespace elbow {
+namespace {
+
+struct H5File {
+  hid_t id = -1;
+  explicit H5File(const std::string& path) {
+    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (id < 0) throw std::runtime_error("gas output: cannot create " + path);
+  }
+  ~H5File() {
+    if (id >= 0) H5Fclose(id);
+  }
+  H5File(const H5File&) = delete;
+  H5File& operator=(const H5File&) = delete;
+};
+
+template <class T>
+void write(hid_t file, const char* name, const T* data, hsize_t rows, hsize_t cols) {
+  const hid_t type = std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT32;
+  hsize_t dims[2] = {rows, cols};
+  const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  const hid_t set = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t st = set >= 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : -1;
+  if (set >= 0) H5Dclose(set);
+  H5Sclose(space);
+  if (st < 0) throw std::runtime_error(std::string("gas output: cannot write dataset ") + name);
+}
+
+std::string attribute(const std::string& name, const std::string& type, const std::string& file,
+                      std::size_t n, int cols) {
+  const std::string dims =
+      cols == 1 ? std::to_string(n) : std::to_string(n) + " " + std::to_string(cols);
+  return "      <Attribute Name=\"" + name + "\" AttributeType=\"" + type +
+         "\" Center=\"Cell\">\n        <DataItem Dimensions=\"" + dims +
+         "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + file + ":/" + name +
+         "</DataItem>\n      </Attribute>\n";
+}
+
+} // namespace
+
+void write_fluid_output(const FluidGrid& g, const FluidCells& c, double time,
+                        FluidOutputSeries& s) {
+  const std::size_t n = g.n_fluid;
+  const std::string grid_name = s.stem + "_grid.h5";
+  if (!s.grid_written) {
+    // shared corner nodes through a dense node index
+    const std::size_t nx = g.dims[0] + 1, ny = g.dims[1] + 1, nz = g.dims[2] + 1;
+    std::vector<std::int32_t> node_of(nx * ny * nz, -1);
+    std::vector<double> nodes;
+    std::vector<std::int32_t> topo(8 * n), ijk(3 * n);
+    static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                     {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    for (std::size_t q = 0; q < n; ++q) {
+      ijk[3 * q] = g.ci[q];
+      ijk[3 * q + 1] = g.cj[q];
+      ijk[3 * q + 2] = g.ck[q];
+      for (int k = 0; k < 8; ++k) {
+        const std::size_t i = g.ci[q] + corner[k][0], j = g.cj[q] + corner[k][1],
+                          l = g.ck[q] + corner[k][2];
+        std::int32_t& id = node_of[i + nx * (j + ny * l)];
+        if (id < 0) {
+          id = std::int32_t(nodes.size() / 3);
+          nodes.push_back(g.origin[0] + double(i) * g.h);
+          nodes.push_back(g.origin[1] + double(j) * g.h);
+          nodes.push_back(g.origin[2] + double(l) * g.h);
+        }
+        topo[8 * q + k] = id;
+      }
+    }
+    H5File f(s.dir + "/" + grid_name);
+    write(f.id, "nodes", nodes.data(), nodes.size() / 3, 3);
+    write(f.id, "topology", topo.data(), n, 8);
+    write(f.id, "ijk", ijk.data(), n, 3);
+    write(f.id, "volume_fraction", g.volume_fraction.data(), n, 1);
+    write(f.id, "wall_distance", g.wall_distance.data(), n, 1);
+    s.n_nodes = nodes.size() / 3;
+    s.grid_written = true;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%05zu.h5", s.stem.c_str(), s.files.size());
+  const std::string file = buf;
+  {
+    std::vector<double> vel(3 * n), S(3 * n);
+    for (std::size_t q = 0; q < n; ++q) {
+      const double* u[3] = {c.u.x.data(), c.u.y.data(), c.u.z.data()};
+      for (int a = 0; a < 3; ++a) {
+        const std::int32_t p = g.nb[dir_plus(a)][q];
+        vel[3 * q + a] = 0.5 * (u[a][q] + (p >= 0 ? u[a][p] : 0.0));
+      }
+      S[3 * q] = c.S.x[q];
+      S[3 * q + 1] = c.S.y[q];
+      S[3 * q + 2] = c.S.z[q];
+    }
+    H5File f(s.dir + "/" + file);
+    write(f.id, "velocity", vel.data(), n, 3);
+    write(f.id, "pressure", c.p.data(), n, 1);
+    write(f.id, "nu_t", c.nu_t.data(), n, 1);
+    write(f.id, "u_tau", c.u_tau.data(), n, 1);
+    write(f.id, "eps_g", c.eps_g.data(), n, 1);
+    write(f.id, "S", S.data(), n, 3);
+    write(f.id, "time", &time, 1, 1);
+  }
+  s.times.push_back(time);
+  s.files.push_back(file);
+  // XDMF: written to a temporary name and renamed, so a reader never sees half a file
+  const std::string xdmf = s.dir + "/" + s.stem + ".xdmf";
+  {
+    std::ofstream x(xdmf + ".tmp");
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
+      << "  <Grid Name=\"gas\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < s.files.size(); ++k) {
+      x << "    <Grid Name=\"gas_" << k << "\" GridType=\"Uniform\">\n"
+        << "      <Time Value=\"" << s.times[k] << "\"/>\n"
+        << "      <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"" << n << "\">\n"
+        << "        <DataItem Dimensions=\"" << n << " 8\" NumberType=\"Int\" Precision=\"4\" "
+        << "Format=\"HDF\">" << grid_name << ":/topology</DataItem>\n      </Topology>\n"
+        << "      <Geometry GeometryType=\"XYZ\">\n        <DataItem Dimensions=\"" << s.n_nodes
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << grid_name
+        << ":/nodes</DataItem>\n      </Geometry>\n";
+      x << attribute("velocity", "Vector", s.files[k], n, 3)
+        << attribute("pressure", "Scalar", s.files[k], n, 1)
+        << attribute("nu_t", "Scalar", s.files[k], n, 1)
+        << attribute("u_tau", "Scalar", s.files[k], n, 1)
+        << attribute("eps_g", "Scalar", s.files[k], n, 1)
+        << attribute("S", "Vector", s.files[k], n, 3)
+        << attribute("volume_fraction", "Scalar", grid_name, n, 1)
+        << attribute("wall_distance", "Scalar", grid_name, n, 1);
+      x << "    </Grid>\n";
+    }
+    x << "  </Grid>\n  </Domain>\n</Xdmf>\n";
+    if (!x) throw std::runtime_error("gas output: cannot write " + xdmf);
+  }
+  if (std::rename((xdmf + ".tmp").c_str(), xdmf.c_str()) != 0)
+    throw std::runtime_error("gas output: cannot write " + xdmf);
+}
+
+} // namespace elbow

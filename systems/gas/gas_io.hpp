@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+// Gas-field output: HDF5 files plus one XDMF file (temporal collection) that ParaView
+// opens on the real cell geometry. The grid (fluid cells as hexahedra with shared corner
+// nodes) is written once to DIR/STEM_grid.h5; each snapshot DIR/STEM_NNNNN.h5 holds the
+// cell fields; DIR/STEM.xdmf is rewritten after every snapshot so it is always complete.
+#pragma once
+#include "components/fluid_cells.hpp"
+#include <string>
+#include <vector>
+
+namespace elbow {
+
+// What has been written so far (the caller keeps it between snapshots).
+struct FluidOutputSeries {
+  std::string dir = ".";
+  std::string stem = "gas";
+  bool grid_written = false;
+  std::size_t n_nodes = 0;
+  std::vector<double> times;
+  std::vector<std::string> files; // snapshot file names (relative to dir)
+};
+
+// Cell fields written per fluid cell (ghosts excluded):
+//   velocity (cell-centre average of the face velocities, m/s, N x 3), pressure (Pa),
+//   nu_t (m^2/s), u_tau (m/s), eps_g, S (N/m^3, N x 3); once, in the grid file: nodes,
+//   topology (N x 8, VTK hexahedron order), ijk (dense index), volume_fraction,
+//   wall_distance (m).
+// Throws std::runtime_error when a file cannot be written.
+void write_fluid_output(const FluidGrid& grid, const FluidCells& cells, double time,
+                        FluidOutputSeries& series);
+
+} // namespace elbow
