@@ -28,26 +28,35 @@ struct WallContacts {
   }
 };
 
-// Candidate particle pairs from the broadphase, i < j by slot, ordered by (i, j).
-struct NeighbourPairs {
-  std::vector<std::uint32_t> i, j;
-  double cell_size = 0;
+// Verlet neighbour list with the contact history of each pair. Pairs closer than
+// R_i + R_j + skin at the last build; valid until a particle has moved skin/2 or the
+// population changed. Each pair is oriented by stable id (id_i < id_j), and each
+// particle's entries are listed by partner id, so forces are gathered in an order that
+// does not depend on storage slots (reordering leaves results bitwise unchanged).
+struct NeighbourList {
+  std::vector<std::uint32_t> i, j;       // slots
+  std::vector<std::uint64_t> id_i, id_j; // stable ids, id_i < id_j
+  Vec3Array tangential;                  // delta_t from i's side, m (0 when apart)
+  std::vector<double> overlap;           // m (< 0: apart)
+  std::vector<double> normal_force;      // N
+  Vec3Array force_on_i, torque_on_i, torque_on_j;
+  // CSR: entries of each particle slot, ordered by partner id.
+  std::vector<std::uint32_t> particle_offsets, particle_entries;
+  Vec3Array reference_position;          // positions at the last build
+  std::uint64_t built_for_version = ~std::uint64_t(0);
+  double skin = 0, cell_size = 0;
+  std::uint64_t builds = 0;
+  std::size_t touching = 0;              // pairs in contact this step
   std::size_t size() const { return i.size(); }
 };
 
-// Active particle-particle contacts, ordered by (i, j) slot. History is keyed by the
-// particles' stable ids so it survives reordering and removal.
-struct PairContacts {
-  std::vector<std::uint32_t> i, j;          // slots, i < j
-  std::vector<std::uint64_t> id_i, id_j;    // stable ids of i and j
-  Vec3Array tangential;                     // delta_t, m
-  std::vector<double> overlap;              // m
-  std::vector<double> normal_force;         // N
-  // Per-contact results, gathered per particle in a fixed order.
-  Vec3Array force_on_i, torque_on_i, torque_on_j;
-  // CSR lists of the contacts of each particle slot (built with the contact list).
-  std::vector<std::uint32_t> particle_offsets, particle_contacts;
-  std::size_t size() const { return i.size(); }
-};
+} // namespace elbow
+
+namespace elbow {
+
+// Keeps the wall-contact rows whose flag is 0 (flags per history entry).
+void compact_wall_contacts(WallContacts& c, const std::vector<char>& entry_remove_flag);
+// Puts particle slot order[k]'s rows into slot k.
+void permute_wall_contacts(WallContacts& c, const std::vector<std::uint32_t>& order);
 
 } // namespace elbow

@@ -16,9 +16,21 @@ void append_particle(ParticleState& state, ParticleProperties& props, std::uint6
   props.inertia.push_back(0.4 * mass * radius * radius);
   props.material.push_back(material);
   props.id.push_back(id);
+  ++props.version;
 }
 
 namespace {
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v = std::move(out);
+}
+void permute(Vec3Array& a, const std::vector<std::uint32_t>& order) {
+  permute(a.x, order);
+  permute(a.y, order);
+  permute(a.z, order);
+}
 template <class T>
 void compact(std::vector<T>& v, const std::vector<char>& remove_flag) {
   std::size_t out = 0;
@@ -43,6 +55,43 @@ void remove_particles(ParticleState& state, ParticleProperties& props,
   compact(props.inertia, remove_flag);
   compact(props.material, remove_flag);
   compact(props.id, remove_flag);
+  ++props.version;
+}
+
+void permute_particles(ParticleState& state, ParticleProperties& props,
+                       const std::vector<std::uint32_t>& order) {
+  permute(state.position, order);
+  permute(state.velocity, order);
+  permute(state.angular_velocity, order);
+  permute(props.radius, order);
+  permute(props.mass, order);
+  permute(props.inertia, order);
+  permute(props.material, order);
+  permute(props.id, order);
+  ++props.version;
+}
+
+namespace {
+// A buffer shorter than the particle count lacks the newest particles (no force yet).
+void pad_forces(ForceBuffer& f, std::size_t n) {
+  if (f.force.size() == 0 || f.force.size() >= n) return;
+  f.force.resize(n);
+  f.torque.resize(n);
+}
+} // namespace
+
+void compact_forces(ForceBuffer& f, const std::vector<char>& remove_flag) {
+  pad_forces(f, remove_flag.size());
+  if (f.force.size() != remove_flag.size()) return;
+  compact(f.force, remove_flag);
+  compact(f.torque, remove_flag);
+}
+
+void permute_forces(ForceBuffer& f, const std::vector<std::uint32_t>& order) {
+  pad_forces(f, order.size());
+  if (f.force.size() != order.size()) return;
+  permute(f.force, order);
+  permute(f.torque, order);
 }
 
 } // namespace elbow

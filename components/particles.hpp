@@ -23,6 +23,8 @@ struct ParticleProperties {
   std::vector<double> inertia;     // kg m^2, 2/5 m R^2
   std::vector<std::uint16_t> material;
   std::vector<std::uint64_t> id;
+  // Bumped whenever particles are added, removed or reordered (invalidates slot lists).
+  std::uint64_t version = 0;
   std::size_t size() const { return radius.size(); }
 };
 
@@ -48,5 +50,14 @@ void append_particle(ParticleState& state, ParticleProperties& props, std::uint6
 // Removes the particles whose slot is flagged, keeping the order of the others.
 void remove_particles(ParticleState& state, ParticleProperties& props,
                       const std::vector<char>& remove_flag);
+
+// Puts slot order[k] into slot k for every per-particle array.
+void permute_particles(ParticleState& state, ParticleProperties& props,
+                       const std::vector<std::uint32_t>& order);
+
+// The same for a force buffer (shorter buffers, e.g. before the first force pass, are
+// left alone: their particles have no force yet).
+void compact_forces(ForceBuffer& f, const std::vector<char>& remove_flag);
+void permute_forces(ForceBuffer& f, const std::vector<std::uint32_t>& order);
 
 } // namespace elbow

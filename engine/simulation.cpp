@@ -1,17 +1,23 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 #include "engine/particle_file.hpp"
+#include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
 #include "engine/snapshot_writer.hpp"
 #include "engine/summary.hpp"
 #include "systems/broadphase.hpp"
 #include "systems/impact_monitor.hpp"
+#include "systems/inlet.hpp"
 #include "systems/integrator.hpp"
+#include "systems/outlet.hpp"
+#include "systems/probes.hpp"
+#include "systems/reorder.hpp"
 #include "systems/pair_contact.hpp"
 #include "systems/stability_guard.hpp"
 #include "systems/wall_contact.hpp"
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <fmt/format.h>
 
 namespace elbow {
@@ -69,6 +75,8 @@ void Simulation::build_world(const Params& p) {
     walls.planes.push_back(plane);
   }
 
+  build_pipe_and_inlet(p, wall_material, particle_material);
+
   auto& state = world_.get<ParticleState>();
   auto& props = world_.get<ParticleProperties>();
   const double density = materials.materials[particle_material].density;
@@ -92,8 +100,15 @@ void Simulation::build_world(const Params& p) {
     }
   }
   info_.impact_speed = p.real("check.impact_speed") > 0 ? p.real("check.impact_speed") : max_speed;
+  auto& inlet = world_.get<Inlet>();
+  inlet.next_id = state.size();
+  for (std::uint64_t id : props.id) inlet.next_id = std::max(inlet.next_id, id + 1);
+  if (inlet.enabled) max_speed = std::max(max_speed, inlet.velocity);
   info_.wall_contacts = walls.count() > 0;
-  info_.pair_contacts = p.boolean("dem.pair_contacts") && state.size() >= 2;
+  info_.inlet = inlet.enabled;
+  info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
+  settings.skin_ratio = p.real("dem.skin_ratio");
+  settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
 
   auto& monitor = world_.get<ImpactMonitor>();
   monitor.enabled = info_.monitor;
@@ -111,9 +126,10 @@ void Simulation::build_world(const Params& p) {
       monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
     }
   }
-  if (state.size() > 0) {
-    double r_min = props.radius[0];
+  if (state.size() > 0 || inlet.enabled) {
+    double r_min = props.radius.empty() ? inlet.particle_radius : props.radius[0];
     for (double r : props.radius) r_min = std::min(r_min, r);
+    if (inlet.enabled) r_min = std::min(r_min, inlet.particle_radius);
     timestep_ = check_timestep(settings.dt, r_min, materials.materials[particle_material],
                                materials.materials[wall_material], info_.wall_contacts,
                                info_.pair_contacts, info_.impact_speed);
@@ -124,6 +140,101 @@ void Simulation::build_world(const Params& p) {
   }
   world_.get<WallContacts>().wall_count = walls.count();
   world_.get<WallContacts>().resize(state.size());
+}
+
+void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_material,
+                                      std::uint16_t particle_material) {
+  auto& walls = world_.get<Walls>();
+  const std::size_t segments = p.count("geometry.segment");
+  if (!p.has("geometry.diameter")) {
+    if (segments > 0) p.fail("geometry.diameter", "[[geometry.segment]] needs geometry.diameter");
+    if (p.real("inlet.mass_flux") > 0) p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
+    if (p.count("probe") > 0) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
+    return;
+  }
+  if (segments == 0) p.fail("geometry.diameter", "the pipe needs at least one [[geometry.segment]]");
+  std::vector<PipeSegmentSpec> pieces;
+  for (std::size_t k = 0; k < segments; ++k) {
+    auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
+    PipeSegmentSpec spec;
+    const bool bend = p.text(key("kind")) == "bend";
+    spec.kind = bend ? PipeSegmentSpec::Kind::bend : PipeSegmentSpec::Kind::straight;
+    auto need = [&](const char* f) {
+      if (!p.has(key(f))) p.fail(key("kind"), fmt::format("a {} needs {}", bend ? "bend" : "straight leg", key(f)));
+    };
+    auto forbid = [&](const char* f) {
+      if (p.has(key(f))) p.fail(key(f), fmt::format("not used by a {}", bend ? "bend" : "straight leg"));
+    };
+    if (bend) {
+      need("bend_radius"), need("angle"), need("turn"), forbid("length");
+      spec.bend_radius = p.real(key("bend_radius"));
+      spec.angle = p.real(key("angle")) * std::numbers::pi / 180.0;
+      spec.turn = p.vec3(key("turn"));
+    } else {
+      need("length"), forbid("bend_radius"), forbid("angle"), forbid("turn");
+      spec.length = p.real(key("length"));
+    }
+    pieces.push_back(spec);
+  }
+  try {
+    walls.pipe = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"),
+                            p.vec3("geometry.inlet_axis"), pieces, wall_material);
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    const auto colon = msg.find(": ");
+    const std::string key = msg.rfind("geometry.segment[", 0) == 0 && colon != std::string::npos
+                                ? msg.substr(0, colon) + ".kind"
+                                : "geometry.diameter";
+    p.fail(key, colon != std::string::npos ? msg.substr(colon + 2) : msg);
+  }
+  const PipeSystem& pipe = *walls.pipe;
+
+  auto& inlet = world_.get<Inlet>();
+  inlet.mass_flux = p.real("inlet.mass_flux");
+  inlet.enabled = inlet.mass_flux > 0;
+  inlet.particle_radius = p.real("inlet.particle_radius");
+  inlet.velocity = p.real("inlet.velocity");
+  inlet.start_time = p.real("inlet.start");
+  inlet.end_time = p.has("inlet.end") ? p.real("inlet.end") : 1e300;
+  inlet.material = particle_material;
+  inlet.density = world_.get<MaterialTable>().materials[particle_material].density;
+  inlet.rng.seed(std::uint64_t(p.integer("scene.seed")));
+  if (inlet.enabled && inlet.particle_radius >= 0.5 * pipe.radius)
+    p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
+
+  // Probes: stations along the outlet leg, measured from the end of the last bend.
+  auto& probes = world_.get<ProbeSet>();
+  probes.diameter = 2.0 * pipe.radius;
+  int last_bend = -1;
+  for (std::size_t k = 0; k < pipe.segments.size(); ++k)
+    if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) last_bend = int(k);
+  for (std::size_t k = 0; k < p.count("probe"); ++k) {
+    auto key = [&](const char* f) { return Params::element("probe", k, f); };
+    if (last_bend < 0) p.fail(key("station"), "probes are placed downstream of a bend; the pipe has none");
+    const PipeSegment& bend = pipe.segments[std::size_t(last_bend)];
+    Probe probe;
+    probe.station = p.real(key("station"));
+    const double s = bend.s_end + probe.station * probes.diameter;
+    if (s > pipe.total_length)
+      p.fail(key("station"), fmt::format("x/D = {:g} lies past the outlet ({:g} diameters after the bend)",
+                                         probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
+    const CentrelineFrame frame = centreline_at(pipe, s);
+    probe.point = frame.point;
+    probe.axis = frame.tangent;
+    probe.radial = bend.radial_out;
+    probe.binormal = probe.axis.cross(probe.radial);
+    probe.name = p.text(key("name"));
+    if (probe.name.empty()) probe.name = fmt::format("xD{:g}", probe.station);
+    probe.t_start = p.real(key("t_start"));
+    probe.t_end = p.has(key("t_end")) ? p.real(key("t_end")) : 1e300;
+    probe.bins = int(p.integer(key("bins")));
+    probe.map_bins = int(p.integer(key("map_bins")));
+    probe.mass.assign(std::size_t(probe.bins), 0.0);
+    probe.speed_mass.assign(std::size_t(probe.bins), 0.0);
+    probe.axial_mass.assign(std::size_t(probe.bins), 0.0);
+    probe.map_mass.assign(std::size_t(probe.map_bins) * std::size_t(probe.map_bins), 0.0);
+    probes.probes.push_back(probe);
+  }
 }
 
 void Simulation::build_stages() {
@@ -142,6 +253,12 @@ void Simulation::build_stages() {
   step_.add(system_node<&integrate_kick>("integrate_kick"));
   step_.add(system_node<&stability_guard>("stability_guard"));
   if (info_.monitor) step_.add(system_node<&impact_monitor>("impact_monitor"));
+  if (!world_.get<ProbeSet>().probes.empty()) step_.add(system_node<&probe_sample>("probe_sample"));
+  // Population changes last: forces of this step stay aligned with their particles.
+  if (world_.get<Walls>().pipe) step_.add(system_node<&outlet_removal>("outlet_removal"));
+  if (info_.inlet) step_.add(system_node<&inlet_insertion>("inlet_insertion"));
+  if (info_.pair_contacts && world_.get<DemSettings>().reorder_interval > 0)
+    step_.add(system_node<&reorder_particles>("reorder_particles"));
   setup_.build(world_, profiler_);
   step_.build(world_, profiler_);
 }
@@ -234,6 +351,9 @@ RunResult Simulation::run(const RunOptions& options) {
   result.completed = result.failure.empty();
   result.summary = make_summary(*this, result, options);
   if (!options.out_dir.empty()) {
+    result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
+    if (options.plots && !world_.get<ProbeSet>().probes.empty())
+      plot_probes(options.out_dir, info_.name);
     if (result.completed) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed
     write_json_atomically(options.out_dir + "/summary.json", result.summary);

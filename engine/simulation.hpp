@@ -20,6 +20,7 @@ struct SceneInfo {
   bool pair_contacts = false;
   bool wall_contacts = false;
   bool monitor = false;
+  bool inlet = false;
 };
 
 struct RunOptions {
@@ -27,6 +28,7 @@ struct RunOptions {
   int threads = 0;           // recorded in the summary (the caller limits TBB)
   bool progress = true;      // progress on stderr
   bool sequential = false;   // run nodes in declared order instead of the flow graph
+  bool plots = true;         // PNG plots of probes (needs python3-matplotlib)
 };
 
 struct RunResult {
@@ -67,6 +69,8 @@ private:
   bool set_up_ = false;
   void build_world(const Params& params);
   void build_stages();
+  void build_pipe_and_inlet(const Params& params, std::uint16_t wall_material,
+                            std::uint16_t particle_material);
 };
 
 } // namespace elbow

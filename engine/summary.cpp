@@ -7,6 +7,30 @@
 
 namespace elbow {
 
+namespace {
+nlohmann::json particle_counts(const Simulation& sim) {
+  const World& w = sim.world();
+  const auto& c = w.get<ParticleCounts>();
+  const auto& inlet = w.get<Inlet>();
+  const bool pipe = w.get<Walls>().pipe.has_value();
+  nlohmann::json j{{"inserted", c.inserted},
+                   {"removed", c.removed_outlet + c.removed_inlet},
+                   {"removed_outlet", c.removed_outlet},
+                   {"removed_inlet", c.removed_inlet},
+                   {"escaped", pipe ? c.escaped : w.get<Diagnostics>().escapes},
+                   {"final", w.get<ParticleState>().size()}};
+  if (inlet.enabled && pipe) {
+    const double r = w.get<Walls>().pipe->radius;
+    const double area = 3.141592653589793 * r * r;
+    j["mass_flux_requested"] = inlet.mass_flux;
+    j["mass_flux_achieved"] = c.insertion_time > 0 ? c.inserted_mass / (area * c.insertion_time) : 0.0;
+    j["insertion_retries"] = inlet.placement_retries;
+    j["insertion_deferred_steps"] = inlet.deferred_steps;
+  }
+  return j;
+}
+} // namespace
+
 nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                             const RunOptions& options) {
   using nlohmann::json;
@@ -26,6 +50,10 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                       {"where", e.where},
                       {"value", e.value}});
   json warnings = json::array();
+  if (w.get<ParticleCounts>().escaped > 0)
+    warnings.push_back(fmt::format("{} particle(s) left the pipe through its wall (removed): the "
+                                   "wall contact is too soft or the time step too large",
+                                   w.get<ParticleCounts>().escaped));
   if (d.escapes > 0)
     warnings.push_back(fmt::format("{} particle centre(s) crossed a wall: the contact is too soft "
                                    "for the impact speed; raise material.*.shear_modulus",
@@ -52,11 +80,7 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
               {"simulated_time", result.simulated_time},
               {"wall_time", result.wall_seconds},
               {"profile", profile},
-              {"particles",
-               {{"inserted", 0},
-                {"removed", 0},
-                {"escaped", d.escapes},
-                {"final", w.get<ParticleState>().size()}}},
+              {"particles", particle_counts(sim)},
               {"stability",
                {{"nan", d.nan_count},
                 {"overlap_warnings", d.overlap_warnings},

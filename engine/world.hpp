@@ -6,6 +6,8 @@
 #include "components/diagnostics.hpp"
 #include "components/materials.hpp"
 #include "components/particles.hpp"
+#include "components/population.hpp"
+#include "components/probes.hpp"
 #include "components/settings.hpp"
 #include "components/walls.hpp"
 #include <array>
@@ -16,13 +18,14 @@ namespace elbow {
 
 using ComponentTypes =
     std::tuple<ParticleState, ParticleProperties, WallForces, ContactForces, FluidForces,
-               WallContacts, NeighbourPairs, PairContacts, Walls, MaterialTable, DemSettings,
-               SimClock, Diagnostics, ImpactMonitor>;
+               WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, SimClock,
+               Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet>;
 
 inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
-    "ParticleState", "ParticleProperties", "WallForces",    "ContactForces", "FluidForces",
-    "WallContacts",  "NeighbourPairs",     "PairContacts",  "Walls",         "MaterialTable",
-    "DemSettings",   "SimClock",           "Diagnostics",   "ImpactMonitor"};
+    "ParticleState", "ParticleProperties", "WallForces",   "ContactForces",
+    "FluidForces",   "WallContacts",       "NeighbourList", "Walls",
+    "MaterialTable", "DemSettings",        "SimClock",      "Diagnostics",
+    "ImpactMonitor", "Inlet",              "ParticleCounts", "ProbeSet"};
 
 template <class T, class Tuple>
 struct tuple_index;

@@ -7,11 +7,11 @@
 
 namespace elbow {
 
-// Hertz-Mindlin particle-particle contacts for the broadphase pairs. Tangential history
-// is carried over by the pair of stable ids; forces are computed per contact and
-// gathered per particle in contact order, so results do not depend on the thread count.
+// Hertz-Mindlin particle-particle contacts over the neighbour list: each touching pair's
+// force is computed once (in parallel) and gathered per particle in partner-id order,
+// so the result depends neither on the thread count nor on the storage order.
 void pair_contact(const ParticleState& state, const ParticleProperties& props,
                   const MaterialTable& materials, const DemSettings& settings,
-                  const NeighbourPairs& pairs, PairContacts& contacts, ContactForces& forces);
+                  NeighbourList& list, ContactForces& forces);
 
 } // namespace elbow

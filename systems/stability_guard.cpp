@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "systems/stability_guard.hpp"
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -23,25 +24,69 @@ std::string wall_name(const Walls& walls, std::size_t w) {
   return walls.planes[w].name.empty() ? fmt::format("wall[{}]", w) : walls.planes[w].name;
 }
 
+// Counts and a max: the reduction gives the same result for any split (deterministic).
+struct Scan {
+  std::size_t non_finite = 0, over = 0, crossed = 0;
+  double max_ratio = 0;
+  void join(const Scan& o) {
+    non_finite += o.non_finite;
+    over += o.over;
+    crossed += o.crossed;
+    max_ratio = std::max(max_ratio, o.max_ratio);
+  }
+};
+
 } // namespace
 
 void stability_guard(const ParticleState& state, const ParticleProperties& props,
-                     const WallContacts& wall_contacts, const PairContacts& pair_contacts,
+                     const WallContacts& wall_contacts, const NeighbourList& neighbours,
                      const Walls& walls, const DemSettings& settings, const SimClock& clock,
                      Diagnostics& diagnostics) {
   const std::size_t n = state.size();
-  // Integer counts and a max: the reduction result does not depend on the split.
-  const std::size_t bad = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, 4096), std::size_t(0),
-      [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i)
-          acc += !(finite(state.position, i) && finite(state.velocity, i) &&
-                   finite(state.angular_velocity, i));
+  const std::size_t nw = wall_contacts.wall_count;
+  const double limit = settings.overlap_warning;
+  const Scan particles = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, 2048), Scan{},
+      [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          acc.non_finite += !(finite(state.position, i) && finite(state.velocity, i) &&
+                              finite(state.angular_velocity, i));
+          for (std::size_t w = 0; w < nw; ++w) {
+            const std::size_t c = wall_contacts.index(i, w);
+            const double ratio = wall_contacts.overlap[c] / props.radius[i];
+            acc.max_ratio = std::max(acc.max_ratio, ratio);
+            acc.over += ratio > limit;
+            acc.crossed += wall_contacts.crossed[c] != 0;
+          }
+        }
         return acc;
       },
-      [](std::size_t a, std::size_t b) { return a + b; });
-  if (bad > 0) {
-    diagnostics.nan_count += bad;
+      [](Scan a, const Scan& b) {
+        a.join(b);
+        return a;
+      });
+  const std::size_t m = neighbours.size();
+  const Scan pairs = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, m, 4096), Scan{},
+      [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
+        for (std::size_t e = r.begin(); e != r.end(); ++e) {
+          const double ratio = neighbours.overlap[e] /
+                               std::min(props.radius[neighbours.i[e]], props.radius[neighbours.j[e]]);
+          acc.max_ratio = std::max(acc.max_ratio, ratio);
+          acc.over += ratio > limit;
+        }
+        return acc;
+      },
+      [](Scan a, const Scan& b) {
+        a.join(b);
+        return a;
+      });
+  diagnostics.max_overlap_ratio =
+      std::max({diagnostics.max_overlap_ratio, particles.max_ratio, pairs.max_ratio});
+
+  // Rare events: find the culprits serially and record them.
+  if (particles.non_finite > 0) {
+    diagnostics.nan_count += particles.non_finite;
     diagnostics.fatal = true;
     for (std::size_t i = 0; i < n; ++i)
       if (!(finite(state.position, i) && finite(state.velocity, i))) {
@@ -49,29 +94,28 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
         break;
       }
   }
-  const std::size_t nw = wall_contacts.wall_count;
-  for (std::size_t i = 0; i < n && nw > 0; ++i)
-    for (std::size_t w = 0; w < nw; ++w) {
-      const std::size_t c = wall_contacts.index(i, w);
-      const double ratio = wall_contacts.overlap[c] / props.radius[i];
-      if (ratio > diagnostics.max_overlap_ratio) diagnostics.max_overlap_ratio = ratio;
-      if (ratio > settings.overlap_warning) {
-        if (diagnostics.overlap_warnings++ == 0)
+  if (particles.over + particles.crossed > 0)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t w = 0; w < nw; ++w) {
+        const std::size_t c = wall_contacts.index(i, w);
+        const double ratio = wall_contacts.overlap[c] / props.radius[i];
+        if (ratio > limit && diagnostics.overlap_warnings == 0)
           diagnostics.add(event("overlap", state, props, i, clock, wall_name(walls, w), ratio));
+        if (wall_contacts.crossed[c])
+          diagnostics.add(event("escape", state, props, i, clock, wall_name(walls, w), ratio));
       }
-      if (wall_contacts.crossed[c]) {
-        ++diagnostics.escapes;
-        diagnostics.add(event("escape", state, props, i, clock, wall_name(walls, w), ratio));
+  if (pairs.over > 0 && diagnostics.overlap_warnings == 0 && particles.over == 0)
+    for (std::size_t e = 0; e < m; ++e) {
+      const auto a = neighbours.i[e], b = neighbours.j[e];
+      const double ratio = neighbours.overlap[e] / std::min(props.radius[a], props.radius[b]);
+      if (ratio > limit) {
+        diagnostics.add(event("overlap", state, props, a, clock,
+                              fmt::format("particle {}", props.id[b]), ratio));
+        break;
       }
     }
-  for (std::size_t c = 0; c < pair_contacts.size(); ++c) {
-    const auto a = pair_contacts.i[c], b = pair_contacts.j[c];
-    const double ratio = pair_contacts.overlap[c] / std::min(props.radius[a], props.radius[b]);
-    if (ratio > diagnostics.max_overlap_ratio) diagnostics.max_overlap_ratio = ratio;
-    if (ratio > settings.overlap_warning && diagnostics.overlap_warnings++ == 0)
-      diagnostics.add(event("overlap", state, props, a, clock,
-                            fmt::format("particle {}", props.id[b]), ratio));
-  }
+  diagnostics.overlap_warnings += particles.over + pairs.over;
+  diagnostics.escapes += particles.crossed;
 }
 
 } // namespace elbow

@@ -11,7 +11,7 @@ namespace elbow {
 // Detects NaN/Inf state (fatal), overlaps above the warning ratio and centres that
 // crossed a wall, and records each with the particle, step and place.
 void stability_guard(const ParticleState& state, const ParticleProperties& props,
-                     const WallContacts& wall_contacts, const PairContacts& pair_contacts,
+                     const WallContacts& wall_contacts, const NeighbourList& neighbours,
                      const Walls& walls, const DemSettings& settings, const SimClock& clock,
                      Diagnostics& diagnostics);
 

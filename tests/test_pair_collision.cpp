@@ -25,7 +25,8 @@ TEST_CASE("two spheres colliding head-on conserve momentum to round-off") {
   const auto& props = sim.world().get<ParticleProperties>();
   const double scale = props.mass[0] * 3.0; // |m v| of the faster sphere
   REQUIRE(sim.advance(4000, true));
-  REQUIRE(sim.world().get<PairContacts>().size() == 0); // the collision is over
+  for (double overlap : sim.world().get<NeighbourList>().overlap)
+    REQUIRE(overlap <= 0.0); // the collision is over
   const Vec3 p1 = momentum(sim);
   // Each step changes p by m_a (h F/m_a) - m_b (h F/m_b): a few ulps of |m v| per step,
   // 4000 steps -> well below 1e-12 relative.

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#include "engine/probe_output.hpp"
+#include <cstdio>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+
+namespace elbow {
+
+nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
+  nlohmann::json digest = nlohmann::json::array();
+  if (probes.probes.empty()) return digest;
+  const std::string path = dir + "/probes.csv";
+  {
+    std::ofstream f(path + ".part");
+    f << "probe,station_xD,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
+         "crossings_total\n";
+    for (const Probe& p : probes.probes) {
+      double total = 0;
+      for (double m : p.mass) total += m;
+      nlohmann::json percent = nlohmann::json::array();
+      for (int b = 0; b < p.bins; ++b) {
+        const double m = p.mass[std::size_t(b)];
+        const double pct = total > 0 ? 100.0 * m / total : 0.0;
+        percent.push_back(pct);
+        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{}\n", p.name, p.station, b,
+                         double(b) / p.bins, double(b + 1) / p.bins, pct,
+                         m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
+                         m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
+                         p.crossings);
+      }
+      digest.push_back({{"probe", p.name}, {"station", p.station}, {"crossings", p.crossings},
+                        {"mass_percent", percent}});
+      if (p.map_bins > 0) {
+        const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
+        std::ofstream g(map_path + ".part");
+        g << "# rows: inner (0) -> outer (1) wall; columns: binormal -0.5 -> 0.5 (D); mass percent\n";
+        for (int r = 0; r < p.map_bins; ++r) {
+          for (int c = 0; c < p.map_bins; ++c) {
+            const double m = p.map_mass[std::size_t(r) * std::size_t(p.map_bins) + std::size_t(c)];
+            g << (c ? "," : "") << fmt::format("{:.6g}", total > 0 ? 100.0 * m / total : 0.0);
+          }
+          g << "\n";
+        }
+        g.close();
+        std::rename((map_path + ".part").c_str(), map_path.c_str());
+      }
+    }
+  }
+  std::rename((path + ".part").c_str(), path.c_str());
+  return digest;
+}
+
+bool plot_probes(const std::string& dir, const std::string& title) {
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/scripts/plot_probes.py' '{}' '{}'",
+                                      ELBOW_SOURCE_DIR, dir, title);
+  if (std::system(cmd.c_str()) != 0) {
+    fmt::print(stderr, "note: probe plots not written ({} failed)\n", cmd);
+    return false;
+  }
+  return true;
+}
+
+} // namespace elbow

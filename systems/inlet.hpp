@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include "components/contacts.hpp"
+#include "components/particles.hpp"
+#include "components/population.hpp"
+#include "components/settings.hpp"
+#include "components/walls.hpp"
+
+namespace elbow {
+
+// Inserts particles over the pipe's inlet face at the requested solids mass flux: the
+// mass owed grows by G_s A dt each step and a particle is placed whenever a whole one is
+// owed. Positions are drawn uniformly over the face (clear of the wall) and up to one
+// step's travel inside it; a draw that would overlap a particle is redrawn, and after
+// 32 failed draws the particle waits for the next step (the mass stays owed).
+void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                     Inlet& inlet, ParticleState& state, ParticleProperties& props,
+                     WallContacts& wall_contacts, ParticleCounts& counts);
+
+} // namespace elbow

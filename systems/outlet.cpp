@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+#include "systems/outlet.hpp"
+#include "systems/parallel.hpp"
+
+namespace elbow {
+namespace {
+
+// Past the open face at `point` (outward normal `out`), within a pipe diameter of its axis.
+bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_radius) {
+  const Vec3 d = x - point;
+  const double along = d.dot(out);
+  return along > 0.0 && (d - along * out).squaredNorm() < 4.0 * pipe_radius * pipe_radius;
+}
+
+} // namespace
+
+void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& state,
+                    ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
+                    ContactForces& contact, FluidForces& fluid, ParticleCounts& counts,
+                    Diagnostics& diagnostics) {
+  if (!walls.pipe) return;
+  const PipeSystem& pipe = *walls.pipe;
+  const std::size_t n = state.size();
+  const std::size_t pipe_wall = walls.planes.size();
+  // 1 outlet, 2 inlet, 3 escaped
+  std::vector<char> reason(n, 0);
+  for_each_slot(n, [&](std::size_t i) {
+    const Vec3 x = state.position.get(i);
+    if (beyond_face(x, pipe.outlet_point, pipe.outlet_axis, pipe.radius)) reason[i] = 1;
+    else if (beyond_face(x, pipe.inlet_point, -pipe.inlet_axis, pipe.radius)) reason[i] = 2;
+    else if (wall_contacts.wall_count > pipe_wall) {
+      const std::size_t c = wall_contacts.index(i, pipe_wall);
+      if (wall_contacts.side[c] < 0.0 && wall_contacts.overlap[c] < 0.0) reason[i] = 3;
+    }
+  });
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!reason[i]) continue;
+    ++removed;
+    if (reason[i] == 1) ++counts.removed_outlet;
+    if (reason[i] == 2) ++counts.removed_inlet;
+    if (reason[i] == 3) {
+      ++counts.escaped;
+      diagnostics.add({"escape", props.id[i], clock.step, clock.time, state.position.get(i),
+                       state.velocity.get(i), "outside the pipe by more than a radius (removed)",
+                       0.0});
+    }
+  }
+  if (removed == 0) return;
+  // Per-wall history rows go with their particle.
+  std::vector<char> entry_flag(n * wall_contacts.wall_count);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < wall_contacts.wall_count; ++w)
+      entry_flag[wall_contacts.index(i, w)] = reason[i] != 0;
+  compact_wall_contacts(wall_contacts, entry_flag);
+  compact_forces(wall, reason);
+  compact_forces(contact, reason);
+  compact_forces(fluid, reason);
+  remove_particles(state, props, reason);
+}
+
+} // namespace elbow

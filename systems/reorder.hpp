@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include "components/contacts.hpp"
+#include "components/particles.hpp"
+#include "components/settings.hpp"
+
+namespace elbow {
+
+// Every dem.reorder_interval steps, sorts particle slots by spatial cell (then id) so
+// that neighbours sit close in memory. Ids, and therefore all outputs, are unchanged;
+// forces are gathered in id order, so results are bitwise the same.
+void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleState& state,
+                       ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
+                       ContactForces& contact, FluidForces& fluid);
+
+} // namespace elbow
