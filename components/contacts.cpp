@@ -5,43 +5,47 @@ namespace elbow {
 namespace {
 
 template <class T>
-void keep(std::vector<T>& v, const std::vector<char>& remove) {
+void keep_rows(std::vector<T>& v, const std::vector<char>& remove, std::size_t width) {
   std::size_t out = 0;
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (!remove[k]) v[out++] = v[k];
-  v.resize(out);
+  for (std::size_t p = 0; p < remove.size(); ++p)
+    if (!remove[p]) {
+      for (std::size_t k = 0; k < width; ++k) v[out * width + k] = v[p * width + k];
+      ++out;
+    }
+  v.resize(out * width);
 }
 
 template <class T>
 void reorder_rows(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::size_t width) {
   std::vector<T> out(order.size() * width);
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (std::size_t w = 0; w < width; ++w) out[k * width + w] = v[order[k] * width + w];
+  for (std::size_t p = 0; p < order.size(); ++p)
+    for (std::size_t k = 0; k < width; ++k) out[p * width + k] = v[order[p] * width + k];
   v = std::move(out);
+}
+
+template <class F>
+void for_each_column(WallContacts& c, F&& f) {
+  constexpr std::size_t w = WallContacts::slots;
+  f(c.wall, w);
+  f(c.side, w);
+  f(c.tangential.x, w);
+  f(c.tangential.y, w);
+  f(c.tangential.z, w);
+  f(c.normal_force, w);
+  f(c.max_overlap, 1);
+  f(c.flags, 1);
 }
 
 } // namespace
 
 void compact_wall_contacts(WallContacts& c, const std::vector<char>& flag) {
-  keep(c.tangential.x, flag);
-  keep(c.tangential.y, flag);
-  keep(c.tangential.z, flag);
-  keep(c.overlap, flag);
-  keep(c.normal_force, flag);
-  keep(c.side, flag);
-  keep(c.crossed, flag);
+  if (c.particles() != flag.size()) return;
+  for_each_column(c, [&](auto& v, std::size_t width) { keep_rows(v, flag, width); });
 }
 
 void permute_wall_contacts(WallContacts& c, const std::vector<std::uint32_t>& order) {
-  const std::size_t w = c.wall_count;
-  if (w == 0 || c.overlap.size() != order.size() * w) return;
-  reorder_rows(c.tangential.x, order, w);
-  reorder_rows(c.tangential.y, order, w);
-  reorder_rows(c.tangential.z, order, w);
-  reorder_rows(c.overlap, order, w);
-  reorder_rows(c.normal_force, order, w);
-  reorder_rows(c.side, order, w);
-  reorder_rows(c.crossed, order, w);
+  if (c.particles() != order.size()) return;
+  for_each_column(c, [&](auto& v, std::size_t width) { reorder_rows(v, order, width); });
 }
 
 } // namespace elbow

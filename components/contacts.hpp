@@ -7,24 +7,31 @@
 
 namespace elbow {
 
-// Particle-wall contacts: one history slot per (particle slot, wall surface), dense.
-// Index: slot * wall_count + wall. The pipe is one wall surface, so a particle at a
-// seam between two pieces keeps one continuous contact.
+// Particle-wall contacts: a few history slots per particle (a particle touches at most
+// three planes of a box corner, or the pipe once). Slot k of particle p is entry
+// p * slots + k. The pipe is one wall surface, so a particle crossing a seam between two
+// pieces keeps one continuous contact.
 struct WallContacts {
-  std::size_t wall_count = 0;
-  Vec3Array tangential;           // accumulated tangential displacement delta_t, m
-  std::vector<double> overlap;    // current overlap, m (0 = not touching)
-  std::vector<double> normal_force; // current normal force incl. damping, N
-  std::vector<double> side;       // side of the wall the centre is on (+1/-1), 0 = unknown
-  std::vector<char> crossed;      // the centre changed side during this step (an escape)
-  std::size_t index(std::size_t slot, std::size_t wall) const { return slot * wall_count + wall; }
-  void resize(std::size_t particles) {
-    const std::size_t n = particles * wall_count;
-    tangential.resize(n);
-    overlap.resize(n, 0.0);
-    normal_force.resize(n, 0.0);
-    side.resize(n, 0.0);
-    crossed.resize(n, 0);
+  static constexpr std::size_t slots = 4;
+  std::vector<std::int16_t> wall;     // wall surface of the slot, -1 = free
+  std::vector<std::int8_t> side;      // side of the wall the centre is on (+1 / -1)
+  Vec3Array tangential;               // accumulated tangential displacement delta_t, m
+  std::vector<double> normal_force;   // N, incl. damping
+  // Per particle:
+  std::vector<double> max_overlap;    // largest signed overlap over all walls, m (< 0: gap)
+  std::vector<std::uint8_t> flags;    // see below
+  std::uint64_t overflow = 0;         // contacts beyond `slots` (ignored; reported)
+  static constexpr std::uint8_t crossed_wall = 1;  // centre changed side of a wall this step
+  static constexpr std::uint8_t outside_pipe = 2;  // outside the pipe by more than the radius
+
+  std::size_t particles() const { return max_overlap.size(); }
+  void resize(std::size_t n) {
+    wall.resize(n * slots, -1);
+    side.resize(n * slots, 0);
+    tangential.resize(n * slots);
+    normal_force.resize(n * slots, 0.0);
+    max_overlap.resize(n, -1e300);
+    flags.resize(n, 0);
   }
 };
 
@@ -54,8 +61,8 @@ struct NeighbourList {
 
 namespace elbow {
 
-// Keeps the wall-contact rows whose flag is 0 (flags per history entry).
-void compact_wall_contacts(WallContacts& c, const std::vector<char>& entry_remove_flag);
+// Keeps the rows of the particles whose flag is 0.
+void compact_wall_contacts(WallContacts& c, const std::vector<char>& particle_remove_flag);
 // Puts particle slot order[k]'s rows into slot k.
 void permute_wall_contacts(WallContacts& c, const std::vector<std::uint32_t>& order);
 

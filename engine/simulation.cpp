@@ -138,7 +138,6 @@ void Simulation::build_world(const Params& p) {
                                    "dem.allow_unstable = true to run anyway",
                                    settings.dt, timestep_.reason, timestep_.recommended_dt));
   }
-  world_.get<WallContacts>().wall_count = walls.count();
   world_.get<WallContacts>().resize(state.size());
 }
 

@@ -8,9 +8,7 @@ void impact_monitor(const ParticleState& state, const WallContacts& wall_contact
                     const DemSettings& settings, const SimClock& clock, ImpactMonitor& monitor) {
   if (!monitor.enabled || state.size() == 0) return;
   const Vec3 v = state.velocity.get(0);
-  double overlap = -1e300;
-  for (std::size_t w = 0; w < wall_contacts.wall_count; ++w)
-    overlap = std::max(overlap, wall_contacts.overlap[wall_contacts.index(0, w)]);
+  const double overlap = wall_contacts.particles() > 0 ? wall_contacts.max_overlap[0] : -1e300;
   const double t = clock.time, dt = settings.dt;
   const bool touching = overlap > 0.0;
   if (touching && !monitor.in_contact) {

@@ -21,17 +21,14 @@ void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& st
   if (!walls.pipe) return;
   const PipeSystem& pipe = *walls.pipe;
   const std::size_t n = state.size();
-  const std::size_t pipe_wall = walls.planes.size();
   // 1 outlet, 2 inlet, 3 escaped
   std::vector<char> reason(n, 0);
   for_each_slot(n, [&](std::size_t i) {
     const Vec3 x = state.position.get(i);
     if (beyond_face(x, pipe.outlet_point, pipe.outlet_axis, pipe.radius)) reason[i] = 1;
     else if (beyond_face(x, pipe.inlet_point, -pipe.inlet_axis, pipe.radius)) reason[i] = 2;
-    else if (wall_contacts.wall_count > pipe_wall) {
-      const std::size_t c = wall_contacts.index(i, pipe_wall);
-      if (wall_contacts.side[c] < 0.0 && wall_contacts.overlap[c] < 0.0) reason[i] = 3;
-    }
+    else if (i < wall_contacts.particles() && (wall_contacts.flags[i] & WallContacts::outside_pipe))
+      reason[i] = 3;
   });
   std::size_t removed = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -47,12 +44,7 @@ void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& st
     }
   }
   if (removed == 0) return;
-  // Per-wall history rows go with their particle.
-  std::vector<char> entry_flag(n * wall_contacts.wall_count);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t w = 0; w < wall_contacts.wall_count; ++w)
-      entry_flag[wall_contacts.index(i, w)] = reason[i] != 0;
-  compact_wall_contacts(wall_contacts, entry_flag);
+  compact_wall_contacts(wall_contacts, reason);
   compact_forces(wall, reason);
   compact_forces(contact, reason);
   compact_forces(fluid, reason);

@@ -43,7 +43,6 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
                      const Walls& walls, const DemSettings& settings, const SimClock& clock,
                      Diagnostics& diagnostics) {
   const std::size_t n = state.size();
-  const std::size_t nw = wall_contacts.wall_count;
   const double limit = settings.overlap_warning;
   const Scan particles = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, n, 2048), Scan{},
@@ -51,12 +50,11 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           acc.non_finite += !(finite(state.position, i) && finite(state.velocity, i) &&
                               finite(state.angular_velocity, i));
-          for (std::size_t w = 0; w < nw; ++w) {
-            const std::size_t c = wall_contacts.index(i, w);
-            const double ratio = wall_contacts.overlap[c] / props.radius[i];
+          if (i < wall_contacts.particles()) {
+            const double ratio = wall_contacts.max_overlap[i] / props.radius[i];
             acc.max_ratio = std::max(acc.max_ratio, ratio);
             acc.over += ratio > limit;
-            acc.crossed += wall_contacts.crossed[c] != 0;
+            acc.crossed += (wall_contacts.flags[i] & WallContacts::crossed_wall) != 0;
           }
         }
         return acc;
@@ -94,16 +92,20 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
         break;
       }
   }
-  if (particles.over + particles.crossed > 0)
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t w = 0; w < nw; ++w) {
-        const std::size_t c = wall_contacts.index(i, w);
-        const double ratio = wall_contacts.overlap[c] / props.radius[i];
-        if (ratio > limit && diagnostics.overlap_warnings == 0)
-          diagnostics.add(event("overlap", state, props, i, clock, wall_name(walls, w), ratio));
-        if (wall_contacts.crossed[c])
-          diagnostics.add(event("escape", state, props, i, clock, wall_name(walls, w), ratio));
+  if (particles.over + particles.crossed > 0) {
+    bool first_overlap = diagnostics.overlap_warnings == 0;
+    for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i) {
+      const double ratio = wall_contacts.max_overlap[i] / props.radius[i];
+      const std::int16_t w = wall_contacts.wall[i * WallContacts::slots];
+      const std::string where = w >= 0 ? wall_name(walls, std::size_t(w)) : "wall";
+      if (ratio > limit && first_overlap) {
+        diagnostics.add(event("overlap", state, props, i, clock, where, ratio));
+        first_overlap = false;
       }
+      if (wall_contacts.flags[i] & WallContacts::crossed_wall)
+        diagnostics.add(event("escape", state, props, i, clock, where, ratio));
+    }
+  }
   if (pairs.over > 0 && diagnostics.overlap_warnings == 0 && particles.over == 0)
     for (std::size_t e = 0; e < m; ++e) {
       const auto a = neighbours.i[e], b = neighbours.j[e];

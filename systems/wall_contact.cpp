@@ -2,6 +2,8 @@
 #include "systems/wall_contact.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "systems/parallel.hpp"
+#include <algorithm>
+#include <atomic>
 
 namespace elbow {
 
@@ -19,49 +21,80 @@ double wall_side_distance(const Walls& walls, std::size_t w, const Vec3& p, Vec3
 void wall_contact(const ParticleState& state, const ParticleProperties& props, const Walls& walls,
                   const MaterialTable& materials, const DemSettings& settings,
                   WallContacts& contacts, WallForces& forces) {
+  constexpr std::size_t slots = WallContacts::slots;
   const std::size_t n = state.size();
-  const std::size_t nw = walls.count();
-  contacts.wall_count = nw;
+  const std::size_t planes = walls.planes.size();
   contacts.resize(n);
   forces.reset(n);
   const double dt = settings.dt;
+  std::atomic<std::uint64_t> overflowed{0};
   for_each_slot(n, [&](std::size_t i) {
     const Vec3 x = state.position.get(i);
     const double radius = props.radius[i];
+    const Vec3 omega = state.angular_velocity.get(i);
+    const Vec3 velocity = state.velocity.get(i);
+    // The previous slots of this particle; rewritten below in wall order.
+    std::int16_t old_wall[slots];
+    std::int8_t old_side[slots];
+    Vec3 old_t[slots];
+    for (std::size_t k = 0; k < slots; ++k) {
+      old_wall[k] = contacts.wall[i * slots + k];
+      old_side[k] = contacts.side[i * slots + k];
+      old_t[k] = old_wall[k] >= 0 ? contacts.tangential.get(i * slots + k) : Vec3::Zero();
+    }
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    for (std::size_t w = 0; w < nw; ++w) {
-      const std::size_t c = contacts.index(i, w);
-      Vec3 wall_normal;
-      const double d = wall_side_distance(walls, w, x, wall_normal);
-      const double side = d >= 0.0 ? 1.0 : -1.0;
-      contacts.crossed[c] = contacts.side[c] != 0.0 && contacts.side[c] != side;
-      contacts.side[c] = side;
+    double max_overlap = -1e300;
+    std::uint8_t flags = 0;
+    std::size_t used = 0;
+    auto touch = [&](std::int16_t w, double d, const Vec3& wall_normal, std::uint16_t material) {
       const double overlap = radius - std::abs(d);
-      contacts.overlap[c] = overlap;
-      if (overlap <= 0.0) {
-        contacts.tangential.set(c, Vec3::Zero());
-        contacts.normal_force[c] = 0.0;
-        continue;
-      }
-      const Vec3 normal = side * wall_normal; // from the wall towards the centre
+      max_overlap = std::max(max_overlap, overlap);
+      if (overlap <= 0.0) return;
+      const std::int8_t side = d >= 0.0 ? 1 : -1;
+      Vec3 delta_t = Vec3::Zero();
+      for (std::size_t k = 0; k < slots; ++k)
+        if (old_wall[k] == w) {
+          delta_t = old_t[k];
+          if (old_side[k] != side) flags |= WallContacts::crossed_wall;
+        }
+      const Vec3 normal = double(side) * wall_normal; // from the wall towards the centre
       const Vec3 lever = -(radius - overlap) * normal;
-      const Vec3 omega = state.angular_velocity.get(i);
-      const std::uint16_t wall_material =
-          w < walls.planes.size() ? walls.planes[w].material : walls.pipe->material;
-      const PairConstants& pc = materials.pair(props.material[i], wall_material);
-      ContactGeometry g{overlap, normal, state.velocity.get(i) + omega.cross(lever), radius,
-                        props.mass[i]};
-      Vec3 delta_t = contacts.tangential.get(c);
+      const PairConstants& pc = materials.pair(props.material[i], material);
+      const ContactGeometry g{overlap, normal, velocity + omega.cross(lever), radius, props.mass[i]};
       const ContactForce f = hertz_mindlin_force(pc, g, delta_t, dt);
-      contacts.tangential.set(c, delta_t);
-      contacts.normal_force[c] = f.normal_force;
       force += f.force;
       torque += lever.cross(f.tangential) +
                 rolling_torque(pc.rolling_friction, f.normal_force, radius, omega);
+      if (used == slots) {
+        overflowed.fetch_add(1, std::memory_order_relaxed); // count only: sums stay exact
+        return;
+      }
+      const std::size_t c = i * slots + used++;
+      contacts.wall[c] = w;
+      contacts.side[c] = side;
+      contacts.tangential.set(c, delta_t);
+      contacts.normal_force[c] = f.normal_force;
+    };
+    for (std::size_t w = 0; w < planes; ++w) {
+      const Plane& plane = walls.planes[w];
+      touch(std::int16_t(w), (x - plane.point).dot(plane.normal), plane.normal, plane.material);
     }
+    if (walls.pipe) {
+      PipeWallPoint q;
+      pipe_wall_query_within(*walls.pipe, x, radius, q);
+      if (q.signed_distance > radius) flags |= WallContacts::outside_pipe;
+      if (std::abs(q.signed_distance) < radius)
+        touch(std::int16_t(planes), -q.signed_distance, q.normal, walls.pipe->material);
+      else
+        max_overlap = std::max(max_overlap, radius - std::abs(q.signed_distance));
+    }
+    for (std::size_t k = used; k < slots; ++k) contacts.wall[i * slots + k] = -1;
+    contacts.max_overlap[i] = max_overlap;
+    contacts.flags[i] = flags;
     forces.force.set(i, force);
     forces.torque.set(i, torque);
   });
+  contacts.overflow += overflowed.load();
 }
 
 } // namespace elbow
