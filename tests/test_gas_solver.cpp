@@ -274,8 +274,10 @@ TEST_CASE("gas: traditional model mass balance with eps_g varying in space and t
   PressureSolverState ps;
   init_pressure_solver(g, ps);
   for (int n = 0; n < 30; ++n) {
-    // a particle cloud moving through the inlet leg and filling up (eps down to 0.7)
-    c.eps_g_prev = c.eps_g;
+    // a particle cloud moving through the inlet leg and filling up (eps down to 0.7);
+    // gas_step keeps eps_g_prev (the previous step's eps_g) itself
+    const std::vector<double> before = c.eps_g;
+    CHECK(c.eps_g_prev == before);
     const double xc = 0.02 + 10.0 * (n + 1) * s.dt, amp = 0.3 * (n + 1) / 30.0;
     for (std::size_t q = 0; q < g.n_fluid; ++q) {
       const double x = g.origin[0] + (g.ci[q] + 0.5) * g.h;
@@ -284,7 +286,7 @@ TEST_CASE("gas: traditional model mass balance with eps_g varying in space and t
     const GasStepReport r = gas_step(g, s, c, w, ps);
     double dvol = 0;
     for (std::size_t q = 0; q < g.n_fluid; ++q)
-      dvol += g.volume_fraction[q] * g.h * g.h * g.h * (c.eps_g[q] - c.eps_g_prev[q]) / s.dt;
+      dvol += g.volume_fraction[q] * g.h * g.h * g.h * (c.eps_g[q] - before[q]) / s.dt;
     CHECK(r.max_divergence <= s.tolerance);
     CHECK(std::abs(r.inlet_flux - r.outlet_flux - dvol) < 1e-3 * r.inlet_flux);
     if (n == 5) CHECK(std::abs(dvol) > 1e-3 * r.inlet_flux); // the test has teeth

@@ -588,6 +588,8 @@ GasStepReport gas_step(const FluidGrid& grid, const GasSolverSettings& s, FluidC
   t0 = clk::now();
   gas_boundary_conditions(grid, s, cells);
   const FluxReport fr = gas_fluxes(grid, s, cells);
+  // this step's eps_g becomes the reference for the next step's d(eps)/dt
+  if (s.model == GasModel::traditional) cells.eps_g_prev = cells.eps_g;
   rep.t_boundary += since(t0);
   rep.poisson_iterations = ps.iterations;
   rep.poisson_residual = ps.residual;

@@ -136,6 +136,8 @@ double gas_sample_pressure(const FluidGrid& grid, const FluidCells& cells, const
 // --- one gas step ---------------------------------------------------------------------
 
 // Runs the systems above in order and returns the step report (with per-system times).
+// Traditional model: the coupling writes the new eps_g into cells.eps_g before the step;
+// the step uses (eps_g - eps_g_prev)/dt and then copies eps_g into eps_g_prev.
 GasStepReport gas_step(const FluidGrid& grid, const GasSolverSettings& settings, FluidCells& cells,
                        GasWorkspace& work, PressureSolverState& pressure);
 
