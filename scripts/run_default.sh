@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-scene="${1:-scenes/wall_impact.toml}"
+scene="${1:-scenes/hv_bend_dry.toml}"
 ./build/elbow run "$scene" --out "out/$(basename "$scene" .toml)"
