@@ -37,6 +37,11 @@ struct ForceBuffer {
     force.assign(n);
     torque.assign(n);
   }
+  // Sizes the buffer for n particles without clearing: the caller writes every slot.
+  void resize_for_overwrite(std::size_t n) {
+    force.resize(n);
+    torque.resize(n);
+  }
 };
 struct WallForces : ForceBuffer {};     // particle-wall contacts
 struct ContactForces : ForceBuffer {};  // particle-particle contacts

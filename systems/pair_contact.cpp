@@ -18,12 +18,12 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
     const double dist_sq = d.squaredNorm();
     const double reach = ra + rb;
     if (dist_sq >= reach * reach) {
+      // Apart: the gather skips this entry; only a contact that just ended needs clearing.
+      if (list.overlap[e] > 0.0) {
+        list.normal_force[e] = 0.0;
+        list.tangential.set(e, Vec3::Zero());
+      }
       list.overlap[e] = -1.0;
-      list.normal_force[e] = 0.0;
-      list.tangential.set(e, Vec3::Zero());
-      list.force_on_i.set(e, Vec3::Zero());
-      list.torque_on_i.set(e, Vec3::Zero());
-      list.torque_on_j.set(e, Vec3::Zero());
       return;
     }
     const double dist = std::sqrt(dist_sq);
@@ -51,8 +51,11 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
                                 rolling_torque(pc.rolling_friction, f.normal_force, rb, -w_rel));
   });
 
-  forces.reset(n);
-  if (list.particle_offsets.size() != n + 1) return; // no list (fewer than 2 particles)
+  if (list.particle_offsets.size() != n + 1) { // no list (fewer than 2 particles)
+    forces.reset(n);
+    return;
+  }
+  forces.resize_for_overwrite(n); // every slot is written below
   for_each_slot(n, [&](std::size_t p) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (auto k = list.particle_offsets[p]; k < list.particle_offsets[p + 1]; ++k) {

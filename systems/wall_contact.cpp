@@ -25,7 +25,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
   const std::size_t n = state.size();
   const std::size_t planes = walls.planes.size();
   contacts.resize(n);
-  forces.reset(n);
+  forces.resize_for_overwrite(n); // every slot is written below
   const double dt = settings.dt;
   std::atomic<std::uint64_t> overflowed{0};
   for_each_slot(n, [&](std::size_t i) {
