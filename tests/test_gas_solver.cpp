@@ -46,13 +46,13 @@ struct Periodic {
 
 // Periodic straight pipe along x driven by a uniform body force G (Pa/m) through the
 // momentum-source field S (the equations carry -S, so S = -G x).
-Periodic make_periodic(const GasSolverSettings& s, bool centred, double G) {
+Periodic make_periodic(const GasSolverSettings& s, bool centred, double G, double length = 0.04) {
   Periodic P;
   FluidGridOptions o;
   o.cell_size = s.cell_size;
   o.periodic = true;
   o.axis_through_cell_centres = centred;
-  P.grid = build_fluid_grid(straight_pipe(0.04), o);
+  P.grid = build_fluid_grid(straight_pipe(length), o);
   init_fluid_cells(P.grid, s, P.cells);
   init_pressure_solver(P.grid, P.pressure);
   for (std::size_t c = 0; c < P.grid.n_cells; ++c)
@@ -61,7 +61,20 @@ Periodic make_periodic(const GasSolverSettings& s, bool centred, double G) {
 }
 
 double bulk_velocity(const Periodic& P) {
-  return gas_plane_flux(P.grid, P.cells, 0, 0.02) / (M_PI * kR * kR);
+  return gas_plane_flux(P.grid, P.cells, 0, 0.0) / (M_PI * kR * kR);
+}
+
+// Runs the periodic turbulent pipe driven by G from the 1/7 power law at U0; returns U_b.
+double run_turbulent(Periodic& P, const GasSolverSettings& s, double U0, int steps) {
+  for (std::size_t c = 0; c < P.grid.n_cells; ++c) {
+    if (!P.grid.active[0][c]) continue;
+    const double y = P.grid.origin[1] + (P.grid.cj[c] + 0.5) * P.grid.h;
+    const double z = P.grid.origin[2] + (P.grid.ck[c] + 0.5) * P.grid.h;
+    P.cells.u.x[c] = 1.2245 * U0 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
+  }
+  for (int n = 0; n < steps; ++n)
+    gas_step(P.grid, s, P.cells, P.work, P.pressure);
+  return bulk_velocity(P);
 }
 
 double blasius_gradient(double U, const GasSolverSettings& s) {
@@ -128,18 +141,10 @@ TEST_CASE("gas: turbulent pipe friction against Blasius on the default 5 mm grid
   const double G = blasius_gradient(11.9, s);
   CHECK(G == doctest::Approx(38.6).epsilon(0.01));
   Periodic P = make_periodic(s, false, G);
-  // start from the 1/7 power law at 11.9 m/s
-  for (std::size_t c = 0; c < P.grid.n_cells; ++c) {
-    if (!P.grid.active[0][c]) continue;
-    const double y = P.grid.origin[1] + (P.grid.cj[c] + 0.5) * P.grid.h;
-    const double z = P.grid.origin[2] + (P.grid.ck[c] + 0.5) * P.grid.h;
-    P.cells.u.x[c] = 1.2245 * 11.9 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
-  }
-  double Ub_prev = 0;
-  for (int n = 0; n < 3000; ++n) { // 1.5 s: about 7 relaxation times of the bulk flow
+  // 1.5 s: about 7 relaxation times of the bulk flow
+  const double Ub_prev = run_turbulent(P, s, 11.9, 2800);
+  for (int n = 0; n < 200; ++n)
     gas_step(P.grid, s, P.cells, P.work, P.pressure);
-    if (n == 2799) Ub_prev = bulk_velocity(P);
-  }
   const double Ub = bulk_velocity(P);
   CHECK(std::abs(Ub - Ub_prev) < 2e-3 * Ub);
   const double ref = blasius_gradient(Ub, s);
@@ -151,6 +156,22 @@ TEST_CASE("gas: turbulent pipe friction against Blasius on the default 5 mm grid
   const double uc = gas_sample_velocity(P.grid, P.cells, Vec3(0.02, 0, 0)).x();
   CHECK(uc / Ub > 1.1);
   CHECK(uc / Ub < 1.35);
+}
+
+TEST_CASE("gas: turbulent pipe friction stays within 15 % of Blasius on 2.5 and 8 mm cells") {
+  // Same reference and drive as above on a finer and a coarser grid (the wall function must
+  // not depend on where the cut faces happen to sit). The periodic pipe is 4 / 6 cells long.
+  for (const double h : {0.0025, 0.008}) {
+    GasSolverSettings s;
+    s.inlet_velocity = 11.9;
+    s.cell_size = h;
+    const double G = blasius_gradient(11.9, s);
+    Periodic P = make_periodic(s, false, G, h == 0.0025 ? 0.01 : 0.048);
+    const double Ub = run_turbulent(P, s, 11.9, 3000);
+    const double ref = blasius_gradient(Ub, s);
+    MESSAGE("h = " << h << ": U_b = " << Ub << " m/s, dp/dx / Blasius(U_b) = " << G / ref);
+    CHECK(G == doctest::Approx(ref).epsilon(0.15));
+  }
 }
 
 TEST_CASE("gas: mass conservation and a bounded flow at 16 m/s, dt 5e-4 (CFL 1.6) for 1 s") {

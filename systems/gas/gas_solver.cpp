@@ -388,11 +388,13 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
               const Vec3 Ut = U - U.dot(nrm) * nrm;
               const double sp = Ut.norm();
               const double y = grid.walls.normal_distance[wl];
+              // finite-volume wall stress from the law of the wall at this face, also in
+              // the viscous sublayer (linear law: tau = mu u / y). Shortley-Weller here would
+              // pin faces very close to the wall, whose interior links then carry the
+              // turbulent viscosity across a whole cell: friction grows as the grid is refined
               const double utau = friction_velocity(sp, y, nu_mol, cells.u_tau[c]);
-              if (y * utau / nu_mol > kYplusLam && sp > 0) {
-                wf = true;
-                cw_per_n = utau * utau / (sp * h);
-              }
+              wf = true;
+              cw_per_n = sp > 0 ? utau * utau / (sp * h) : nu_mol / (y * h);
             }
             const Vec3 nrm = grid.walls.normal.get(wl);
             for (int d = 0; d < 3; ++d) {

@@ -94,7 +94,8 @@ struct PredictorReport {
 // u* = u + dt (-(u.grad)u + (1/eps) div(eps nu_eff grad u) + g - S/(eps rho)), with
 // bounded second-order convection (split 1D flux-limited Lax-Wendroff sweeps, van Leer
 // limiter, each sub-stepped to max_substep_cfl) and
-// cut-cell no-slip walls (Shortley-Weller, or log-law wall shear when y+ > 11.2).
+// cut-cell no-slip walls (laminar model: Shortley-Weller at the exact wall crossing;
+// mixing-length model: finite-volume wall stress from the law of the wall).
 PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSettings& settings,
                                        const FluidCells& cells, GasWorkspace& work);
 
