@@ -200,6 +200,9 @@ TEST_CASE("gas: mass conservation and a bounded flow at 16 m/s, dt 5e-4 (CFL 1.6
     REQUIRE(std::isfinite(r.outlet_flux));
   }
   const double p_in = gas_sample_pressure(g, c, Vec3(0.01, 0, 0));
+  const double dp = gas_inlet_pressure(g, c);
+  CHECK(dp > p_in);       // the inlet plane is upstream of x = 0.01
+  CHECK(dp < 1.1 * p_in); // ... by one cell
   double umax = 0;
   for (std::size_t q = 0; q < g.n_cells; ++q)
     umax = std::max({umax, std::abs(c.u.x[q]), std::abs(c.u.y[q]), std::abs(c.u.z[q])});
@@ -312,4 +315,16 @@ TEST_CASE("gas: traditional model mass balance with eps_g varying in space and t
     CHECK(std::abs(r.inlet_flux - r.outlet_flux - dvol) < 1e-3 * r.inlet_flux);
     if (n == 5) CHECK(std::abs(dvol) > 1e-3 * r.inlet_flux); // the test has teeth
   }
+}
+
+TEST_CASE("gas settings: scene-key values round-trip") {
+  for (GasModel m : {GasModel::simplified, GasModel::traditional})
+    CHECK(gas_model_from_string(to_string(m)) == m);
+  for (TurbulenceModel m : {TurbulenceModel::laminar, TurbulenceModel::mixing_length})
+    CHECK(turbulence_model_from_string(to_string(m)) == m);
+  for (InletProfile m : {InletProfile::uniform, InletProfile::developed})
+    CHECK(inlet_profile_from_string(to_string(m)) == m);
+  CHECK(!gas_model_from_string("none"));
+  CHECK(!turbulence_model_from_string("k-epsilon"));
+  CHECK(!inlet_profile_from_string("parabolic"));
 }

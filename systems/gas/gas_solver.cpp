@@ -69,6 +69,41 @@ std::string to_string(GasModel m) {
 std::string to_string(TurbulenceModel m) {
   return m == TurbulenceModel::laminar ? "laminar" : "mixing_length";
 }
+std::string to_string(InletProfile m) {
+  return m == InletProfile::uniform ? "uniform" : "developed";
+}
+std::optional<GasModel> gas_model_from_string(std::string_view s) {
+  if (s == "simplified") return GasModel::simplified;
+  if (s == "traditional") return GasModel::traditional;
+  return std::nullopt;
+}
+std::optional<TurbulenceModel> turbulence_model_from_string(std::string_view s) {
+  if (s == "mixing_length") return TurbulenceModel::mixing_length;
+  if (s == "laminar") return TurbulenceModel::laminar;
+  return std::nullopt;
+}
+std::optional<InletProfile> inlet_profile_from_string(std::string_view s) {
+  if (s == "uniform") return InletProfile::uniform;
+  if (s == "developed") return InletProfile::developed;
+  return std::nullopt;
+}
+
+double gas_inlet_pressure(const FluidGrid& grid, const FluidCells& cells) {
+  double pa = 0, a = 0;
+  for (std::size_t f = 0; f < grid.inlet_cell.size(); ++f) {
+    std::int32_t c = grid.inlet_cell[f];
+    const int ax = grid.inlet_axis_of[f];
+    if (std::size_t(c) >= grid.n_fluid)
+      c = grid.nb[dir_plus(ax)][c]; // owner is the ghost
+    else if (FluidCellKind(grid.kind[c]) != FluidCellKind::fluid)
+      continue;
+    if (c < 0) continue;
+    const double w = grid.open[ax][grid.inlet_cell[f]];
+    pa += w * cells.p[c];
+    a += w;
+  }
+  return a > 0 ? pa / a : 0.0;
+}
 
 void init_fluid_cells(const FluidGrid& grid, const GasSolverSettings&, FluidCells& cells) {
   const std::size_t n = grid.n_cells;

@@ -8,7 +8,9 @@
 #pragma once
 #include "components/fluid_cells.hpp"
 #include "components/pipe_geometry.hpp"
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace elbow {
 
@@ -126,6 +128,10 @@ struct FluxReport {
 FluxReport gas_fluxes(const FluidGrid& grid, const GasSolverSettings& settings,
                       const FluidCells& cells);
 
+// Area-weighted mean pressure of the fluid cells on the inlet plane, Pa. The outlet is at
+// p = 0, so this is the pressure drop of the pipe system (gravity included if set).
+double gas_inlet_pressure(const FluidGrid& grid, const FluidCells& cells);
+
 // Volume flow through the plane x_axis = coordinate (a grid face plane nearest to it).
 double gas_plane_flux(const FluidGrid& grid, const FluidCells& cells, int axis, double coordinate);
 
@@ -153,5 +159,11 @@ GasPhase make_gas_phase(const PipeSystem& pipe, const GasSolverSettings& setting
 
 std::string to_string(GasModel m);
 std::string to_string(TurbulenceModel m);
+std::string to_string(InletProfile m);
+// Scene-key values ("simplified" | "traditional", "mixing_length" | "laminar",
+// "uniform" | "developed"); nullopt for anything else (the scene loader reports it).
+std::optional<GasModel> gas_model_from_string(std::string_view s);
+std::optional<TurbulenceModel> turbulence_model_from_string(std::string_view s);
+std::optional<InletProfile> inlet_profile_from_string(std::string_view s);
 
 } // namespace elbow

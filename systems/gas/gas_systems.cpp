@@ -27,8 +27,8 @@ void gas_predictor(const FluidGrid& grid, const GasSolverSettings& settings,
 void gas_pressure(const FluidGrid& grid, const GasSolverSettings& settings,
                   const GasWorkspace& work, PressureSolverState& pressure, FluidCells& cells,
                   GasMonitor& monitor) {
-  const PressureReport r =
-      gas_pressure_solve(grid, settings, cells.eps_g, cells.eps_g_prev, work.u_star, pressure, cells.p);
+  const PressureReport r = gas_pressure_solve(grid, settings, cells.eps_g, cells.eps_g_prev,
+                                              work.u_star, pressure, cells.p);
   monitor.last.poisson_iterations = r.iterations;
   monitor.last.poisson_residual = r.residual;
 }
@@ -52,7 +52,8 @@ void gas_finish_step(const FluidGrid& grid, const GasSolverSettings& settings,
   monitor.max_poisson_iterations = std::max(monitor.max_poisson_iterations, r.poisson_iterations);
   monitor.max_poisson_residual = std::max(monitor.max_poisson_residual, r.poisson_residual);
   monitor.max_cfl = std::max(monitor.max_cfl, r.max_cfl);
-  monitor.max_convective_substeps = std::max(monitor.max_convective_substeps, r.convective_substeps);
+  monitor.max_convective_substeps =
+      std::max(monitor.max_convective_substeps, r.convective_substeps);
   if (f.inlet != 0.0)
     monitor.max_mass_imbalance =
         std::max(monitor.max_mass_imbalance, std::abs(f.outlet - f.inlet) / std::abs(f.inlet));
