@@ -15,7 +15,8 @@ struct DemSettings {
 };
 
 struct SimClock {
-  std::uint64_t step = 0;
+  std::uint64_t step = 0;     // DEM steps done
+  std::uint64_t gas_step = 0; // gas steps done
   double time = 0; // s, time at the end of the step being computed
 };
 

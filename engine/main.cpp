@@ -117,8 +117,12 @@ int run_main(int argc, char** argv) {
   const Params params = Params::load(scene, overrides);
   Simulation sim(params);
   if (*graph) {
-    fmt::print("scene {} ({})\n{}{}", sim.info().name, scene, sim.setup_stage().describe(),
-               sim.step_stage().describe());
+    fmt::print("scene {} ({}), model {}\n", sim.info().name, scene, sim.info().model);
+    if (sim.info().gas) fmt::print("{}", sim.gas_stage().describe());
+    if (sim.info().dem)
+      fmt::print("{}{}", sim.setup_stage().describe(), sim.step_stage().describe());
+    if (sim.info().gas && sim.info().dem)
+      fmt::print("each gas step is followed by {} DEM steps\n", sim.info().dem_steps_per_gas_step);
     return 0;
   }
   if (*check) {
@@ -140,7 +144,9 @@ int run_main(int argc, char** argv) {
     fmt::print("{}", sim.profiler().table(result.wall_seconds));
     for (const auto& w : result.summary["stability"]["warnings"])
       fmt::print(stderr, "warning: {}\n", w.get<std::string>());
-    fmt::print("wrote {}/summary.json, particles.h5, particles.xdmf\n", out_dir);
+    fmt::print("wrote {}/summary.json{}{}\n", out_dir,
+               sim.info().dem ? ", particles.h5, particles.xdmf" : "",
+               sim.info().gas ? ", gas.xdmf + gas_*.h5" : "");
   }
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);

@@ -3,6 +3,8 @@
 #include "engine/particle_file.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
+#include "systems/gas/gas_io.hpp"
+#include "systems/gas/gas_systems.hpp"
 #include "engine/snapshot_writer.hpp"
 #include "engine/summary.hpp"
 #include "systems/broadphase.hpp"
@@ -100,6 +102,7 @@ void Simulation::build_world(const Params& p) {
     }
   }
   info_.impact_speed = p.real("check.impact_speed") > 0 ? p.real("check.impact_speed") : max_speed;
+  build_gas(p);
   auto& inlet = world_.get<Inlet>();
   inlet.next_id = state.size();
   for (std::uint64_t id : props.id) inlet.next_id = std::max(inlet.next_id, id + 1);
@@ -107,6 +110,16 @@ void Simulation::build_world(const Params& p) {
   info_.wall_contacts = walls.count() > 0;
   info_.inlet = inlet.enabled;
   info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
+  info_.dem = state.size() > 0 || inlet.enabled;
+  if (!info_.dem && !info_.gas)
+    p.fail("scene.duration", "nothing to simulate: no particles, no inlet and gas.model = \"none\"");
+  if (info_.gas && info_.dem) {
+    const double ratio = world_.get<GasSolverSettings>().dt / settings.dt;
+    info_.dem_steps_per_gas_step = std::uint64_t(std::llround(ratio));
+    if (info_.dem_steps_per_gas_step == 0 || std::abs(ratio - double(info_.dem_steps_per_gas_step)) > 1e-6 * ratio)
+      p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
+                                   world_.get<GasSolverSettings>().dt, settings.dt));
+  }
   settings.skin_ratio = p.real("dem.skin_ratio");
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
 
@@ -236,7 +249,61 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   }
 }
 
+void Simulation::build_gas(const Params& p) {
+  const std::string model = p.text("gas.model");
+  info_.gas = model != "none";
+  info_.model = model == "none" ? "dem" : model;
+  if (!info_.gas) return;
+  const auto& walls = world_.get<Walls>();
+  if (!walls.pipe) p.fail("gas.model", "a gas phase needs a pipe (geometry.*)");
+  GasSolverSettings& s = world_.get<GasSolverSettings>();
+  s.model = model == "traditional" ? GasModel::traditional : GasModel::simplified;
+  s.density = p.real("gas.density");
+  s.viscosity = p.real("gas.viscosity");
+  s.inlet_velocity = p.real("gas.inlet_velocity");
+  s.dt = p.real("gas.dt");
+  s.cell_size = p.real("gas.cell_size");
+  s.turbulence = p.text("gas.turbulence") == "laminar" ? TurbulenceModel::laminar
+                                                        : TurbulenceModel::mixing_length;
+  s.inlet_profile = p.text("gas.inlet_profile") == "developed" ? InletProfile::developed
+                                                                : InletProfile::uniform;
+  s.tolerance = p.real("gas.tolerance");
+  s.max_iterations = int(p.integer("gas.max_iterations"));
+  s.gravity = p.vec3("scene.gravity");
+  if (s.cell_size > 0.5 * walls.pipe->radius)
+    p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m", s.cell_size,
+                                        0.5 * walls.pipe->radius));
+  if (s.dt > info_.duration)
+    p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dt, info_.duration));
+  try {
+    GasPhase phase = make_gas_phase(*walls.pipe, s);
+    world_.get<FluidGrid>() = std::move(phase.grid);
+    world_.get<FluidCells>() = std::move(phase.cells);
+    world_.get<GasWorkspace>() = std::move(phase.work);
+    world_.get<PressureSolverState>() = std::move(phase.pressure);
+  } catch (const std::invalid_argument& e) {
+    p.fail("gas.model", e.what());
+  }
+  // Pressure-drop stations: one diameter inside the inlet and one before the outlet.
+  GasMonitor& m = world_.get<GasMonitor>();
+  const PipeSystem& pipe = *walls.pipe;
+  const double d = 2.0 * pipe.radius;
+  m.upstream_point = centreline_at(pipe, d).point;
+  m.downstream_point = centreline_at(pipe, pipe.total_length - d).point;
+  m.station_distance = pipe.total_length - 2.0 * d;
+}
+
 void Simulation::build_stages() {
+  if (info_.gas) {
+    gas_.add(system_node<&gas_boundary>("gas_boundary"));
+    gas_.add(system_node<&gas_turbulence_system>("gas_turbulence"));
+    gas_.add(system_node<&gas_predictor>("gas_momentum_predictor"));
+    gas_.add(system_node<&gas_pressure>("gas_pressure_solve"));
+    gas_.add(system_node<&gas_correction>("gas_velocity_correction"));
+    gas_.add(system_node<&gas_finish_step>("gas_finish_step"));
+    gas_.build(world_, profiler_);
+  }
+  if (!info_.dem) return; // gas-only scene: no DEM systems at all
   // Contact forces at t = 0, so the first half kick sees them.
   if (info_.wall_contacts) setup_.add(system_node<&wall_contact>("wall_contact"));
   if (info_.pair_contacts) {
@@ -310,38 +377,74 @@ bool Simulation::advance(std::uint64_t steps, bool sequential) {
   return true;
 }
 
+bool Simulation::advance_tick(bool sequential) {
+  if (!info_.gas) return advance(1, sequential);
+  auto& clock = world_.get<SimClock>();
+  clock.gas_step += 1;
+  clock.time = double(clock.gas_step) * world_.get<GasSolverSettings>().dt;
+  sequential ? gas_.run_sequential() : gas_.run();
+  if (world_.get<GasMonitor>().non_finite > 0) {
+    world_.get<Diagnostics>().fatal = true;
+    return false;
+  }
+  return info_.dem ? advance(info_.dem_steps_per_gas_step, sequential) : true;
+}
+
+double Simulation::tick_seconds() const {
+  return info_.gas ? world_.get<GasSolverSettings>().dt : world_.get<DemSettings>().dt;
+}
+
 RunResult Simulation::run(const RunOptions& options) {
   RunResult result;
-  const auto& settings = world_.get<DemSettings>();
   auto& clock = world_.get<SimClock>();
   auto& diagnostics = world_.get<Diagnostics>();
-  const std::uint64_t steps = std::uint64_t(std::llround(info_.duration / settings.dt));
+  const double tick = tick_seconds();
+  const std::uint64_t steps = std::uint64_t(std::llround(info_.duration / tick));
   const std::uint64_t snapshot_every =
       info_.snapshot_interval > 0
-          ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(info_.snapshot_interval / settings.dt)))
+          ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(info_.snapshot_interval / tick)))
           : 0;
+  FluidOutputSeries gas_series;
+  gas_series.dir = options.out_dir;
+  auto write_gas = [&] {
+    if (info_.gas && !options.out_dir.empty())
+      write_fluid_output(world_.get<FluidGrid>(), world_.get<FluidCells>(), clock.time, gas_series);
+  };
   std::unique_ptr<SnapshotWriter> snapshots;
   if (!options.out_dir.empty()) {
     std::filesystem::create_directories(options.out_dir);
     std::filesystem::remove(options.out_dir + "/summary.json");
-    snapshots = std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
-    snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
+    if (info_.dem) {
+      snapshots = std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
+      snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
+    }
+    write_gas();
   }
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
   for (std::uint64_t k = 1; k <= steps; ++k) {
-    const bool ok = advance(1, options.sequential);
+    const bool ok = advance_tick(options.sequential);
     result.steps = k;
     if (!ok) {
-      const auto& e = diagnostics.events.back();
-      result.failure = fmt::format(
-          "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
-          "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
-          e.particle_id, e.step, e.time);
+      if (world_.get<GasMonitor>().non_finite > 0) {
+        result.failure = fmt::format(
+            "non-finite gas velocity at t = {:.6g} s (max CFL {:.3g}); reduce gas.dt or refine "
+            "nothing else until the CFL is below the sub-stepping limit",
+            clock.time, world_.get<GasMonitor>().max_cfl);
+      } else {
+        const auto& e = diagnostics.events.back();
+        result.failure = fmt::format(
+            "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
+            "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
+            e.particle_id, e.step, e.time);
+      }
       break;
     }
-    if (snapshots && ((snapshot_every && k % snapshot_every == 0) || k == steps))
-      snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
+    if ((snapshot_every && k % snapshot_every == 0) || k == steps) {
+      if (snapshots)
+        snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
+      write_gas();
+    }
     progress.update(clock.time, k);
   }
   progress.finish();
@@ -353,7 +456,7 @@ RunResult Simulation::run(const RunOptions& options) {
     result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
     if (options.plots && !world_.get<ProbeSet>().probes.empty())
       plot_probes(options.out_dir, info_.name);
-    if (result.completed) snapshots->finish();
+    if (result.completed && snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed
     write_json_atomically(options.out_dir + "/summary.json", result.summary);
   }

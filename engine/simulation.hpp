@@ -21,6 +21,10 @@ struct SceneInfo {
   bool wall_contacts = false;
   bool monitor = false;
   bool inlet = false;
+  bool dem = false; // particles or an inlet: DEM stages are built
+  bool gas = false; // gas.model != "none"
+  std::string model = "dem";
+  std::uint64_t dem_steps_per_gas_step = 0;
 };
 
 struct RunOptions {
@@ -48,6 +52,10 @@ public:
   RunResult run(const RunOptions& options);
   // Advances `steps` DEM steps without outputs (tests, studies); false on fatal trouble.
   bool advance(std::uint64_t steps, bool sequential = false);
+  // One tick of the run loop: a DEM step, or (with gas) a gas step and its DEM sub-steps.
+  bool advance_tick(bool sequential = false);
+  double tick_seconds() const;
+  const Stage& gas_stage() const { return gas_; }
   const SceneInfo& info() const { return info_; }
   World& world() { return world_; }
   const World& world() const { return world_; }
@@ -65,10 +73,11 @@ private:
   std::string resolved_config_;
   World world_;
   Profiler profiler_;
-  Stage setup_{"setup"}, step_{"dem_step"};
+  Stage setup_{"setup"}, step_{"dem_step"}, gas_{"gas_step"};
   bool set_up_ = false;
   void build_world(const Params& params);
   void build_stages();
+  void build_gas(const Params& params);
   void build_pipe_and_inlet(const Params& params, std::uint16_t wall_material,
                             std::uint16_t particle_material);
 };

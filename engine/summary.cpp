@@ -70,9 +70,51 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                                    ts.reason, ts.recommended_dt));
   if (!result.failure.empty()) warnings.push_back(result.failure);
   const auto& info = sim.info();
+  json gas;
+  if (info.gas) {
+    const auto& m = w.get<GasMonitor>();
+    const auto& grid = w.get<FluidGrid>();
+    const auto& gs = w.get<GasSolverSettings>();
+    // Pressure drop: mean over the last fifth of the run (steady state), and its spread.
+    double mean = 0, lo = 1e300, hi = -1e300;
+    std::size_t from = m.pressure_drop.size() - m.pressure_drop.size() / 5, count = 0;
+    for (std::size_t k = from; k < m.pressure_drop.size(); ++k, ++count) {
+      mean += m.pressure_drop[k];
+      lo = std::min(lo, m.pressure_drop[k]);
+      hi = std::max(hi, m.pressure_drop[k]);
+    }
+    mean = count ? mean / double(count) : 0.0;
+    gas = json{{"model", info.model},
+               {"cells", grid.n_fluid},
+               {"cell_size", grid.h},
+               {"dt", gs.dt},
+               {"steps", m.steps},
+               {"dem_steps_per_gas_step", info.dem_steps_per_gas_step},
+               {"poisson_iterations_mean", m.steps ? double(m.poisson_iterations) / double(m.steps) : 0.0},
+               {"poisson_iterations_max", m.max_poisson_iterations},
+               {"poisson_residual_max", m.max_poisson_residual},
+               {"poisson_residual_last", m.last.poisson_residual},
+               {"cfl_max", m.max_cfl},
+               {"convective_substeps_max", m.max_convective_substeps},
+               {"mass_imbalance_max", m.max_mass_imbalance},
+               {"divergence_max", m.max_divergence},
+               {"inlet_flux_last", m.last.inlet_flux},
+               {"outlet_flux_last", m.last.outlet_flux},
+               {"pressure_drop_Pa", mean},
+               {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
+               {"pressure_drop_stations_m", m.station_distance}};
+    if (m.max_cfl > 1.0)
+      warnings.push_back(fmt::format("gas CFL reached {:.3g}: convection was sub-stepped ({} sub-steps "
+                                     "at most); a smaller gas.dt avoids the extra passes",
+                                     m.max_cfl, m.max_convective_substeps));
+    if (m.max_mass_imbalance > 1e-3)
+      warnings.push_back(fmt::format("gas outlet flow differed from the inlet flow by {:.3g} % at "
+                                     "some step; tighten gas.tolerance",
+                                     100.0 * m.max_mass_imbalance));
+  }
   return json{{"scene", info.name},
               {"scene_file", info.file},
-              {"model", "dem"},
+              {"model", info.model},
               {"status", result.completed ? "completed" : "failed"},
               {"threads", options.threads},
               {"steps", result.steps},
@@ -90,6 +132,7 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                 {"events", events},
                 {"warnings", warnings}}},
               {"metrics", sim.metrics()},
+              {"gas", gas},
               {"timestep",
                ts.verdict.empty()
                    ? nlohmann::json()

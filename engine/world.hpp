@@ -4,6 +4,8 @@
 #pragma once
 #include "components/contacts.hpp"
 #include "components/diagnostics.hpp"
+#include "components/fluid_cells.hpp"
+#include "components/gas_monitor.hpp"
 #include "components/materials.hpp"
 #include "components/particles.hpp"
 #include "components/population.hpp"
@@ -19,13 +21,16 @@ namespace elbow {
 using ComponentTypes =
     std::tuple<ParticleState, ParticleProperties, WallForces, ContactForces, FluidForces,
                WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, SimClock,
-               Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet>;
+               Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, FluidGrid,
+               FluidCells, GasWorkspace, PressureSolverState, GasSolverSettings, GasMonitor>;
 
 inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
     "ParticleState", "ParticleProperties", "WallForces",   "ContactForces",
     "FluidForces",   "WallContacts",       "NeighbourList", "Walls",
     "MaterialTable", "DemSettings",        "SimClock",      "Diagnostics",
-    "ImpactMonitor", "Inlet",              "ParticleCounts", "ProbeSet"};
+    "ImpactMonitor", "Inlet",              "ParticleCounts", "ProbeSet",
+    "FluidGrid",     "FluidCells",         "GasWorkspace",   "PressureSolverState",
+    "GasSolverSettings", "GasMonitor"};
 
 template <class T, class Tuple>
 struct tuple_index;
