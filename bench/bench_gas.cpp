@@ -49,7 +49,7 @@ Totals run(const FluidGrid& g, const GasSolverSettings& s, FluidCells& c, GasWor
 
 void print(const char* label, const Totals& t, int steps, std::size_t cells) {
   const double ms = 1e3 * t.wall / steps;
-  std::printf("%-10s %8.2f ms/step  %6.3f us/cell-step  Poisson it %.2f/step  (max CFL %.2f, "
+  std::printf("%s: %8.2f ms/step  %6.3f us/cell-step  Poisson it %.2f/step  (max CFL %.2f, "
               "convective sweeps %d, worst |dQ|/Q %.1e, worst residual %.1e)\n",
               label, ms, 1e6 * t.wall / (double(steps) * cells), double(t.iterations) / steps,
               t.max_cfl, t.max_passes, t.worst_mass, t.worst_residual);
@@ -117,6 +117,18 @@ int main(int argc, char** argv) {
   const bool same = std::memcmp(c1.u.x.data(), c2.u.x.data(), c1.u.x.size() * 8) == 0 &&
                     std::memcmp(c1.u.z.data(), c2.u.z.data(), c1.u.z.size() * 8) == 0 &&
                     std::memcmp(c1.p.data(), c2.p.data(), c1.p.size() * 8) == 0;
+  {
+    // the traditional model (eps_g field, re-assembled Poisson weights every step) from the
+    // same state, 1 thread, eps_g = 1 (its cost does not depend on the values)
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+    GasSolverSettings st = s;
+    st.model = GasModel::traditional;
+    FluidCells c3 = gas.cells;
+    GasWorkspace w3 = gas.work;
+    PressureSolverState p3 = gas.pressure;
+    const Totals t3 = run(g, st, c3, w3, p3, steps);
+    print("1 thread, traditional model", t3, steps, g.n_fluid);
+  }
   std::printf("2-thread speedup %.2fx; 1- and 2-thread fields bitwise identical: %s\n",
               t1.wall / t2.wall, same ? "yes" : "NO");
   std::printf("target: <= 1.3 us per fluid cell per gas step on one core (%s), 2 threads >= "

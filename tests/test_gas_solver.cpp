@@ -328,3 +328,34 @@ TEST_CASE("gas settings: scene-key values round-trip") {
   CHECK(!turbulence_model_from_string("k-epsilon"));
   CHECK(!inlet_profile_from_string("parabolic"));
 }
+
+TEST_CASE("gas: gravity only adds the hydrostatic pressure rho g dz") {
+  // Reference: constant-density flow, so rho g is balanced by a hydrostatic pressure and
+  // the velocity does not change. Vertical 0.2 m pipe (upward flow), 100 steps.
+  PipeSegmentSpec leg;
+  leg.length = 0.2;
+  const PipeSystem pipe = build_pipe(kD, Vec3(0, 0, 0), Vec3(0, 0, 1), {leg}, 0);
+  GasSolverSettings s;
+  s.inlet_velocity = 5.0;
+  s.inlet_profile = InletProfile::developed;
+  auto run = [&](double g) {
+    GasSolverSettings t = s;
+    t.gravity = Vec3(0, 0, -g);
+    GasPhase gas = make_gas_phase(pipe, t);
+    for (int n = 0; n < 100; ++n)
+      gas_step(gas.grid, t, gas.cells, gas.work, gas.pressure);
+    return gas;
+  };
+  const GasPhase a = run(0.0), b = run(9.81);
+  const FluidGrid& g = a.grid;
+  double du = 0, dp_err = 0;
+  const double z_out = g.origin[2] + (g.ck[g.outlet_cell[0]] + 0.5) * g.h; // ghost centre
+  for (std::size_t q = 0; q < g.n_fluid; ++q) {
+    du = std::max(du, std::abs(a.cells.u.z[q] - b.cells.u.z[q]));
+    const double z = g.origin[2] + (g.ck[q] + 0.5) * g.h;
+    const double hydro = s.density * 9.81 * (z_out - z);
+    dp_err = std::max(dp_err, std::abs(b.cells.p[q] - a.cells.p[q] - hydro));
+  }
+  CHECK(du < 1e-3 * s.inlet_velocity);
+  CHECK(dp_err < 0.01 * s.density * 9.81 * 0.2); // within 1 % of the hydrostatic head
+}

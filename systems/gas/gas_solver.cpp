@@ -393,8 +393,17 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
         for (std::size_t c = b; c < e; ++c) {
           const auto fk = FaceKind(grid.face[a][c]);
           if (!grid.active[a][c]) {
-            // open faces whose centre is in the wall carry no momentum of their own
-            out[c] = (fk == FaceKind::interior || fk == FaceKind::outlet) ? 0.0 : phi[c];
+            // open faces whose centre is in the wall carry no momentum of their own: they
+            // start from rest and feel only the body forces (so that a hydrostatic balance
+            // stays exact); the projection gives them their velocity
+            if (fk == FaceKind::interior || fk == FaceKind::outlet) {
+              const std::int32_t m = grid.nb[dir_minus(a)][c];
+              const double ef = trad ? 0.5 * (cells.eps_g[c] + cells.eps_g[m]) : 1.0;
+              const double Sf = 0.5 * (Sa[c] + Sa[m]);
+              out[c] = sub == 0 ? dt * (ga - Sf / (ef * rho)) : phi[c];
+            } else {
+              out[c] = phi[c];
+            }
             continue;
           }
           const double pc = phi[c];
