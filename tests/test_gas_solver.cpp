@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <doctest/doctest.h>
+#include <stdexcept>
 #include <tbb/global_control.h>
 
 using namespace elbow;
@@ -106,6 +107,42 @@ TEST_CASE("gas grid: cut cells of the H-V bend from the shared geometry") {
   const double volume = M_PI * kR * kR * (1.5 + 0.05 * M_PI / 2);
   CHECK(g.fluid_volume == doctest::Approx(volume).epsilon(0.005));
   CHECK(g.walls.size() > 0);
+}
+
+TEST_CASE("gas grid: V-H and H-H bends (other axis pairs) and a rejected oblique inlet") {
+  // V-H: vertical upward inlet turning horizontal; H-H: bend in the horizontal plane.
+  struct Case {
+    Vec3 axis, turn;
+  };
+  for (const Case& k : {Case{Vec3(0, 0, 1), Vec3(1, 0, 0)}, Case{Vec3(1, 0, 0), Vec3(0, 1, 0)}}) {
+    std::vector<PipeSegmentSpec> p(3);
+    p[0].length = 0.1;
+    p[1].kind = PipeSegmentSpec::Kind::bend;
+    p[1].bend_radius = 0.05;
+    p[1].angle = M_PI / 2;
+    p[1].turn = k.turn;
+    p[2].length = 0.2;
+    const PipeSystem pipe = build_pipe(kD, Vec3(0, 0, 0), k.axis, p, 0);
+    const FluidGrid g = build_fluid_grid(pipe, FluidGridOptions{});
+    CHECK(g.inlet_axis == (k.axis.z() != 0 ? 2 : 0));
+    CHECK(g.outlet_axis == (k.turn.x() != 0 ? 0 : 1));
+    CHECK(g.inlet_area == doctest::Approx(M_PI * kR * kR).epsilon(0.002));
+    CHECK(g.outlet_area == doctest::Approx(M_PI * kR * kR).epsilon(0.002));
+    CHECK(g.fluid_volume ==
+          doctest::Approx(M_PI * kR * kR * (0.3 + 0.05 * M_PI / 2)).epsilon(0.005));
+    GasSolverSettings s;
+    GasPhase gas{g, {}, {}, {}};
+    init_fluid_cells(gas.grid, s, gas.cells);
+    init_pressure_solver(gas.grid, gas.pressure);
+    for (int n = 0; n < 5; ++n) {
+      const GasStepReport r = gas_step(gas.grid, s, gas.cells, gas.work, gas.pressure);
+      CHECK(std::abs(r.outlet_flux - r.inlet_flux) < 1e-3 * r.inlet_flux);
+    }
+  }
+  PipeSegmentSpec leg;
+  leg.length = 0.2;
+  const PipeSystem oblique = build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 1, 0).normalized(), {leg}, 0);
+  CHECK_THROWS_AS(build_fluid_grid(oblique, FluidGridOptions{}), std::invalid_argument);
 }
 
 TEST_CASE("gas: laminar pipe flow at Re = 100 against Poiseuille (10 cells per diameter)") {
