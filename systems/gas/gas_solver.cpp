@@ -421,13 +421,15 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
           } else {
             // wall data of this unknown
             bool wf = false;
-            double cw_per_n = 0; // u_tau^2 / (|u_t| h): wall-function coefficient per |n_d|
+            double cw_per_n = 0;    // u_tau^2 / (|u_t| h): wall-function coefficient per |n_d|
+            double wall_area = 0;   // sum of |n_d| over the wall crossings (projected area / h^2)
+            Vec3 Uo = Vec3::Zero(); // the other two velocity components at this face
             if (wall_fn) {
               const double ut0 = comp(w.adv[0], a)[c], ut1 = comp(w.adv[1], a)[c];
-              Vec3 U;
+              Uo[(a + 1) % 3] = ut0;
+              Uo[(a + 2) % 3] = ut1;
+              Vec3 U = Uo;
               U[a] = comp(u, a)[c];
-              U[(a + 1) % 3] = ut0;
-              U[(a + 2) % 3] = ut1;
               const Vec3 nrm = grid.walls.normal.get(wl);
               const Vec3 Ut = U - U.dot(nrm) * nrm;
               const double sp = Ut.norm();
@@ -459,7 +461,7 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
                 e_ += 0.5 * (nuc + nf[qp]) * (phi[qp] - pc) / hp;
               else if (thp > 0) {
                 if (wf)
-                  i_ += cw_per_n * std::abs(nrm[d]) * h * ef;
+                  wall_area += std::abs(nrm[d]);
                 else
                   i_ += nuc / hp;
               }
@@ -467,12 +469,19 @@ PredictorReport gas_momentum_predictor(const FluidGrid& grid, const GasSolverSet
                 e_ += 0.5 * (nuc + nf[qm]) * (phi[qm] - pc) / hm;
               else if (thm > 0) {
                 if (wf)
-                  i_ += cw_per_n * std::abs(nrm[d]) * h * ef;
+                  wall_area += std::abs(nrm[d]);
                 else
                   i_ += nuc / hm;
               }
               expl += fac * e_;
               impl += fac * i_;
+            }
+            if (wf && wall_area > 0) {
+              // wall stress along the tangential velocity only: F_a = -c A (u_t)_a with
+              // (u_t)_a = u_a (1 - n_a^2) - n_a sum_{d != a} u_d n_d; the u_a part implicit
+              const double cA = cw_per_n * wall_area * ef;
+              impl += cA * (1.0 - nrm[a] * nrm[a]);
+              expl += cA * nrm[a] * (Uo.dot(nrm));
             }
           }
           const double Sf = m >= 0 ? 0.5 * (Sa[c] + Sa[m]) : Sa[c];
