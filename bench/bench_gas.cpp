@@ -6,6 +6,7 @@
 // from the same state; the two runs are also checked to be bitwise identical.
 //
 //   bench_gas [steps = 100] [warmup_steps = 300]
+// (bench_gas 100 2000 also shows the 1 s stability run at the paper's CFL on the full grid)
 #include "components/pipe_geometry.hpp"
 #include "systems/gas/gas_solver.hpp"
 #include <chrono>
@@ -96,8 +97,15 @@ int main(int argc, char** argv) {
   {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
     const Totals w = run(g, s, gas.cells, gas.work, gas.pressure, warmup);
-    std::printf("warm-up: %d steps (%.3f s simulated), %.2f Poisson it/step\n", warmup,
-                warmup * s.dt, double(w.iterations) / std::max(warmup, 1));
+    double umax = 0;
+    for (std::size_t q = 0; q < g.n_cells; ++q)
+      umax = std::max({umax, std::abs(gas.cells.u.x[q]), std::abs(gas.cells.u.y[q]),
+                       std::abs(gas.cells.u.z[q])});
+    std::printf("warm-up: %d steps (%.3f s simulated), %.2f Poisson it/step, max CFL %.2f, "
+                "worst |dQ|/Q %.1e, worst residual %.1e, final |u|max %.1f m/s, pressure "
+                "drop %.1f Pa\n",
+                warmup, warmup * s.dt, double(w.iterations) / std::max(warmup, 1), w.max_cfl,
+                w.worst_mass, w.worst_residual, umax, gas_inlet_pressure(g, gas.cells));
   }
   // identical starting states for both thread counts
   FluidCells c1 = gas.cells, c2 = gas.cells;
