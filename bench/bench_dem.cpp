@@ -5,6 +5,7 @@
 //                 then N steps are timed from that state;
 //   dense box:    20,000 particles settling in a closed box, N steps.
 // usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] [--skip-box]
+//                  [--reuse-fill] [--set key=value]...
 #include "engine/simulation.hpp"
 #include "engine/snapshot_writer.hpp"
 #include <chrono>
@@ -56,15 +57,19 @@ void report(const std::string& name, const Timing& one, const Timing& two) {
 
 int main(int argc, char** argv) {
   std::uint64_t steps_bend = 4000, steps_box = 20000;
-  bool bend = true, box = true;
+  std::vector<std::string> extra; // --set overrides for the timed runs
+  bool bend = true, box = true, reuse_fill = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--steps-bend" && a + 1 < argc) steps_bend = std::stoull(argv[++a]);
     else if (arg == "--steps-box" && a + 1 < argc) steps_box = std::stoull(argv[++a]);
     else if (arg == "--skip-bend") bend = false;
     else if (arg == "--skip-box") box = false;
+    else if (arg == "--reuse-fill") reuse_fill = true;
+    else if (arg == "--set" && a + 1 < argc) extra.push_back(argv[++a]);
     else {
-      fmt::print(stderr, "usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] [--skip-box]\n");
+      fmt::print(stderr, "usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] "
+                         "[--skip-box] [--reuse-fill] [--set key=value]...\n");
       return 2;
     }
   }
@@ -76,7 +81,7 @@ int main(int argc, char** argv) {
       // Fill the pipe: run the dry H-V scene to 1 s once (2 threads), keep its last snapshot.
       const std::string scene = src + "/scenes/hv_bend_dry.toml";
       const std::string fill_dir = (work / "hv_fill").string();
-      {
+      if (!(reuse_fill && std::filesystem::exists(fill_dir + "/particles.h5"))) {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
         Simulation fill(Params::load(scene, {"output.snapshot_interval=0"}));
         RunOptions o;
@@ -88,8 +93,9 @@ int main(int argc, char** argv) {
                    fill.world().get<ParticleState>().size(), r.wall_seconds);
       }
       // Start from that state (contact history restarts from zero), inlet still on.
-      const std::vector<std::string> set = {"particles.file=\"" + fill_dir + "/particles.h5\"",
-                                            "scene.duration=10"};
+      std::vector<std::string> set = {"particles.file=\"" + fill_dir + "/particles.h5\"",
+                                      "scene.duration=10"};
+      set.insert(set.end(), extra.begin(), extra.end());
       report("dry H-V bend", time_steps(scene, set, 1, steps_bend), time_steps(scene, set, 2, steps_bend));
     }
     if (box) {
@@ -99,7 +105,8 @@ int main(int argc, char** argv) {
       std::filesystem::copy_file(src + "/bench/dense_box.toml", work / "dense_box.toml",
                                  std::filesystem::copy_options::overwrite_existing);
       const std::string scene = (work / "dense_box.toml").string();
-      const std::vector<std::string> set = {"scene.duration=10"};
+      std::vector<std::string> set = {"scene.duration=10"};
+      set.insert(set.end(), extra.begin(), extra.end());
       report("dense box, 20,000 particles", time_steps(scene, set, 1, steps_box),
              time_steps(scene, set, 2, steps_box));
     }

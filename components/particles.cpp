@@ -16,7 +16,6 @@ void append_particle(ParticleState& state, ParticleProperties& props, std::uint6
   props.inertia.push_back(0.4 * mass * radius * radius);
   props.material.push_back(material);
   props.id.push_back(id);
-  ++props.version;
 }
 
 namespace {

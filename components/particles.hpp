@@ -23,7 +23,8 @@ struct ParticleProperties {
   std::vector<double> inertia;     // kg m^2, 2/5 m R^2
   std::vector<std::uint16_t> material;
   std::vector<std::uint64_t> id;
-  // Bumped whenever particles are added, removed or reordered (invalidates slot lists).
+  // Bumped whenever particles are removed or reordered (slots of existing particles
+  // change). Appending keeps existing slots and does not bump it.
   std::uint64_t version = 0;
   std::size_t size() const { return radius.size(); }
 };

@@ -13,16 +13,86 @@ struct Cell {
   bool operator==(const Cell&) const = default;
 };
 
+// The 13 neighbour cells "after" a cell in (z, y, x) order.
+constexpr std::int64_t half_stencil[13][3] = {
+    {1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
+    {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},   {1, 1, 1}};
+
 std::uint64_t cell_hash(const Cell& c) {
   return (std::uint64_t(c.x) * 73856093ULL) ^ (std::uint64_t(c.y) * 19349663ULL) ^
          (std::uint64_t(c.z) * 83492791ULL);
 }
 
+// CSR of each particle's entries, ordered by partner id.
+void build_particle_index(std::size_t n, NeighbourList& list) {
+  const std::size_t m = list.size();
+  list.particle_offsets.assign(n + 1, 0);
+  for (std::size_t e = 0; e < m; ++e) {
+    ++list.particle_offsets[list.i[e] + 1];
+    ++list.particle_offsets[list.j[e] + 1];
+  }
+  for (std::size_t p = 0; p < n; ++p) list.particle_offsets[p + 1] += list.particle_offsets[p];
+  list.particle_entries.resize(2 * m);
+  std::vector<std::uint32_t> fill(list.particle_offsets.begin(), list.particle_offsets.end() - 1);
+  for (std::size_t e = 0; e < m; ++e) {
+    list.particle_entries[fill[list.i[e]]++] = std::uint32_t(e);
+    list.particle_entries[fill[list.j[e]]++] = std::uint32_t(e);
+  }
+  for_each_slot(n, [&](std::size_t p) {
+    auto partner = [&](std::uint32_t e) { return list.i[e] == p ? list.id_j[e] : list.id_i[e]; };
+    std::sort(list.particle_entries.begin() + list.particle_offsets[p],
+              list.particle_entries.begin() + list.particle_offsets[p + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return partner(a) < partner(b); });
+  });
+}
+
+// Appends entries for pairs (p, q), oriented by id, with no history.
+void append_entries(const ParticleProperties& props,
+                    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs,
+                    NeighbourList& list) {
+  for (auto [a, b] : pairs) {
+    if (props.id[a] > props.id[b]) std::swap(a, b); // orient by id
+    list.i.push_back(a);
+    list.j.push_back(b);
+    list.id_i.push_back(props.id[a]);
+    list.id_j.push_back(props.id[b]);
+    list.tangential.push_back(Vec3::Zero());
+    list.overlap.push_back(-1.0);
+    list.normal_force.push_back(0.0);
+    list.force_on_i.push_back(Vec3::Zero());
+    list.torque_on_i.push_back(Vec3::Zero());
+    list.torque_on_j.push_back(Vec3::Zero());
+  }
+}
+
+// Particles appended since the last build (slots unchanged): list their pairs by a
+// direct search against every particle (a handful of new particles per step). The
+// cut-off uses twice the skin: an old particle may already have moved skin/2 one way
+// since the build and may move skin/2 the other way before the next one.
+void extend_with_new_particles(const ParticleState& state, const ParticleProperties& props,
+                               NeighbourList& list) {
+  const std::size_t old_n = list.reference_position.size(), n = state.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t p = old_n; p < n; ++p) {
+    const Vec3 xp = state.position.get(p);
+    for (std::size_t q = 0; q < p; ++q) {
+      const double reach = props.radius[p] + props.radius[q] + 2.0 * list.skin;
+      if ((state.position.get(q) - xp).squaredNorm() < reach * reach)
+        pairs.emplace_back(std::uint32_t(q), std::uint32_t(p));
+    }
+    list.reference_position.push_back(xp);
+  }
+  append_entries(props, pairs, list);
+  build_particle_index(n, list);
+  ++list.extensions;
+}
+
 bool list_still_valid(const ParticleState& state, const ParticleProperties& props,
                       const NeighbourList& list) {
-  if (list.built_for_version != props.version || list.reference_position.size() != state.size())
+  if (list.built_for_version != props.version || list.reference_position.size() > state.size() ||
+      list.builds == 0)
     return false;
-  const std::size_t n = state.size();
+  const std::size_t n = list.reference_position.size(); // appended particles are checked later
   // Max displacement: a max is the same whatever the split, so this is deterministic.
   const double max_sq = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, n, 4096), 0.0,
@@ -45,10 +115,14 @@ bool list_still_valid(const ParticleState& state, const ParticleProperties& prop
 void broadphase(const ParticleState& state, const ParticleProperties& props,
                 const DemSettings& settings, NeighbourList& list) {
   const std::size_t n = state.size();
-  if (list_still_valid(state, props, list)) return;
+  if (list_still_valid(state, props, list)) {
+    if (list.reference_position.size() < n) extend_with_new_particles(state, props, list);
+    return;
+  }
 
   NeighbourList fresh;
   fresh.builds = list.builds + 1;
+  fresh.extensions = list.extensions;
   fresh.built_for_version = props.version;
   fresh.reference_position = state.position;
   const double r_max = n ? *std::max_element(props.radius.begin(), props.radius.end()) : 0.0;
@@ -85,21 +159,24 @@ void broadphase(const ParticleState& state, const ParticleProperties& props,
           auto& out = found[c];
           for (std::size_t p = c * chunk; p < std::min(n, (c + 1) * chunk); ++p) {
             const double xp = state.position.x[p], yp = state.position.y[p], zp = state.position.z[p];
-            for (std::int64_t dx = -1; dx <= 1; ++dx)
-              for (std::int64_t dy = -1; dy <= 1; ++dy)
-                for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            // Half stencil: the own cell (partners with a larger slot) and the 13 cells
+            // "after" it, so each pair is found once.
+            for (int s = 0; s < 14; ++s) {
+                  const std::int64_t dx = s == 0 ? 0 : half_stencil[s - 1][0];
+                  const std::int64_t dy = s == 0 ? 0 : half_stencil[s - 1][1];
+                  const std::int64_t dz = s == 0 ? 0 : half_stencil[s - 1][2];
                   const Cell nc{cell[p].x + dx, cell[p].y + dy, cell[p].z + dz};
                   const std::uint64_t b = cell_hash(nc) & mask;
                   for (std::uint32_t k = start[b]; k < start[b + 1]; ++k) {
                     const std::uint32_t q = sorted[k];
-                    if (q <= p || !(cell[q] == nc)) continue;
+                    if ((s == 0 && q <= p) || !(cell[q] == nc)) continue;
                     const double reach = props.radius[p] + props.radius[q] + fresh.skin;
                     const double ex = state.position.x[q] - xp, ey = state.position.y[q] - yp,
                                  ez = state.position.z[q] - zp;
                     if (ex * ex + ey * ey + ez * ez < reach * reach)
-                      out.emplace_back(std::uint32_t(p), q);
+                      out.emplace_back(std::min(std::uint32_t(p), q), std::max(std::uint32_t(p), q));
                   }
-                }
+            }
           }
           std::sort(out.begin(), out.end());
         },
@@ -148,27 +225,7 @@ void broadphase(const ParticleState& state, const ParticleProperties& props,
     });
   }
 
-  // CSR of each particle's entries, ordered by partner id.
-  fresh.particle_offsets.assign(n + 1, 0);
-  for (std::size_t e = 0; e < m; ++e) {
-    ++fresh.particle_offsets[fresh.i[e] + 1];
-    ++fresh.particle_offsets[fresh.j[e] + 1];
-  }
-  for (std::size_t p = 0; p < n; ++p) fresh.particle_offsets[p + 1] += fresh.particle_offsets[p];
-  fresh.particle_entries.resize(2 * m);
-  {
-    std::vector<std::uint32_t> fill(fresh.particle_offsets.begin(), fresh.particle_offsets.end() - 1);
-    for (std::size_t e = 0; e < m; ++e) {
-      fresh.particle_entries[fill[fresh.i[e]]++] = std::uint32_t(e);
-      fresh.particle_entries[fill[fresh.j[e]]++] = std::uint32_t(e);
-    }
-  }
-  for_each_slot(n, [&](std::size_t p) {
-    auto partner = [&](std::uint32_t e) { return fresh.i[e] == p ? fresh.id_j[e] : fresh.id_i[e]; };
-    std::sort(fresh.particle_entries.begin() + fresh.particle_offsets[p],
-              fresh.particle_entries.begin() + fresh.particle_offsets[p + 1],
-              [&](std::uint32_t a, std::uint32_t b) { return partner(a) < partner(b); });
-  });
+  build_particle_index(n, fresh);
   list = std::move(fresh);
 }
 
