@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <tbb/global_control.h>
 
 using namespace elbow;
@@ -21,6 +22,7 @@ using namespace elbow;
 namespace {
 
 struct Totals {
+  double cpu = 0; // process CPU time (all threads), s
   double wall = 0, boundary = 0, turbulence = 0, predictor = 0, pressure = 0, correction = 0;
   long iterations = 0;
   double max_cfl = 0, worst_mass = 0, worst_residual = 0;
@@ -30,6 +32,7 @@ struct Totals {
 Totals run(const FluidGrid& g, const GasSolverSettings& s, FluidCells& c, GasWorkspace& w,
            PressureSolverState& p, int steps) {
   Totals t;
+  const std::clock_t c0 = std::clock();
   for (int n = 0; n < steps; ++n) {
     const auto t0 = std::chrono::steady_clock::now();
     const GasStepReport r = gas_step(g, s, c, w, p);
@@ -45,6 +48,7 @@ Totals run(const FluidGrid& g, const GasSolverSettings& s, FluidCells& c, GasWor
     t.worst_mass = std::max(t.worst_mass, std::abs(r.outlet_flux - r.inlet_flux) / r.inlet_flux);
     t.worst_residual = std::max(t.worst_residual, r.poisson_residual);
   }
+  t.cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   return t;
 }
 
@@ -137,6 +141,11 @@ int main(int argc, char** argv) {
     const Totals t3 = run(g, st, c3, w3, p3, steps);
     print("1 thread, traditional model", t3, steps, g.n_fluid);
   }
+  // On a shared machine the second thread may not get a core: CPU time / wall time shows
+  // how many cores the 2-thread run really had.
+  std::printf("cores actually used (process CPU time / wall time): 1 thread %.2f, 2 threads "
+              "%.2f\n",
+              t1.cpu / t1.wall, t2.cpu / t2.wall);
   std::printf("2-thread speedup %.2fx; 1- and 2-thread fields bitwise identical: %s\n",
               t1.wall / t2.wall, same ? "yes" : "NO");
   std::printf("target: <= 1.3 us per fluid cell per gas step on one core (%s), 2 threads >= "
