@@ -9,7 +9,8 @@ namespace {
 bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_radius) {
   const Vec3 d = x - point;
   const double along = d.dot(out);
-  return along > 0.0 && (d - along * out).squaredNorm() < 4.0 * pipe_radius * pipe_radius;
+  if (along <= 0.0) return false; // the usual case: upstream of the face
+  return (d - along * out).squaredNorm() < 4.0 * pipe_radius * pipe_radius;
 }
 
 } // namespace

@@ -48,9 +48,12 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
       tbb::blocked_range<std::size_t>(0, n, 2048), Scan{},
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          acc.non_finite += !(finite(state.position, i) && finite(state.velocity, i) &&
-                              finite(state.angular_velocity, i));
-          if (i < wall_contacts.particles()) {
+          // NaN and Inf propagate through a sum: one test covers all nine values.
+          acc.non_finite += !std::isfinite(
+              state.position.x[i] + state.position.y[i] + state.position.z[i] +
+              state.velocity.x[i] + state.velocity.y[i] + state.velocity.z[i] +
+              state.angular_velocity.x[i] + state.angular_velocity.y[i] + state.angular_velocity.z[i]);
+          if (i < wall_contacts.particles() && wall_contacts.max_overlap[i] > 0.0) {
             const double ratio = wall_contacts.max_overlap[i] / props.radius[i];
             acc.max_ratio = std::max(acc.max_ratio, ratio);
             acc.over += ratio > limit;
@@ -68,6 +71,7 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
       tbb::blocked_range<std::size_t>(0, m, 4096), Scan{},
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
         for (std::size_t e = r.begin(); e != r.end(); ++e) {
+          if (neighbours.overlap[e] <= 0.0) continue;
           const double ratio = neighbours.overlap[e] /
                                std::min(props.radius[neighbours.i[e]], props.radius[neighbours.j[e]]);
           acc.max_ratio = std::max(acc.max_ratio, ratio);
