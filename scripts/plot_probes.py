@@ -1,0 +1,367 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Plots of Elbow's cross-section probes, shaped like Du et al. 2015 Figs. 6-9.
+
+usage: plot_probes.py DIR TITLE
+
+Reads what engine/probe_output.cpp writes:
+  DIR/probes.csv            probe,station_xD,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,
+                            mean_axial_velocity_m_s,crossings_total (blank speed: empty bin)
+  DIR/probe_map_NAME.csv    '#' comment, then rows inner (0) -> outer (1) wall, columns
+                            binormal -0.5 -> 0.5 D, mass percent per cell
+and writes
+  DIR/probes_distribution.png    % of the particle mass flux per bin, one line per station
+  DIR/probes_velocity.png        mean particle speed per bin, one line per station
+  DIR/probe_map_NAME.png         2D cross-section map on the pipe disk (inner wall marked)
+  DIR/probes_mean_velocity.png   mass-weighted mean speed against station (>= 4 stations)
+
+Stations without crossings are listed as such and left out of the lines; the script still
+exits 0 and writes every plot it has data for. Run it with a Python that has matplotlib
+(Debian: /usr/bin/python3 with python3-matplotlib).
+
+Axis names follow the paper: if the scene file scenes/TITLE.toml (next to this script's
+directory) is found and describes the pipe, stations along a vertical outlet leg are y/D and
+others x/D, and the across-pipe coordinate is y/D when the bend plane's radial direction is
+vertical; maps are turned so that "up" (against gravity) is up. Without the scene file the
+plots use neutral names.
+"""
+import csv
+import glob
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Wedge  # noqa: E402
+
+DPI = 130
+
+
+def _float(text):
+    text = (text or "").strip()
+    if not text:
+        return math.nan
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def read_stations(path):
+    """Probes in file order: name -> dict(station, crossings, xi_lo, xi_hi, pct, speed, axial)."""
+    stations = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            name = row["probe"]
+            s = stations.setdefault(name, {"name": name, "station": _float(row["station_xD"]),
+                                           "crossings": 0, "bins": []})
+            crossings = _float(row.get("crossings_total"))
+            s["crossings"] = 0 if math.isnan(crossings) else int(crossings)
+            s["bins"].append((int(row["bin"]), _float(row["xi_lo"]), _float(row["xi_hi"]),
+                              _float(row["mass_percent"]), _float(row["mean_speed_m_s"]),
+                              _float(row["mean_axial_velocity_m_s"])))
+    for s in stations.values():
+        s["bins"].sort()
+        s["xi"] = [0.5 * (b[1] + b[2]) for b in s["bins"]]
+        s["edges"] = [b[1] for b in s["bins"]] + [s["bins"][-1][2]] if s["bins"] else []
+        s["pct"] = [b[3] for b in s["bins"]]
+        s["speed"] = [b[4] for b in s["bins"]]
+        s["axial"] = [b[5] for b in s["bins"]]
+    return list(stations.values())
+
+
+def read_map(path):
+    rows = []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if not line or line.startswith("#"):
+                continue
+            rows.append([_float(v) for v in line.split(",")])
+    width = max((len(r) for r in rows), default=0)
+    return [r + [math.nan] * (width - len(r)) for r in rows]
+
+
+# --- orientation from the scene file (optional) --------------------------------------
+
+def _norm(v):
+    n = math.sqrt(sum(c * c for c in v))
+    return [c / n for c in v] if n > 0 else list(v)
+
+
+def _dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def scene_frame(title):
+    """(outlet axis, radial, binormal, up) of the last bend from scenes/TITLE.toml, or None."""
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        return None
+    here = os.path.dirname(os.path.abspath(__file__))
+    path = os.path.join(here, "..", "scenes", f"{title}.toml")
+    try:
+        with open(path, "rb") as f:
+            scene = tomllib.load(f)
+        geometry = scene["geometry"]
+        axis = _norm([float(c) for c in geometry.get("inlet_axis", [1.0, 0.0, 0.0])])
+        radial = None
+        for seg in geometry.get("segment", []):
+            if seg.get("kind") != "bend":
+                continue
+            turn = [float(c) for c in seg["turn"]]
+            turn = _norm([t - _dot(turn, axis) * a for t, a in zip(turn, axis)])
+            angle = math.radians(float(seg["angle"]))
+            # centre = start + R turn; radial (centre -> point) = -cos(a) turn + sin(a) axis
+            radial = [-math.cos(angle) * t + math.sin(angle) * a for t, a in zip(turn, axis)]
+            axis = [math.cos(angle) * a + math.sin(angle) * t for t, a in zip(turn, axis)]
+        if radial is None:
+            return None
+        gravity = [float(c) for c in scene.get("scene", {}).get("gravity", [0.0, 0.0, -9.81])]
+        up = _norm([-g for g in gravity]) if any(gravity) else [0.0, 0.0, 1.0]
+        return axis, _norm(radial), _cross(axis, radial), up
+    except (OSError, KeyError, TypeError, ValueError, tomllib.TOMLDecodeError):
+        return None
+
+
+class Labels:
+    def __init__(self, title):
+        frame = scene_frame(title)
+        self.station = "x/D"
+        self.across = "position across the pipe"
+        self.binormal_sign = 1.0
+        self.binormal_name = "binormal (axis x radial) / D"
+        self.radial_vertical = False
+        if frame is None:
+            if "hv" in title.lower().replace("-", ""):
+                self.station = "y/D"
+            return
+        axis, radial, binormal, up = frame
+        vertical = lambda v: abs(_dot(v, up)) > 0.9  # noqa: E731
+        self.station = "y/D" if vertical(axis) else "x/D"
+        self.radial_vertical = vertical(radial)
+        self.across = "y/D" if self.radial_vertical else "x/D"
+        if vertical(binormal):
+            self.binormal_sign = 1.0 if _dot(binormal, up) > 0 else -1.0
+            self.binormal_name = "height / D (up)"
+        else:
+            self.binormal_name = "across the bend plane / D"
+
+    def station_label(self, s):
+        return f"{self.station} = {s['station']:g}"
+
+    def across_label(self):
+        if self.across in ("x/D", "y/D"):
+            return f"{self.across} across the pipe  (0 = inner wall, 1 = outer wall)"
+        return "position across the pipe / D  (0 = inner wall, 1 = outer wall)"
+
+
+# --- plots ---------------------------------------------------------------------------
+
+def _no_data_note(ax, empty, labels):
+    if empty:
+        names = ", ".join(labels.station_label(s) for s in empty)
+        ax.text(0.99, 0.99, f"no crossings: {names}", transform=ax.transAxes, ha="right",
+                va="top", fontsize=8, color="0.4")
+
+
+def _legend(ax, fig, count):
+    """Inside for a few stations, to the right of the axes for many."""
+    if count <= 5:
+        ax.legend(fontsize=8, loc="upper left")
+    else:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+
+
+def _line_styles(n):
+    """Distinct colours for a few stations; a sequence (upstream dark) for many."""
+    markers = "osD^v<>ph*"
+    if n <= 4:
+        cmap = plt.get_cmap("tab10")
+        return [(cmap(i), markers[i]) for i in range(n)]
+    cmap = plt.get_cmap("viridis")
+    return [(cmap(0.9 * i / max(1, n - 1)), markers[i % len(markers)]) for i in range(n)]
+
+
+def _by_station(stations):
+    return sorted(stations, key=lambda s: (s["station"], s["name"]))
+
+
+def plot_distribution(stations, labels, title, png):
+    stations = _by_station(stations)
+    many = len(stations) > 5
+    fig, ax = plt.subplots(figsize=(8.4 if many else 6.4, 4.6), layout="constrained")
+    have = [s for s in stations if s["crossings"] > 0]
+    empty = [s for s in stations if s["crossings"] == 0]
+    top = 0.0
+    for s, (colour, marker) in zip(have, _line_styles(len(have))):
+        ax.plot(s["xi"], s["pct"], marker=marker, ms=5, lw=1.6, color=colour,
+                label=f"{labels.station_label(s)}  ({s['crossings']} crossings)")
+        top = max(top, max((p for p in s["pct"] if not math.isnan(p)), default=0.0))
+    if have:
+        uniform = 100.0 / len(have[0]["xi"])
+        ax.axhline(uniform, color="0.5", ls=":", lw=1, label=f"uniform ({uniform:.3g} %)")
+        _legend(ax, fig, len(have))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, max(10.0, 1.12 * top))
+    ax.set_xlabel(labels.across_label())
+    ax.set_ylabel("particle mass flux per bin [%]")
+    ax.set_title(f"{title}: particle distribution (cf. Du et al. 2015, Figs. 6a/7a)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    _no_data_note(ax, empty, labels)
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+
+
+def plot_velocity(stations, labels, title, png):
+    stations = _by_station(stations)
+    many = len(stations) > 5
+    fig, ax = plt.subplots(figsize=(8.4 if many else 6.4, 4.6), layout="constrained")
+    have = [s for s in stations if s["crossings"] > 0]
+    empty = [s for s in stations if s["crossings"] == 0]
+    top = 0.0
+    for s, (colour, marker) in zip(have, _line_styles(len(have))):
+        ax.plot(s["xi"], s["speed"], marker=marker, ms=5, lw=1.6, color=colour,
+                label=labels.station_label(s))
+        top = max(top, max((v for v in s["speed"] if not math.isnan(v)), default=0.0))
+    if have:
+        _legend(ax, fig, len(have))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, max(1.0, 1.12 * top))
+    ax.set_xlabel(labels.across_label())
+    ax.set_ylabel("mean particle speed [m/s]")
+    ax.set_title(f"{title}: particle velocity (cf. Du et al. 2015, Figs. 6b/7b)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.text(0.01, 0.01, "mass-weighted mean |v| of crossing particles; empty bins blank",
+            transform=ax.transAxes, fontsize=7, color="0.4", va="bottom")
+    _no_data_note(ax, empty, labels)
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+
+
+def mean_speed(s):
+    """Mass-weighted mean speed over the bins with data (mass_percent is the weight)."""
+    num = den = 0.0
+    for p, v in zip(s["pct"], s["speed"]):
+        if p > 0 and not math.isnan(v):
+            num += p * v
+            den += p
+    return num / den if den > 0 else math.nan
+
+
+def plot_mean_velocity(stations, labels, title, png):
+    pts = sorted((s["station"], mean_speed(s)) for s in stations if s["crossings"] > 0)
+    pts = [(x, v) for x, v in pts if not math.isnan(v)]
+    empty = [s for s in stations if s["crossings"] == 0]
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
+    if pts:
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", lw=1.6, ms=5, color="C0")
+        low = min(pts, key=lambda p: p[1])
+        ax.annotate(f"min {low[1]:.3g} m/s\nat {labels.station} = {low[0]:g}", low,
+                    textcoords="offset points", xytext=(0, -28), ha="center", fontsize=8)
+        ax.set_ylim(0, 1.15 * max(p[1] for p in pts))
+    ax.set_xlabel(f"station {labels.station} downstream of the bend exit")
+    ax.set_ylabel("mass-weighted mean particle speed [m/s]")
+    ax.set_title(f"{title}: mean particle velocity along the outlet leg (cf. Fig. 9)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    _no_data_note(ax, empty, labels)
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+
+
+def plot_map(grid, station, labels, title, png):
+    import numpy as np
+
+    values = np.array(grid, dtype=float)  # [radial row][binormal column]
+    nr, nc = values.shape
+    # Horizontal: radial, inner wall (-0.5) -> outer wall (+0.5). Vertical: binormal, flipped
+    # where needed so that "up" is up.
+    u_edges = np.linspace(-0.5, 0.5, nr + 1)
+    w_edges = np.linspace(-0.5, 0.5, nc + 1) * labels.binormal_sign
+    data = values.T  # rows: binormal, columns: radial
+    if labels.binormal_sign < 0:
+        w_edges = w_edges[::-1]
+        data = data[::-1, :]
+    # Cells are clipped to the pipe disk below (no masking: edge cells stay whole inside).
+    masked = np.ma.masked_invalid(data)
+
+    fig, ax = plt.subplots(figsize=(5.8, 4.6), layout="constrained")
+    vmax = float(masked.max()) if masked.count() and masked.max() > 0 else 1.0
+    mesh = ax.pcolormesh(u_edges, w_edges, masked, cmap="jet", vmin=0.0, vmax=vmax,
+                         shading="flat")
+    disk = Circle((0, 0), 0.5, transform=ax.transData, facecolor="none")
+    ax.add_patch(disk)
+    mesh.set_clip_path(disk)
+    ax.add_patch(Circle((0, 0), 0.5, facecolor="none", edgecolor="k", lw=1.2))
+    ax.add_patch(Wedge((0, 0), 0.53, 135, 225, width=0.03, facecolor="0.2", edgecolor="none"))
+    ax.text(-0.58, 0, "inner\nwall", ha="right", va="center", fontsize=9)
+    ax.text(0.58, 0, "outer\nwall", ha="left", va="center", fontsize=9)
+    cb = fig.colorbar(mesh, ax=ax, shrink=0.9, pad=0.02)
+    cb.set_label("particle mass flux per cell [%]")
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.78, 0.78)
+    ax.set_ylim(-0.6, 0.6)
+    ax.set_xlabel("radial / D  (inner wall -0.5, outer wall +0.5)")
+    ax.set_ylabel(labels.binormal_name)
+    where = f"{labels.station} = {station['station']:g}" if station else "probe"
+    crossings = f", {station['crossings']} crossings" if station else ""
+    ax.set_title(f"{title}: cross-section at {where}{crossings}\n(cf. Du et al. 2015, Fig. 8)",
+                 fontsize=10)
+    if station is not None and station["crossings"] == 0:
+        ax.text(0, 0, "no crossings", ha="center", va="center", fontsize=11, color="w")
+    fig.savefig(png, dpi=DPI)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 3:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    directory, title = argv[1], argv[2]
+    labels = Labels(title)
+    csv_path = os.path.join(directory, "probes.csv")
+    maps = sorted(glob.glob(os.path.join(directory, "probe_map_*.csv")))
+    if not os.path.exists(csv_path) and not maps:
+        print(f"plot_probes: neither {csv_path} nor probe_map_*.csv found", file=sys.stderr)
+        return 1
+    stations = read_stations(csv_path) if os.path.exists(csv_path) else []
+    failures = 0
+
+    def attempt(what, fn, *args):
+        nonlocal failures
+        try:
+            fn(*args)
+        except Exception as e:  # keep going: write what can be written
+            failures += 1
+            print(f"plot_probes: {what} failed: {e!r}", file=sys.stderr)
+
+    if stations:
+        attempt("distribution", plot_distribution, stations, labels, title,
+                os.path.join(directory, "probes_distribution.png"))
+        attempt("velocity", plot_velocity, stations, labels, title,
+                os.path.join(directory, "probes_velocity.png"))
+        if len(stations) >= 4:
+            attempt("mean velocity", plot_mean_velocity, stations, labels, title,
+                    os.path.join(directory, "probes_mean_velocity.png"))
+    by_name = {s["name"]: s for s in stations}
+    for path in maps:
+        name = os.path.basename(path)[len("probe_map_"):-len(".csv")]
+        grid = read_map(path)
+        if not grid:
+            print(f"plot_probes: {path} is empty", file=sys.stderr)
+            continue
+        attempt(f"map {name}", plot_map, grid, by_name.get(name), labels, title,
+                os.path.join(directory, f"probe_map_{name}.png"))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
