@@ -34,6 +34,10 @@ void for_each_column(WallContacts& c, F&& f) {
   f(c.normal_force, w);
   f(c.max_overlap, 1);
   f(c.flags, 1);
+  f(c.clearance, 1);
+  f(c.clearance_origin.x, 1);
+  f(c.clearance_origin.y, 1);
+  f(c.clearance_origin.z, 1);
 }
 
 } // namespace

@@ -20,6 +20,11 @@ struct WallContacts {
   // Per particle:
   std::vector<double> max_overlap;    // largest signed overlap over all walls, m (< 0: gap)
   std::vector<std::uint8_t> flags;    // see below
+  // Pipe clearance: the particle was `clearance` m clear of the pipe wall when at
+  // `clearance_origin`; until it has moved that far it cannot touch it (no query needed).
+  std::vector<double> clearance;      // m, <= 0: unknown
+  Vec3Array clearance_origin;
+  std::uint64_t pipe_queries = 0, pipe_queries_skipped = 0;
   std::uint64_t overflow = 0;         // contacts beyond `slots` (ignored; reported)
   static constexpr std::uint8_t crossed_wall = 1;  // centre changed side of a wall this step
   static constexpr std::uint8_t outside_pipe = 2;  // outside the pipe by more than the radius
@@ -32,6 +37,8 @@ struct WallContacts {
     normal_force.resize(n * slots, 0.0);
     max_overlap.resize(n, -1e300);
     flags.resize(n, 0);
+    clearance.resize(n, -1.0);
+    clearance_origin.resize(n);
   }
 };
 

@@ -27,7 +27,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
   contacts.resize(n);
   forces.resize_for_overwrite(n); // every slot is written below
   const double dt = settings.dt;
-  std::atomic<std::uint64_t> overflowed{0};
+  std::atomic<std::uint64_t> overflowed{0}, queried{0}, skipped{0};
   for_each_slot(n, [&](std::size_t i) {
     const Vec3 x = state.position.get(i);
     const double radius = props.radius[i];
@@ -80,13 +80,25 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
       touch(std::int16_t(w), (x - plane.point).dot(plane.normal), plane.normal, plane.material);
     }
     if (walls.pipe) {
-      PipeWallPoint q;
-      pipe_wall_query_within(*walls.pipe, x, radius, q);
-      if (q.signed_distance > radius) flags |= WallContacts::outside_pipe;
-      if (std::abs(q.signed_distance) < radius)
-        touch(std::int16_t(planes), -q.signed_distance, q.normal, walls.pipe->material);
-      else
-        max_overlap = std::max(max_overlap, radius - std::abs(q.signed_distance));
+      const double clear = contacts.clearance[i];
+      const bool far = clear > 0.0 && (x - contacts.clearance_origin.get(i)).squaredNorm() < clear * clear;
+      if (far) {
+        // Still inside the sphere of clearance: no contact is possible (same forces as a query).
+        skipped.fetch_add(1, std::memory_order_relaxed);
+        max_overlap = std::max(max_overlap, -clear + (x - contacts.clearance_origin.get(i)).norm());
+      } else {
+        queried.fetch_add(1, std::memory_order_relaxed);
+        PipeWallPoint q;
+        pipe_wall_query_within(*walls.pipe, x, radius, q);
+        if (q.signed_distance > radius) flags |= WallContacts::outside_pipe;
+        const double gap = -q.signed_distance - radius; // surface to wall, inside the pipe
+        contacts.clearance[i] = gap > 0.0 ? gap : -1.0;
+        contacts.clearance_origin.set(i, x);
+        if (std::abs(q.signed_distance) < radius)
+          touch(std::int16_t(planes), -q.signed_distance, q.normal, walls.pipe->material);
+        else
+          max_overlap = std::max(max_overlap, radius - std::abs(q.signed_distance));
+      }
     }
     for (std::size_t k = used; k < slots; ++k) contacts.wall[i * slots + k] = -1;
     contacts.max_overlap[i] = max_overlap;
@@ -95,6 +107,8 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
     forces.torque.set(i, torque);
   });
   contacts.overflow += overflowed.load();
+  contacts.pipe_queries += queried.load();
+  contacts.pipe_queries_skipped += skipped.load();
 }
 
 } // namespace elbow
