@@ -311,6 +311,8 @@ void Simulation::build_stages() {
     setup_.add(system_node<&pair_contact>("pair_contact"));
   }
   step_.add(system_node<&integrate_kick_drift>("integrate_kick_drift"));
+  // Probes see the drift velocity (before the second kick), so crossings are exact.
+  if (!world_.get<ProbeSet>().probes.empty()) step_.add(system_node<&probe_sample>("probe_sample"));
   if (info_.wall_contacts) step_.add(system_node<&wall_contact>("wall_contact"));
   if (info_.pair_contacts) {
     step_.add(system_node<&broadphase>("broadphase"));
@@ -319,7 +321,6 @@ void Simulation::build_stages() {
   step_.add(system_node<&integrate_kick>("integrate_kick"));
   step_.add(system_node<&stability_guard>("stability_guard"));
   if (info_.monitor) step_.add(system_node<&impact_monitor>("impact_monitor"));
-  if (!world_.get<ProbeSet>().probes.empty()) step_.add(system_node<&probe_sample>("probe_sample"));
   // Population changes last: forces of this step stay aligned with their particles.
   if (world_.get<Walls>().pipe) step_.add(system_node<&outlet_removal>("outlet_removal"));
   if (info_.inlet) step_.add(system_node<&inlet_insertion>("inlet_insertion"));

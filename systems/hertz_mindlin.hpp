@@ -67,12 +67,21 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
   return {fn * n + ft, ft, fn};
 }
 
-// Rolling resistance, EDEM constant directional torque: T = -mu_r |F_n| R_i w_rel/|w_rel|.
-inline Vec3 rolling_torque(double rolling_friction, double normal_force, double radius,
-                           const Vec3& relative_angular_velocity) {
+// Magnitude mu_r |F_n| of the constant directional torque per unit lever (EDEM rolling
+// friction), capped at what stops the relative spin within one step: a constant torque
+// would otherwise flip a tiny spin back and forth every step. `spin_per_torque` is
+// dt * sum(R_k / I_k) over the bodies the torque acts on (one for a wall contact).
+inline double rolling_resistance(double rolling_friction, double normal_force,
+                                 double relative_spin, double spin_per_torque) {
+  if (rolling_friction == 0.0 || relative_spin == 0.0) return 0.0;
+  return std::min(rolling_friction * std::abs(normal_force), relative_spin / spin_per_torque);
+}
+
+// Rolling torque on body i: T_i = -k R_i w_rel/|w_rel| (k from rolling_resistance).
+inline Vec3 rolling_torque(double k, double radius, const Vec3& relative_angular_velocity) {
   const double w = relative_angular_velocity.norm();
-  if (w == 0.0 || rolling_friction == 0.0) return Vec3::Zero();
-  return (-rolling_friction * std::abs(normal_force) * radius / w) * relative_angular_velocity;
+  if (w == 0.0 || k == 0.0) return Vec3::Zero();
+  return (-k * radius / w) * relative_angular_velocity;
 }
 
 } // namespace elbow

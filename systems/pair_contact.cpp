@@ -45,10 +45,10 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
     list.normal_force[e] = f.normal_force;
     list.force_on_i.set(e, f.force);
     const Vec3 w_rel = wa - wb;
-    list.torque_on_i.set(e, lever_a.cross(f.tangential) +
-                                rolling_torque(pc.rolling_friction, f.normal_force, ra, w_rel));
-    list.torque_on_j.set(e, lever_b.cross(-f.tangential) +
-                                rolling_torque(pc.rolling_friction, f.normal_force, rb, -w_rel));
+    const double k = rolling_resistance(pc.rolling_friction, f.normal_force, w_rel.norm(),
+                                        dt * (ra / props.inertia[a] + rb / props.inertia[b]));
+    list.torque_on_i.set(e, lever_a.cross(f.tangential) + rolling_torque(k, ra, w_rel));
+    list.torque_on_j.set(e, lever_b.cross(-f.tangential) + rolling_torque(k, rb, -w_rel));
   });
 
   if (list.particle_offsets.size() != n + 1) { // no list (fewer than 2 particles)

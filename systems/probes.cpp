@@ -2,16 +2,29 @@
 #include "systems/probes.hpp"
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace elbow {
+
+namespace {
+struct Crossing {
+  std::uint64_t id;
+  std::size_t slot;
+  double xi, eta; // across the pipe: radial (inner 0 -> outer 1) and binormal, in [0, 1)
+};
+} // namespace
 
 void probe_sample(const ParticleState& state, const ParticleProperties& props,
                   const DemSettings& settings, const SimClock& clock, ProbeSet& probes) {
   const double dt = settings.dt;
   const double half_d = 0.5 * probes.diameter;
+  std::vector<Crossing> crossings;
   for (Probe& probe : probes.probes) {
     if (clock.time <= probe.t_start || clock.time > probe.t_end) continue;
+    crossings.clear();
     for (std::size_t i = 0; i < state.size(); ++i) {
+      // Runs right after the drift: x = x_before + dt v exactly, v the drift velocity.
       const Vec3 x = state.position.get(i);
       const Vec3 v = state.velocity.get(i);
       const double now = (x - probe.point).dot(probe.axis);
@@ -20,18 +33,23 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
       const Vec3 d = x - probe.point;
       const double u = d.dot(probe.radial), w = d.dot(probe.binormal);
       if (u * u + w * w > half_d * half_d * 1.0001) continue;
-      const double xi = std::clamp(u / probes.diameter + 0.5, 0.0, 1.0 - 1e-12);
-      const int b = int(xi * probe.bins);
-      const double m = props.mass[i];
+      crossings.push_back({props.id[i], i, std::clamp(u / probes.diameter + 0.5, 0.0, 1.0 - 1e-12),
+                           std::clamp(w / probes.diameter + 0.5, 0.0, 1.0 - 1e-12)});
+    }
+    // Accumulate in id order: the sums do not depend on storage order.
+    std::sort(crossings.begin(), crossings.end(),
+              [](const Crossing& a, const Crossing& b) { return a.id < b.id; });
+    for (const Crossing& c : crossings) {
+      const Vec3 v = state.velocity.get(c.slot);
+      const std::size_t b = std::size_t(c.xi * probe.bins);
+      const double m = props.mass[c.slot];
       probe.mass[b] += m;
       probe.speed_mass[b] += m * v.norm();
       probe.axial_mass[b] += m * v.dot(probe.axis);
       ++probe.crossings;
-      if (probe.map_bins > 0) {
-        const double eta = std::clamp(w / probes.diameter + 0.5, 0.0, 1.0 - 1e-12);
-        probe.map_mass[std::size_t(xi * probe.map_bins) * std::size_t(probe.map_bins) +
-                       std::size_t(eta * probe.map_bins)] += m;
-      }
+      if (probe.map_bins > 0)
+        probe.map_mass[std::size_t(c.xi * probe.map_bins) * std::size_t(probe.map_bins) +
+                       std::size_t(c.eta * probe.map_bins)] += m;
     }
   }
 }

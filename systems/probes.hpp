@@ -6,10 +6,11 @@
 
 namespace elbow {
 
-// Records every particle that crossed a probe plane downstream during this step (its
-// position one drift earlier was upstream) inside the probe's time window: its mass in
-// the bin of its position across the pipe (inner wall 0 -> outer wall 1), and its speed.
-// A mass-weighted crossing count is the solids flux through each bin.
+// Records every particle that crossed a probe plane downstream during this step's drift
+// (scheduled right after it, so x - dt v is exactly the position before) inside the probe's
+// time window: its mass in the bin of its position across the pipe (inner wall 0 -> outer
+// wall 1), and its drift speed. The mass-weighted count of downstream crossings is the
+// gross solids flux through each bin (particles falling back are not subtracted).
 void probe_sample(const ParticleState& state, const ParticleProperties& props,
                   const DemSettings& settings, const SimClock& clock, ProbeSet& probes);
 

@@ -63,8 +63,9 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
       const ContactGeometry g{overlap, normal, velocity + omega.cross(lever), radius, props.mass[i]};
       const ContactForce f = hertz_mindlin_force(pc, g, delta_t, dt);
       force += f.force;
-      torque += lever.cross(f.tangential) +
-                rolling_torque(pc.rolling_friction, f.normal_force, radius, omega);
+      const double k = rolling_resistance(pc.rolling_friction, f.normal_force, omega.norm(),
+                                          dt * radius / props.inertia[i]);
+      torque += lever.cross(f.tangential) + rolling_torque(k, radius, omega);
       if (used == slots) {
         overflowed.fetch_add(1, std::memory_order_relaxed); // count only: sums stay exact
         return;

@@ -71,3 +71,16 @@ TEST_CASE("rolling resistance: deceleration of a rolling sphere is 5/7 mu_r g") 
   const double v_b = vx(sim);
   CHECK((v_a - v_b) / (0.5 * t_stop) == doctest::Approx(expected).epsilon(0.02));
 }
+
+TEST_CASE("rolling friction stops a slow spin without flipping it back and forth") {
+  // A constant directional torque larger than what stops the spin in one step is capped
+  // at exactly that, so the spin ends at zero and stays there (without the cap it would
+  // alternate sign every step with amplitude mu_r F_n R dt / I, ~0.2 rad/s here).
+  Simulation sim = make_sliding(0.0, 0.0, 0.3, 0.05, 2e-6);
+  sim.world().get<ParticleState>().angular_velocity.set(0, Vec3(0.0, 0.0, 0.05));
+  REQUIRE(sim.advance(20000, true));
+  for (int k = 0; k < 5; ++k) {
+    REQUIRE(sim.advance(1, true));
+    CHECK(sim.world().get<ParticleState>().angular_velocity.get(0).norm() < 1e-9);
+  }
+}
