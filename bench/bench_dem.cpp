@@ -39,6 +39,9 @@ Timing time_steps(const std::string& scene, const std::vector<std::string>& set,
   }
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.profile = sim.profiler().table(t.seconds);
+  const auto& list = sim.world().get<NeighbourList>();
+  t.profile += fmt::format("neighbour list: {} rebuilds, {} extensions by inserted particles, {} pairs\n",
+                           list.builds, list.extensions, list.size());
   return t;
 }
 

@@ -24,10 +24,11 @@ struct WallContacts {
   // `clearance_origin`; until it has moved that far it cannot touch it (no query needed).
   std::vector<double> clearance;      // m, <= 0: unknown
   Vec3Array clearance_origin;
-  std::uint64_t pipe_queries = 0, pipe_queries_skipped = 0;
+
   std::uint64_t overflow = 0;         // contacts beyond `slots` (ignored; reported)
   static constexpr std::uint8_t crossed_wall = 1;  // centre changed side of a wall this step
   static constexpr std::uint8_t outside_pipe = 2;  // outside the pipe by more than the radius
+  static constexpr std::uint8_t pipe_query_skipped = 4; // inside its clearance: no query
 
   std::size_t particles() const { return max_overlap.size(); }
   void resize(std::size_t n) {

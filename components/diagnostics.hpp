@@ -23,6 +23,8 @@ struct Diagnostics {
   std::uint64_t overlap_warnings = 0; // contact-steps with overlap above the threshold
   std::uint64_t escapes = 0;          // particle centres that crossed a wall surface
   double max_overlap_ratio = 0;       // max over all contacts of overlap / radius
+  std::uint64_t particle_steps = 0;   // particles x steps checked
+  std::uint64_t pipe_queries_skipped = 0; // particle-steps without a pipe query (clearance)
   std::vector<TroubleEvent> events;   // first events of each kind (capped)
   static constexpr std::size_t max_events_per_kind = 20;
   bool fatal = false; // NaN/Inf: the run stops

@@ -26,12 +26,13 @@ std::string wall_name(const Walls& walls, std::size_t w) {
 
 // Counts and a max: the reduction gives the same result for any split (deterministic).
 struct Scan {
-  std::size_t non_finite = 0, over = 0, crossed = 0;
+  std::size_t non_finite = 0, over = 0, crossed = 0, skipped = 0;
   double max_ratio = 0;
   void join(const Scan& o) {
     non_finite += o.non_finite;
     over += o.over;
     crossed += o.crossed;
+    skipped += o.skipped;
     max_ratio = std::max(max_ratio, o.max_ratio);
   }
 };
@@ -53,6 +54,8 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
               state.position.x[i] + state.position.y[i] + state.position.z[i] +
               state.velocity.x[i] + state.velocity.y[i] + state.velocity.z[i] +
               state.angular_velocity.x[i] + state.angular_velocity.y[i] + state.angular_velocity.z[i]);
+          if (i < wall_contacts.particles())
+            acc.skipped += (wall_contacts.flags[i] & WallContacts::pipe_query_skipped) != 0;
           if (i < wall_contacts.particles() && wall_contacts.max_overlap[i] > 0.0) {
             const double ratio = wall_contacts.max_overlap[i] / props.radius[i];
             acc.max_ratio = std::max(acc.max_ratio, ratio);
@@ -122,6 +125,8 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
     }
   diagnostics.overlap_warnings += particles.over + pairs.over;
   diagnostics.escapes += particles.crossed;
+  diagnostics.pipe_queries_skipped += particles.skipped;
+  diagnostics.particle_steps += n;
 }
 
 } // namespace elbow

@@ -27,7 +27,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
   contacts.resize(n);
   forces.resize_for_overwrite(n); // every slot is written below
   const double dt = settings.dt;
-  std::atomic<std::uint64_t> overflowed{0}, queried{0}, skipped{0};
+  std::atomic<std::uint64_t> overflowed{0}; // rare: contention does not matter
   for_each_slot(n, [&](std::size_t i) {
     const Vec3 x = state.position.get(i);
     const double radius = props.radius[i];
@@ -85,10 +85,9 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
       const bool far = clear > 0.0 && (x - contacts.clearance_origin.get(i)).squaredNorm() < clear * clear;
       if (far) {
         // Still inside the sphere of clearance: no contact is possible (same forces as a query).
-        skipped.fetch_add(1, std::memory_order_relaxed);
+        flags |= WallContacts::pipe_query_skipped;
         max_overlap = std::max(max_overlap, -clear + (x - contacts.clearance_origin.get(i)).norm());
       } else {
-        queried.fetch_add(1, std::memory_order_relaxed);
         PipeWallPoint q;
         pipe_wall_query_within(*walls.pipe, x, radius, q);
         if (q.signed_distance > radius) flags |= WallContacts::outside_pipe;
@@ -108,8 +107,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
     forces.torque.set(i, torque);
   });
   contacts.overflow += overflowed.load();
-  contacts.pipe_queries += queried.load();
-  contacts.pipe_queries_skipped += skipped.load();
+
 }
 
 } // namespace elbow

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+// The Verlet neighbour list never misses a contact: after every step, every pair of
+// particles that overlaps (found by brute force over all pairs) is in the list. Checked
+// through rebuilds, additions of inserted particles and reorderings.
+#include "engine/simulation.hpp"
+#include "tests/support.hpp"
+#include <doctest/doctest.h>
+#include <set>
+
+using namespace elbow;
+
+namespace {
+
+// Overlapping pairs (by id) missing from the list.
+std::size_t missing_pairs(const Simulation& sim) {
+  const auto& state = sim.world().get<ParticleState>();
+  const auto& props = sim.world().get<ParticleProperties>();
+  const auto& list = sim.world().get<NeighbourList>();
+  std::set<std::pair<std::uint64_t, std::uint64_t>> listed;
+  for (std::size_t e = 0; e < list.size(); ++e) listed.insert({list.id_i[e], list.id_j[e]});
+  std::size_t missing = 0;
+  for (std::size_t p = 0; p < state.size(); ++p)
+    for (std::size_t q = p + 1; q < state.size(); ++q) {
+      const double reach = props.radius[p] + props.radius[q];
+      if ((state.position.get(p) - state.position.get(q)).squaredNorm() >= reach * reach) continue;
+      const auto key = std::minmax(props.id[p], props.id[q]);
+      missing += listed.count({key.first, key.second}) == 0;
+    }
+  return missing;
+}
+
+} // namespace
+
+TEST_CASE("neighbour list: no overlapping pair is ever missing (pipe with inlet and outlet)") {
+  // The short H-V pipe at 5x the paper's mass flux: particles are inserted every step
+  // (added to the list without a rebuild), fly at 7 m/s, collide in the bend and pile up;
+  // reordering every 50 steps forces rebuilds.
+  Simulation sim(test::scene("tests/scenes/pipe_inlet.toml", {"dem.reorder_interval=50"}));
+  std::size_t missing = 0, touching_steps = 0;
+  for (int k = 0; k < 13000; ++k) { // 0.065 s: the first particles reach the outlet
+    REQUIRE(sim.advance(1, true));
+    if (k % 20 == 0) {
+      missing += missing_pairs(sim);
+      touching_steps += sim.world().get<NeighbourList>().size() > 0;
+    }
+  }
+  const auto& list = sim.world().get<NeighbourList>();
+  CHECK(missing == 0);
+  CHECK(list.builds > 1);
+  CHECK(list.extensions > 10); // inserted particles were added without a rebuild
+  CHECK(touching_steps > 100);
+}
+
+TEST_CASE("neighbour list: no overlapping pair is ever missing (tiny skin, every step)") {
+  // Two colliding spheres with a skin of 5 % of the radius: the list is rebuilt every few
+  // steps through the whole collision; checked after every step.
+  Simulation sim(test::scene("tests/scenes/two_spheres.toml", {"dem.skin_ratio=0.05"}));
+  for (int k = 0; k < 4000; ++k) {
+    REQUIRE(sim.advance(1, true));
+    CHECK(missing_pairs(sim) == 0);
+  }
+}
