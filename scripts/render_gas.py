@@ -6,7 +6,7 @@
   OUT_section.png  secondary flow on the cell layer nearest to --section: in-plane velocity
                    arrows over the axial velocity (the Dean vortices past a bend)
 
-usage: render_gas.py DIR OUT --plane y=0 --section z=0.1 [--snapshot N]
+usage: render_gas.py DIR OUT --plane y=0 --section z=0.1 [--snapshot N] [--window a,b,c,d]
 """
 import argparse
 import glob
@@ -64,6 +64,7 @@ def main():
     ap.add_argument("--plane", required=True)
     ap.add_argument("--section", required=True)
     ap.add_argument("--snapshot", type=int, default=-1)
+    ap.add_argument("--window", help="zoom of the plane picture: lo1,hi1,lo2,hi2 [m]")
     args = ap.parse_args()
     centres, ijk, u, time = load(args.dir, args.snapshot)
     names = "xyz"
@@ -80,6 +81,10 @@ def main():
     ax.set_ylabel(f"{names[others[1]]} [m]")
     ax.set_title(f"gas velocity magnitude, plane {args.plane}, t = {time:.3g} s")
     ax.set_aspect("equal")
+    if args.window:
+        lo1, hi1, lo2, hi2 = (float(v) for v in args.window.split(","))
+        ax.set_xlim(lo1, hi1)
+        ax.set_ylim(lo2, hi2)
     fig.tight_layout()
     fig.savefig(args.out + "_plane.png", dpi=130)
 
