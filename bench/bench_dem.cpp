@@ -5,7 +5,7 @@
 //                 then N steps are timed from that state;
 //   dense box:    20,000 particles settling in a closed box, N steps.
 // usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] [--skip-box]
-//                  [--reuse-fill] [--set key=value]...
+//                  [--reuse-fill] [--graph] [--set key=value]...
 #include "engine/simulation.hpp"
 #include "engine/snapshot_writer.hpp"
 #include <chrono>
@@ -26,6 +26,8 @@ struct Timing {
   double ns_per_particle_step() const { return 1e9 * seconds / particle_steps; }
 };
 
+bool sequential_stages = true; // --graph: let independent nodes run concurrently
+
 Timing time_steps(const std::string& scene, const std::vector<std::string>& set, int threads,
                   std::uint64_t steps) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
@@ -35,7 +37,7 @@ Timing time_steps(const std::string& scene, const std::vector<std::string>& set,
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < steps; ++k) {
     t.particle_steps += double(sim.world().get<ParticleState>().size());
-    sim.advance(1);
+    sim.advance(1, sequential_stages);
   }
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.profile = sim.profiler().table(t.seconds);
@@ -69,10 +71,11 @@ int main(int argc, char** argv) {
     else if (arg == "--skip-bend") bend = false;
     else if (arg == "--skip-box") box = false;
     else if (arg == "--reuse-fill") reuse_fill = true;
+    else if (arg == "--graph") sequential_stages = false;
     else if (arg == "--set" && a + 1 < argc) extra.push_back(argv[++a]);
     else {
       fmt::print(stderr, "usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] "
-                         "[--skip-box] [--reuse-fill] [--set key=value]...\n");
+                         "[--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n");
       return 2;
     }
   }

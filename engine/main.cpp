@@ -33,6 +33,11 @@ int run_main(int argc, char** argv) {
   run->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   run->add_option("--out", out_dir, "Output directory (default: out/<scene name>)");
   run->add_flag("--quiet", quiet, "No progress output");
+  std::string schedule = "ordered";
+  run->add_option("--schedule", schedule,
+                  "ordered: stage nodes in dependency order, each system parallel inside; "
+                  "graph: independent nodes also run concurrently (oneTBB flow graph)")
+      ->check(CLI::IsMember({"ordered", "graph"}));
 
   auto* check = app.add_subcommand("check", "Assess the scene's DEM time step");
   check->add_option("scene", scene, "Scene file (TOML)")->required();
@@ -137,6 +142,7 @@ int run_main(int argc, char** argv) {
   options.out_dir = out_dir;
   options.threads = n_threads;
   options.progress = !quiet;
+  options.sequential = schedule == "ordered";
   const RunResult result = sim.run(options);
   if (!quiet) {
     fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",

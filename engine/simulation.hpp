@@ -31,7 +31,10 @@ struct RunOptions {
   std::string out_dir;       // empty: no files written
   int threads = 0;           // recorded in the summary (the caller limits TBB)
   bool progress = true;      // progress on stderr
-  bool sequential = false;   // run nodes in declared order instead of the flow graph
+  // Run each stage's nodes in declared order (a topological order of the derived graph),
+  // each system parallel inside, instead of letting independent nodes run concurrently
+  // in the flow graph. Measured faster on 2 cores (README, Benchmarks); same results.
+  bool sequential = true;
   bool plots = true;         // PNG plots of probes (needs python3-matplotlib)
 };
 
@@ -51,9 +54,9 @@ public:
 
   RunResult run(const RunOptions& options);
   // Advances `steps` DEM steps without outputs (tests, studies); false on fatal trouble.
-  bool advance(std::uint64_t steps, bool sequential = false);
+  bool advance(std::uint64_t steps, bool sequential = true);
   // One tick of the run loop: a DEM step, or (with gas) a gas step and its DEM sub-steps.
-  bool advance_tick(bool sequential = false);
+  bool advance_tick(bool sequential = true);
   double tick_seconds() const;
   const Stage& gas_stage() const { return gas_; }
   const SceneInfo& info() const { return info_; }

@@ -58,10 +58,15 @@ normal = [0.0, -1.0, 0.0]
         fmt::format("run '{0}/box.toml' --quiet --threads {1} --out '{0}/t{1}'", dir, threads));
     REQUIRE_MESSAGE(r.exit_code == 0, r.output);
   }
+  // The concurrent flow-graph schedule must give the same bytes as the ordered one.
+  const auto g = test::run_elbow(
+      fmt::format("run '{0}/box.toml' --quiet --threads 2 --schedule graph --out '{0}/g2'", dir));
+  REQUIRE_MESSAGE(g.exit_code == 0, g.output);
   const std::string h5_1 = test::read_file(dir + "/t1/particles.h5");
   const std::string h5_2 = test::read_file(dir + "/t2/particles.h5");
   REQUIRE(h5_1.size() > 100000);
   CHECK(h5_1 == h5_2);
+  CHECK(test::read_file(dir + "/g2/particles.h5") == h5_2);
   const auto s1 = nlohmann::json::parse(test::read_file(dir + "/t1/summary.json"));
   const auto s2 = nlohmann::json::parse(test::read_file(dir + "/t2/summary.json"));
   CHECK(s1["metrics"] == s2["metrics"]);
