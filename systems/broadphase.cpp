@@ -8,20 +8,10 @@
 namespace elbow {
 namespace {
 
-struct Cell {
-  std::int64_t x, y, z;
-  bool operator==(const Cell&) const = default;
-};
-
 // The 13 neighbour cells "after" a cell in (z, y, x) order.
 constexpr std::int64_t half_stencil[13][3] = {
     {1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
     {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},   {1, 1, 1}};
-
-std::uint64_t cell_hash(const Cell& c) {
-  return (std::uint64_t(c.x) * 73856093ULL) ^ (std::uint64_t(c.y) * 19349663ULL) ^
-         (std::uint64_t(c.z) * 83492791ULL);
-}
 
 // CSR of each particle's entries, ordered by partner id.
 void build_particle_index(std::size_t n, NeighbourList& list) {
@@ -133,49 +123,66 @@ void broadphase(const ParticleState& state, const ParticleProperties& props,
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   if (n >= 2) {
     // Spatial hash with a counting sort: bucket b holds slots sorted[start[b]..start[b+1]).
+    // Cells are packed into one 64-bit key (21 bits per axis), so a neighbour cell's key
+    // is the particle's key plus a constant and a cell test is one comparison.
     std::size_t buckets = 1;
-    while (buckets < 2 * n) buckets <<= 1;
-    const std::uint64_t mask = buckets - 1;
-    std::vector<Cell> cell(n);
+    int bits = 0;
+    while (buckets < 2 * n) buckets <<= 1, ++bits;
+    const int shift = 64 - std::max(bits, 1);
+    auto bucket_of = [&](std::uint64_t key) {
+      return bits == 0 ? std::uint64_t(0) : (key * 0x9E3779B97F4A7C15ULL) >> shift;
+    };
+    constexpr std::int64_t bias = std::int64_t(1) << 20;
+    std::vector<std::uint64_t> key(n), sorted_key(n);
     std::vector<std::uint32_t> start(buckets + 1, 0), sorted(n);
     for_each_slot(n, [&](std::size_t p) {
-      cell[p] = {std::int64_t(std::floor(state.position.x[p] / h)),
-                 std::int64_t(std::floor(state.position.y[p] / h)),
-                 std::int64_t(std::floor(state.position.z[p] / h))};
+      const auto axis = [&](double x) { return std::uint64_t(std::int64_t(std::floor(x / h)) + bias); };
+      key[p] = (axis(state.position.x[p]) << 42) | (axis(state.position.y[p]) << 21) |
+               axis(state.position.z[p]);
     });
-    for (std::size_t p = 0; p < n; ++p) ++start[(cell_hash(cell[p]) & mask) + 1];
+    for (std::size_t p = 0; p < n; ++p) ++start[bucket_of(key[p]) + 1];
     for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
     {
       std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t p = 0; p < n; ++p) sorted[fill[cell_hash(cell[p]) & mask]++] = std::uint32_t(p);
+      for (std::size_t p = 0; p < n; ++p) {
+        const std::uint32_t k = fill[bucket_of(key[p])]++;
+        sorted[k] = std::uint32_t(p);
+        sorted_key[k] = key[p];
+      }
     }
+    // Half stencil: the own cell (partners with a larger slot) and the 13 cells "after" it,
+    // so each pair is found once. Key offsets of those cells:
+    std::uint64_t offset[14];
+    offset[0] = 0;
+    for (int t = 0; t < 13; ++t)
+      offset[t + 1] = std::uint64_t(half_stencil[t][0] * (std::int64_t(1) << 42) +
+                                    half_stencil[t][1] * (std::int64_t(1) << 21) +
+                                    half_stencil[t][2]);
     // Pairs per chunk of slots, concatenated in chunk order (deterministic).
     constexpr std::size_t chunk = 256;
     const std::size_t chunks = (n + chunk - 1) / chunk;
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found(chunks);
+    const double skin = fresh.skin;
     for_each_slot(
         chunks,
         [&](std::size_t c) {
           auto& out = found[c];
           for (std::size_t p = c * chunk; p < std::min(n, (c + 1) * chunk); ++p) {
             const double xp = state.position.x[p], yp = state.position.y[p], zp = state.position.z[p];
-            // Half stencil: the own cell (partners with a larger slot) and the 13 cells
-            // "after" it, so each pair is found once.
-            for (int s = 0; s < 14; ++s) {
-                  const std::int64_t dx = s == 0 ? 0 : half_stencil[s - 1][0];
-                  const std::int64_t dy = s == 0 ? 0 : half_stencil[s - 1][1];
-                  const std::int64_t dz = s == 0 ? 0 : half_stencil[s - 1][2];
-                  const Cell nc{cell[p].x + dx, cell[p].y + dy, cell[p].z + dz};
-                  const std::uint64_t b = cell_hash(nc) & mask;
-                  for (std::uint32_t k = start[b]; k < start[b + 1]; ++k) {
-                    const std::uint32_t q = sorted[k];
-                    if ((s == 0 && q <= p) || !(cell[q] == nc)) continue;
-                    const double reach = props.radius[p] + props.radius[q] + fresh.skin;
-                    const double ex = state.position.x[q] - xp, ey = state.position.y[q] - yp,
-                                 ez = state.position.z[q] - zp;
-                    if (ex * ex + ey * ey + ez * ez < reach * reach)
-                      out.emplace_back(std::min(std::uint32_t(p), q), std::max(std::uint32_t(p), q));
-                  }
+            const double rp = props.radius[p] + skin;
+            for (int t = 0; t < 14; ++t) {
+              const std::uint64_t nk = key[p] + offset[t];
+              const std::uint64_t b = bucket_of(nk);
+              for (std::uint32_t k = start[b]; k < start[b + 1]; ++k) {
+                if (sorted_key[k] != nk) continue;
+                const std::uint32_t q = sorted[k];
+                if (t == 0 && q <= p) continue;
+                const double reach = rp + props.radius[q];
+                const double ex = state.position.x[q] - xp, ey = state.position.y[q] - yp,
+                             ez = state.position.z[q] - zp;
+                if (ex * ex + ey * ey + ez * ez < reach * reach)
+                  out.emplace_back(std::min(std::uint32_t(p), q), std::max(std::uint32_t(p), q));
+              }
             }
           }
           std::sort(out.begin(), out.end());
