@@ -7,17 +7,6 @@
 
 namespace elbow {
 
-double wall_side_distance(const Walls& walls, std::size_t w, const Vec3& p, Vec3& normal) {
-  if (w < walls.planes.size()) {
-    const Plane& plane = walls.planes[w];
-    normal = plane.normal;
-    return (p - plane.point).dot(plane.normal);
-  }
-  const PipeWallPoint q = pipe_wall_query(*walls.pipe, p);
-  normal = q.normal;
-  return -q.signed_distance;
-}
-
 void wall_contact(const ParticleState& state, const ParticleProperties& props, const Walls& walls,
                   const MaterialTable& materials, const DemSettings& settings,
                   WallContacts& contacts, WallForces& forces) {

@@ -14,8 +14,6 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
                   const MaterialTable& materials, const DemSettings& settings,
                   WallContacts& contacts, WallForces& forces);
 
-// Signed distance of point p from wall surface w: > 0 on the side the normal points to
-// (planes) or inside the pipe; also returns the unit normal pointing to that side.
-double wall_side_distance(const Walls& walls, std::size_t w, const Vec3& p, Vec3& normal);
+
 
 } // namespace elbow
