@@ -14,6 +14,4 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
                   const MaterialTable& materials, const DemSettings& settings,
                   WallContacts& contacts, WallForces& forces);
 
-
-
 } // namespace elbow
