@@ -61,7 +61,6 @@ struct NeighbourList {
   std::uint64_t built_for_version = ~std::uint64_t(0);
   double skin = 0, cell_size = 0;
   std::uint64_t builds = 0, extensions = 0; // full rebuilds; additions of inserted particles
-  std::size_t touching = 0;              // pairs in contact this step
   std::size_t size() const { return i.size(); }
 };
 

@@ -47,7 +47,6 @@ struct ImpactMonitor {
   Vec3 plane_point{0, 0, 0}, plane_normal{0, 0, 1};
   double last_side = 0;
   std::vector<double> crossing_speeds; // |v| of particle 0 at each plane crossing
-  std::vector<double> crossing_times;
   Vec3 last_velocity{0, 0, 0};
   double last_overlap = -1e300;
   double initial_speed = 0; // |v| of particle 0 at t = 0

@@ -44,29 +44,30 @@ void compact(Vec3Array& a, const std::vector<char>& remove_flag) {
 }
 } // namespace
 
+namespace {
+// Every per-particle array of the two components, listed once.
+template <class F>
+void for_each_field(ParticleState& state, ParticleProperties& props, F&& f) {
+  f(state.position);
+  f(state.velocity);
+  f(state.angular_velocity);
+  f(props.radius);
+  f(props.mass);
+  f(props.inertia);
+  f(props.material);
+  f(props.id);
+}
+} // namespace
+
 void remove_particles(ParticleState& state, ParticleProperties& props,
                       const std::vector<char>& remove_flag) {
-  compact(state.position, remove_flag);
-  compact(state.velocity, remove_flag);
-  compact(state.angular_velocity, remove_flag);
-  compact(props.radius, remove_flag);
-  compact(props.mass, remove_flag);
-  compact(props.inertia, remove_flag);
-  compact(props.material, remove_flag);
-  compact(props.id, remove_flag);
+  for_each_field(state, props, [&](auto& field) { compact(field, remove_flag); });
   ++props.version;
 }
 
 void permute_particles(ParticleState& state, ParticleProperties& props,
                        const std::vector<std::uint32_t>& order) {
-  permute(state.position, order);
-  permute(state.velocity, order);
-  permute(state.angular_velocity, order);
-  permute(props.radius, order);
-  permute(props.mass, order);
-  permute(props.inertia, order);
-  permute(props.material, order);
-  permute(props.id, order);
+  for_each_field(state, props, [&](auto& field) { permute(field, order); });
   ++props.version;
 }
 

@@ -36,10 +36,8 @@ void impact_monitor(const ParticleState& state, const WallContacts& wall_contact
   monitor.last_overlap = overlap;
   if (monitor.plane_enabled) {
     const double side = (state.position.get(0) - monitor.plane_point).dot(monitor.plane_normal);
-    if (monitor.last_side != 0.0 && (side > 0.0) != (monitor.last_side > 0.0)) {
+    if (monitor.last_side != 0.0 && (side > 0.0) != (monitor.last_side > 0.0))
       monitor.crossing_speeds.push_back(v.norm());
-      monitor.crossing_times.push_back(t);
-    }
     monitor.last_side = side == 0.0 ? monitor.last_side : side;
   }
   monitor.last_velocity = v;
