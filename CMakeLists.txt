@@ -19,8 +19,16 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-# Warnings on everywhere; no fast-math, so 1 and N threads stay bitwise identical.
-add_compile_options(-Wall -Wextra)
+# Warnings on everywhere. No fast-math and no fused multiply-add contraction, so a value
+# is rounded the same way whether it lands in a vector lane or in a scalar remainder loop:
+# 1 and N threads stay bitwise identical. (-fno-math-errno only lets sqrt vectorise; the
+# results are the same IEEE values.)
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+# Elbow is built where it runs: tune for this CPU (vector units for the contact kernels).
+option(ELBOW_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+if(ELBOW_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 file(GLOB_RECURSE ELBOW_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/engine/*.cpp ${CMAKE_SOURCE_DIR}/systems/*.cpp

@@ -4,7 +4,7 @@
 //   dry H-V bend: the scene is first run to t = 1 s (particles accumulate to ~5,000),
 //                 then N steps are timed from that state;
 //   dense box:    20,000 particles settling in a closed box, N steps.
-// usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] [--skip-box]
+// usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] [--skip-bend] [--skip-box]
 //                  [--reuse-fill] [--graph] [--set key=value]...
 #include "engine/simulation.hpp"
 #include "engine/snapshot_writer.hpp"
@@ -47,8 +47,19 @@ Timing time_steps(const std::string& scene, const std::vector<std::string>& set,
   return t;
 }
 
-void report(const std::string& name, const Timing& one, const Timing& two) {
-  fmt::print("\n== {} ==\n", name);
+// Rounds alternate 1 and 2 threads (a fresh simulation from the same state each time) and
+// the best round of each counts: on a shared machine the minimum is the least disturbed
+// figure, and alternating keeps a slow spell from favouring one side.
+void compare(const std::string& name, const std::string& scene, const std::vector<std::string>& set,
+             std::uint64_t steps, int rounds) {
+  Timing best[2];
+  for (int r = 0; r < rounds; ++r)
+    for (int t = 0; t < 2; ++t) {
+      Timing run = time_steps(scene, set, t + 1, steps);
+      if (r == 0 || run.seconds < best[t].seconds) best[t] = std::move(run);
+    }
+  const Timing &one = best[0], &two = best[1];
+  fmt::print("\n== {} (best of {} rounds) ==\n", name, rounds);
   fmt::print("1 thread : {:8.1f} ns per particle-step ({:.3g} particle-steps in {:.2f} s)\n",
              one.ns_per_particle_step(), one.particle_steps, one.seconds);
   fmt::print("{}", one.profile);
@@ -64,18 +75,20 @@ int main(int argc, char** argv) {
   std::uint64_t steps_bend = 4000, steps_box = 20000;
   std::vector<std::string> extra; // --set overrides for the timed runs
   bool bend = true, box = true, reuse_fill = false;
+  int rounds = 3;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--steps-bend" && a + 1 < argc) steps_bend = std::stoull(argv[++a]);
     else if (arg == "--steps-box" && a + 1 < argc) steps_box = std::stoull(argv[++a]);
+    else if (arg == "--rounds" && a + 1 < argc) rounds = std::max(1, std::stoi(argv[++a]));
     else if (arg == "--skip-bend") bend = false;
     else if (arg == "--skip-box") box = false;
     else if (arg == "--reuse-fill") reuse_fill = true;
     else if (arg == "--graph") sequential_stages = false;
     else if (arg == "--set" && a + 1 < argc) extra.push_back(argv[++a]);
     else {
-      fmt::print(stderr, "usage: bench_dem [--steps-bend N] [--steps-box N] [--skip-bend] "
-                         "[--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n");
+      fmt::print(stderr, "usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] "
+                         "[--skip-bend] [--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n");
       return 2;
     }
   }
@@ -102,7 +115,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> set = {"particles.file=\"" + fill_dir + "/particles.h5\"",
                                       "scene.duration=10"};
       set.insert(set.end(), extra.begin(), extra.end());
-      report("dry H-V bend", time_steps(scene, set, 1, steps_bend), time_steps(scene, set, 2, steps_bend));
+      compare("dry H-V bend", scene, set, steps_bend, rounds);
     }
     if (box) {
       const std::string csv = (work / "dense_box.csv").string();
@@ -113,8 +126,7 @@ int main(int argc, char** argv) {
       const std::string scene = (work / "dense_box.toml").string();
       std::vector<std::string> set = {"scene.duration=10"};
       set.insert(set.end(), extra.begin(), extra.end());
-      report("dense box, 20,000 particles", time_steps(scene, set, 1, steps_box),
-             time_steps(scene, set, 2, steps_box));
+      compare("dense box, 20,000 particles", scene, set, steps_box, rounds);
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench_dem: {}\n", e.what());

@@ -18,7 +18,9 @@ struct WallContacts {
   Vec3Array tangential;               // accumulated tangential displacement delta_t, m
   std::vector<double> normal_force;   // N, incl. damping
   // Per particle:
-  std::vector<double> max_overlap;    // largest signed overlap over all walls, m (< 0: gap)
+  // Largest signed overlap over all walls, m (< 0: apart; when the pipe query was skipped,
+  // the pipe's term is minus the clearance of the last query).
+  std::vector<double> max_overlap;
   std::vector<std::uint8_t> flags;    // see below
   // Pipe clearance: the particle was `clearance` m clear of the pipe wall when at
   // `clearance_origin`; until it has moved that far it cannot touch it (no query needed).
@@ -43,11 +45,13 @@ struct WallContacts {
   }
 };
 
-// Verlet neighbour list with the contact history of each pair. Pairs closer than
-// R_i + R_j + skin at the last build; valid until a particle has moved skin/2 or the
-// population changed. Each pair is oriented by stable id (id_i < id_j), and each
-// particle's entries are listed by partner id, so forces are gathered in an order that
-// does not depend on storage slots (reordering leaves results bitwise unchanged).
+// Verlet neighbour list with the contact history of each pair. Each particle p gets an
+// allowance a_p (how far it may move before the list must be rebuilt, larger for fast
+// particles); a pair is listed when its gap is below a_p + a_q, so no contact can be
+// missed until some particle has moved its allowance. Each pair is oriented by stable id
+// (id_i < id_j), and each particle's entries are listed by partner id, so forces are
+// gathered in an order that does not depend on storage slots (reordering leaves results
+// bitwise unchanged).
 struct NeighbourList {
   std::vector<std::uint32_t> i, j;       // slots
   std::vector<std::uint64_t> id_i, id_j; // stable ids, id_i < id_j
@@ -58,10 +62,20 @@ struct NeighbourList {
   // CSR: entries of each particle slot, ordered by partner id.
   std::vector<std::uint32_t> particle_offsets, particle_entries;
   Vec3Array reference_position;          // positions at the last build
+  std::vector<double> allowance;         // a_p, m
   std::uint64_t built_for_version = ~std::uint64_t(0);
-  double skin = 0, cell_size = 0;
+  double max_allowance = 0, cell_size = 0; // of the last build, m
   std::uint64_t builds = 0, extensions = 0; // full rebuilds; additions of inserted particles
   std::size_t size() const { return i.size(); }
+
+  // Work buffers of the build, kept only to reuse their memory (no state between steps).
+  struct Scratch {
+    std::vector<std::uint64_t> key, key_tmp;
+    std::vector<std::uint32_t> order, order_tmp;
+    std::vector<double> x, y, z, reach; // in cell order
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
+    std::vector<std::uint32_t> fill;
+  } scratch;
 };
 
 } // namespace elbow

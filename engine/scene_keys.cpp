@@ -85,9 +85,12 @@ const std::array keys{
           "Compute particle-particle contacts (false: no broadphase is scheduled)."),
     typed("dem.allow_unstable", KeyType::boolean, "-", "false",
           "Run even when `elbow check` finds the time step unstable (for demonstrations)."),
-    real("dem.skin_ratio", "-", "0.3", 0.0, 10.0, false, false,
-         "Neighbour-list skin as a fraction of the largest radius; the list is rebuilt when "
-         "a particle has moved half the skin."),
+    real("dem.skin_ratio", "-", "1.0", 0.0, 10.0, false, false,
+         "Largest neighbour-list skin as a fraction of the largest radius. Each particle may "
+         "move an allowance of up to half of it before the list is rebuilt."),
+    integer("dem.skin_steps", "40", 0, 1e9,
+            "A particle's allowance covers this many steps at its speed at the build (within "
+            "[1/10, 1] of the largest); 0 gives every particle the largest."),
     integer("dem.reorder_interval", "2000", 0, 1e12,
             "Steps between reorderings of particle storage by cell (0 = never)."),
     real("dem.overlap_warning", "-", "0.05", 0.0, 1.0, true, false,

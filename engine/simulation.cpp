@@ -121,6 +121,7 @@ void Simulation::build_world(const Params& p) {
                                    world_.get<GasSolverSettings>().dt, settings.dt));
   }
   settings.skin_ratio = p.real("dem.skin_ratio");
+  settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
 
   auto& monitor = world_.get<ImpactMonitor>();

@@ -6,11 +6,12 @@
 
 namespace elbow {
 
-// Verlet-list broadphase. Rebuilds the neighbour list (pairs closer than R_i + R_j + skin,
-// skin = dem.skin_ratio * R_max) when a particle has moved more than skin/2 since the last
-// build or the population changed; otherwise leaves it alone. The build bins particles
-// into a spatial hash of cubic cells (edge 2 R_max + skin, counting sort, O(n)) and
-// carries each surviving pair's tangential history over by id.
+// Verlet-list broadphase. Rebuilds the neighbour list when some particle has moved more
+// than its allowance since the last build, or the population changed; otherwise leaves it
+// alone (inserted particles are added by a direct search). The build sorts particles by
+// cell (cubic cells of edge 2 (R_max + a_max), radix sort) and sweeps the sorted cells
+// column by column with monotone cursors: no hashing, no random lookups. It carries each
+// touching pair's tangential history over by id.
 void broadphase(const ParticleState& state, const ParticleProperties& props,
                 const DemSettings& settings, NeighbourList& list);
 

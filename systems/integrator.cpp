@@ -24,29 +24,43 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
   const double h = 0.5 * settings.dt, dt = settings.dt;
   const double gx = settings.gravity.x(), gy = settings.gravity.y(), gz = settings.gravity.z();
   const ForceView sources[3] = {ForceView(wall), ForceView(contact), ForceView(fluid)};
-  double *vx = state.velocity.x.data(), *vy = state.velocity.y.data(), *vz = state.velocity.z.data();
-  double *wx = state.angular_velocity.x.data(), *wy = state.angular_velocity.y.data(),
-         *wz = state.angular_velocity.z.data();
-  double *x = state.position.x.data(), *y = state.position.y.data(), *z = state.position.z.data();
+  double* __restrict vx = state.velocity.x.data();
+  double* __restrict vy = state.velocity.y.data();
+  double* __restrict vz = state.velocity.z.data();
+  double* __restrict wx = state.angular_velocity.x.data();
+  double* __restrict wy = state.angular_velocity.y.data();
+  double* __restrict wz = state.angular_velocity.z.data();
+  double* __restrict x = state.position.x.data();
+  double* __restrict y = state.position.y.data();
+  double* __restrict z = state.position.z.data();
   const double *mass = props.mass.data(), *inertia = props.inertia.data();
-  for_each_slot(state.size(), [&](std::size_t i) {
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    for (const ForceView& s : sources)
-      if (i < s.n) {
-        fx += s.fx[i], fy += s.fy[i], fz += s.fz[i];
-        tx += s.tx[i], ty += s.ty[i], tz += s.tz[i];
+  for_each_range(state.size(), [&](std::size_t begin, std::size_t end) {
+    constexpr std::size_t block = 256;
+    for (std::size_t b = begin; b < end; b += block) {
+      const std::size_t e = std::min(end, b + block);
+      double f[6][block] = {}; // force and torque sums of this block
+      for (const ForceView& s : sources) {
+        const double* src[6] = {s.fx, s.fy, s.fz, s.tx, s.ty, s.tz};
+        const std::size_t stop = std::min(e, s.n);
+        for (int c = 0; c < 6; ++c)
+          for (std::size_t i = b; i < stop; ++i) f[c][i - b] += src[c][i];
       }
-    const double hm = h / mass[i], hi = h / inertia[i];
-    vx[i] += hm * fx + h * gx;
-    vy[i] += hm * fy + h * gy;
-    vz[i] += hm * fz + h * gz;
-    wx[i] += hi * tx;
-    wy[i] += hi * ty;
-    wz[i] += hi * tz;
-    if (drift) {
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-      z[i] += dt * vz[i];
+      for (std::size_t i = b; i < e; ++i) {
+        const std::size_t k = i - b;
+        const double hm = h / mass[i], hi = h / inertia[i];
+        vx[i] += hm * f[0][k] + h * gx;
+        vy[i] += hm * f[1][k] + h * gy;
+        vz[i] += hm * f[2][k] + h * gz;
+        wx[i] += hi * f[3][k];
+        wy[i] += hi * f[4][k];
+        wz[i] += hi * f[5][k];
+      }
+      if (drift)
+        for (std::size_t i = b; i < e; ++i) {
+          x[i] += dt * vx[i];
+          y[i] += dt * vy[i];
+          z[i] += dt * vz[i];
+        }
     }
   });
 }

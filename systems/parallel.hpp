@@ -19,7 +19,21 @@ void for_each_slot(std::size_t n, Body&& body, std::size_t grain = particle_grai
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
-                    });
+                    },
+                    tbb::static_partitioner());
+}
+
+// The same over contiguous ranges [begin, end), for bodies that loop (and vectorise) themselves.
+template <class Body>
+void for_each_range(std::size_t n, Body&& body, std::size_t grain = particle_grain) {
+  if (n <= grain) {
+    if (n > 0) body(std::size_t(0), n);
+    return;
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, grain),
+      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
+      tbb::static_partitioner());
 }
 
 } // namespace elbow
