@@ -43,7 +43,7 @@ Timing time_steps(const std::string& scene, const std::vector<std::string>& set,
   t.profile = sim.profiler().table(t.seconds);
   const auto& list = sim.world().get<NeighbourList>();
   t.profile += fmt::format("neighbour list: {} rebuilds, {} extensions by inserted particles, {} pairs\n",
-                           list.builds, list.extensions, list.size());
+                           list.builds, list.extensions, list.pairs());
   return t;
 }
 

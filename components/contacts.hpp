@@ -45,28 +45,32 @@ struct WallContacts {
   }
 };
 
-// Verlet neighbour list with the contact history of each pair. Each particle p gets an
-// allowance a_p (how far it may move before the list must be rebuilt, larger for fast
-// particles); a pair is listed when its gap is below a_p + a_q, so no contact can be
-// missed until some particle has moved its allowance. Each pair is oriented by stable id
-// (id_i < id_j), and each particle's entries are listed by partner id, so forces are
-// gathered in an order that does not depend on storage slots (reordering leaves results
-// bitwise unchanged).
+// Verlet neighbour list with the contact history of each pair, stored as a full list: each
+// pair appears in the rows of both particles (CSR by slot), so each particle sums its own
+// contact forces with no scatter. Each particle p gets an allowance a_p (how far it may
+// move before the list must be rebuilt, larger for fast particles); a pair is listed when
+// its gap is below a_p + a_q, so no contact can be missed until some particle has moved its
+// allowance. A row is ordered by partner id, so forces are summed in an order that does not
+// depend on storage slots (reordering leaves results bitwise unchanged). The two entries of
+// a pair evolve as exact mirror images (the kernel is antisymmetric bit for bit).
 struct NeighbourList {
-  std::vector<std::uint32_t> i, j;       // slots
-  std::vector<std::uint64_t> id_i, id_j; // stable ids, id_i < id_j
-  Vec3Array tangential;                  // delta_t from i's side, m (0 when apart)
+  std::vector<std::uint32_t> offsets;    // row of slot p: entries [offsets[p], offsets[p+1])
+  std::vector<std::uint32_t> partner;    // partner slot
+  std::vector<std::uint64_t> partner_id; // partner's stable id
+  std::vector<std::uint64_t> row_id;     // id of each row's owner (when the rows were made)
+  Vec3Array tangential;                  // delta_t from the row owner's side, m (0 when apart)
   std::vector<double> overlap;           // m (< 0: apart)
-  std::vector<double> normal_force;      // N
-  Vec3Array force_on_i, torque_on_i, torque_on_j;
-  // CSR: entries of each particle slot, ordered by partner id.
-  std::vector<std::uint32_t> particle_offsets, particle_entries;
   Vec3Array reference_position;          // positions at the last build
   std::vector<double> allowance;         // a_p, m
   std::uint64_t built_for_version = ~std::uint64_t(0);
   double max_allowance = 0, cell_size = 0; // of the last build, m
   std::uint64_t builds = 0, extensions = 0; // full rebuilds; additions of inserted particles
-  std::size_t size() const { return i.size(); }
+  // Of the last contact pass, over touching pairs: the largest overlap / smaller radius and
+  // how many pairs exceed dem.overlap_warning (each pair counted once).
+  double max_overlap_ratio = 0;
+  std::uint64_t overlaps_over_limit = 0;
+  std::size_t size() const { return partner.size(); } // entries (2 per pair)
+  std::size_t pairs() const { return partner.size() / 2; }
 
   // Work buffers of the build, kept only to reuse their memory (no state between steps).
   struct Scratch {
@@ -75,6 +79,11 @@ struct NeighbourList {
     std::vector<double> x, y, z, reach; // in cell order
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
     std::vector<std::uint32_t> fill;
+    // The next rows, built here and swapped in.
+    std::vector<std::uint32_t> offsets, partner;
+    std::vector<std::uint64_t> partner_id;
+    Vec3Array tangential;
+    std::vector<double> overlap;
   } scratch;
 };
 

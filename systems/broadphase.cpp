@@ -31,58 +31,66 @@ void assign_allowances(const ParticleState& state, const DemSettings& settings, 
   });
 }
 
-// CSR of each particle's entries, ordered by partner id (insertion sort: a handful each).
-void build_particle_index(std::size_t n, NeighbourList& list) {
-  const std::size_t m = list.size();
-  list.particle_offsets.assign(n + 1, 0);
-  for (std::size_t e = 0; e < m; ++e) {
-    ++list.particle_offsets[list.i[e] + 1];
-    ++list.particle_offsets[list.j[e] + 1];
-  }
-  for (std::size_t p = 0; p < n; ++p) list.particle_offsets[p + 1] += list.particle_offsets[p];
-  list.particle_entries.resize(2 * m);
-  auto& fill = list.scratch.fill;
-  fill.assign(list.particle_offsets.begin(), list.particle_offsets.end() - 1);
-  for (std::size_t e = 0; e < m; ++e) {
-    list.particle_entries[fill[list.i[e]]++] = std::uint32_t(e);
-    list.particle_entries[fill[list.j[e]]++] = std::uint32_t(e);
-  }
+// Rebuilds the rows with `pairs` added to both partners' rows, keeping the existing entries
+// and their history; each row ends up ordered by partner id.
+void insert_pairs(const ParticleProperties& props, const std::vector<SlotPair>& pairs,
+                  NeighbourList& list) {
+  const std::size_t n = props.size();
+  const std::size_t old_rows = list.offsets.empty() ? 0 : list.offsets.size() - 1;
+  auto& s = list.scratch;
+  s.offsets.assign(n + 1, 0);
+  for (std::size_t p = 0; p < old_rows; ++p) s.offsets[p + 1] = list.offsets[p + 1] - list.offsets[p];
+  for (const auto& [a, b] : pairs) ++s.offsets[a + 1], ++s.offsets[b + 1];
+  for (std::size_t p = 0; p < n; ++p) s.offsets[p + 1] += s.offsets[p];
+  const std::size_t total = s.offsets[n];
+  s.partner.resize(total);
+  s.partner_id.resize(total);
+  s.tangential.resize(total);
+  s.overlap.resize(total);
+  s.fill.assign(s.offsets.begin(), s.offsets.end() - 1);
+  for (std::size_t p = 0; p < old_rows; ++p)
+    for (auto k = list.offsets[p]; k < list.offsets[p + 1]; ++k) {
+      const std::uint32_t t = s.fill[p]++;
+      s.partner[t] = list.partner[k];
+      s.partner_id[t] = list.partner_id[k];
+      s.tangential.set(t, list.tangential.get(k));
+      s.overlap[t] = list.overlap[k];
+    }
+  auto add = [&](std::uint32_t owner, std::uint32_t other) {
+    const std::uint32_t t = s.fill[owner]++;
+    s.partner[t] = other;
+    s.partner_id[t] = props.id[other];
+    s.tangential.set(t, Vec3::Zero());
+    s.overlap[t] = -1.0;
+  };
+  for (const auto& [a, b] : pairs) add(a, b), add(b, a);
+  // Order each row by partner id (insertion sort: rows are short and mostly sorted).
   for_each_slot(n, [&](std::size_t p) {
-    auto partner = [&](std::uint32_t e) { return list.i[e] == p ? list.id_j[e] : list.id_i[e]; };
-    std::uint32_t* entries = list.particle_entries.data();
-    const std::size_t begin = list.particle_offsets[p], end = list.particle_offsets[p + 1];
-    for (std::size_t a = begin + 1; a < end; ++a) {
-      const std::uint32_t e = entries[a];
-      const std::uint64_t key = partner(e);
-      std::size_t b = a;
-      for (; b > begin && partner(entries[b - 1]) > key; --b) entries[b] = entries[b - 1];
-      entries[b] = e;
+    for (std::size_t k = s.offsets[p] + 1; k < s.offsets[p + 1]; ++k) {
+      const std::uint64_t id = s.partner_id[k];
+      if (s.partner_id[k - 1] <= id) continue;
+      const std::uint32_t q = s.partner[k];
+      const Vec3 t = s.tangential.get(k);
+      const double o = s.overlap[k];
+      std::size_t j = k;
+      for (; j > s.offsets[p] && s.partner_id[j - 1] > id; --j) {
+        s.partner[j] = s.partner[j - 1];
+        s.partner_id[j] = s.partner_id[j - 1];
+        s.tangential.set(j, s.tangential.get(j - 1));
+        s.overlap[j] = s.overlap[j - 1];
+      }
+      s.partner[j] = q;
+      s.partner_id[j] = id;
+      s.tangential.set(j, t);
+      s.overlap[j] = o;
     }
   });
-}
-
-// Appends entries for slot pairs, oriented by id, with no history.
-void append_entries(const ParticleProperties& props, const std::vector<SlotPair>& pairs,
-                    NeighbourList& list) {
-  const std::size_t m0 = list.size(), m = m0 + pairs.size();
-  list.i.resize(m);
-  list.j.resize(m);
-  list.id_i.resize(m);
-  list.id_j.resize(m);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    auto [a, b] = pairs[k];
-    if (props.id[a] > props.id[b]) std::swap(a, b); // orient by id
-    list.i[m0 + k] = a;
-    list.j[m0 + k] = b;
-    list.id_i[m0 + k] = props.id[a];
-    list.id_j[m0 + k] = props.id[b];
-  }
-  list.tangential.resize(m);
-  list.overlap.resize(m, -1.0);
-  list.normal_force.resize(m, 0.0);
-  list.force_on_i.resize(m);
-  list.torque_on_i.resize(m);
-  list.torque_on_j.resize(m);
+  list.offsets.swap(s.offsets);
+  list.partner.swap(s.partner);
+  list.partner_id.swap(s.partner_id);
+  std::swap(list.tangential, s.tangential);
+  list.overlap.swap(s.overlap);
+  list.row_id = props.id;
 }
 
 // Particles appended since the last build (slots unchanged): list their pairs by a
@@ -105,8 +113,7 @@ void extend_with_new_particles(const ParticleState& state, const ParticlePropert
     }
     list.reference_position.push_back(xp);
   }
-  append_entries(props, pairs, list);
-  build_particle_index(n, list);
+  insert_pairs(props, pairs, list);
   ++list.extensions;
 }
 
@@ -121,7 +128,7 @@ bool list_still_valid(const ParticleState& state, const ParticleProperties& prop
                *z0 = list.reference_position.z.data(), *a = list.allowance.data();
   // A count is the same whatever the split: deterministic.
   const std::size_t moved = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, 4096), std::size_t(0),
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), std::size_t(0),
       [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) {
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
           const double dx = x[p] - x0[p], dy = y[p] - y0[p], dz = z[p] - z0[p];
@@ -149,7 +156,7 @@ CellGrid cell_grid(const ParticleState& state, double h) {
   };
   const Vec3Array& x = state.position;
   const Box box = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, 4096), Box{},
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), Box{},
       [&](const tbb::blocked_range<std::size_t>& r, Box b) {
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
           const double c[3] = {x.x[p], x.y[p], x.z[p]};
@@ -280,38 +287,33 @@ void find_pairs(const ParticleState& state, const ParticleProperties& props, Nei
           }
         }
       },
-      1);
-  // Grouped by the lower slot (counting sort, stable): the contact loop then walks the
-  // particles in storage order and touches few cache lines.
-  auto& start = s.fill;
-  start.assign(n + 1, 0);
-  for (std::size_t c = 0; c < chunks; ++c)
-    for (const SlotPair& pq : s.found[c]) ++start[pq.first + 1];
-  for (std::size_t p = 0; p < n; ++p) start[p + 1] += start[p];
-  pairs.resize(start[n]);
-  for (std::size_t c = 0; c < chunks; ++c)
-    for (const SlotPair& pq : s.found[c]) pairs[start[pq.first]++] = pq;
+      chunk);
+  pairs.clear();
+  for (std::size_t c = 0; c < chunks; ++c) pairs.insert(pairs.end(), s.found[c].begin(), s.found[c].end());
 }
 
-// A pair that touched at the last step, to be found again in the new list.
-struct TouchingPair {
-  std::uint64_t id_i, id_j;
-  std::uint32_t slot_i; // valid when the slots did not change
+// An entry that touched at the last step, to be found again in the new rows.
+struct TouchingEntry {
+  std::uint64_t owner_id, partner_id;
+  std::uint32_t owner_slot; // valid when the slots did not change
   double overlap;
   Vec3 tangential;
 };
 
-std::vector<TouchingPair> touching_pairs(const NeighbourList& list) {
-  std::vector<TouchingPair> out;
-  for (std::size_t e = 0; e < list.size(); ++e)
-    if (list.overlap[e] > 0.0)
-      out.push_back({list.id_i[e], list.id_j[e], list.i[e], list.overlap[e], list.tangential.get(e)});
+std::vector<TouchingEntry> touching_entries(const NeighbourList& list) {
+  std::vector<TouchingEntry> out;
+  const std::size_t rows = list.offsets.empty() ? 0 : list.offsets.size() - 1;
+  for (std::size_t p = 0; p < rows; ++p)
+    for (auto k = list.offsets[p]; k < list.offsets[p + 1]; ++k)
+      if (list.overlap[k] > 0.0)
+        out.push_back({list.row_id[p], list.partner_id[k], std::uint32_t(p), list.overlap[k],
+                       list.tangential.get(k)});
   return out;
 }
 
-// Puts each touching pair's history into its entry of the new list (found through the
-// CSR of particle i, ordered by partner id).
-void carry_history(const ParticleProperties& props, const std::vector<TouchingPair>& old,
+// Puts each touching entry's history into its entry of the new rows (the owner's row is
+// ordered by partner id).
+void carry_history(const ParticleProperties& props, const std::vector<TouchingEntry>& old,
                    bool same_slots, NeighbourList& list) {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> slot_of_id; // sorted by id
   if (!same_slots) {
@@ -320,28 +322,27 @@ void carry_history(const ParticleProperties& props, const std::vector<TouchingPa
     std::sort(slot_of_id.begin(), slot_of_id.end());
   }
   for_each_slot(old.size(), [&](std::size_t k) {
-    const TouchingPair& t = old[k];
-    std::uint32_t a = t.slot_i;
+    const TouchingEntry& t = old[k];
+    std::uint32_t a = t.owner_slot;
     if (!same_slots) {
-      auto it = std::lower_bound(slot_of_id.begin(), slot_of_id.end(), std::pair{t.id_i, 0u});
-      if (it == slot_of_id.end() || it->first != t.id_i) return; // removed
+      auto it = std::lower_bound(slot_of_id.begin(), slot_of_id.end(), std::pair{t.owner_id, 0u});
+      if (it == slot_of_id.end() || it->first != t.owner_id) return; // removed
       a = it->second;
     }
-    for (auto k = list.particle_offsets[a]; k < list.particle_offsets[a + 1]; ++k) {
-      const std::uint32_t e = list.particle_entries[k];
-      if (list.id_i[e] == t.id_i && list.id_j[e] == t.id_j) {
-        list.tangential.set(e, t.tangential);
-        list.overlap[e] = t.overlap;
-        return;
-      }
-    }
+    const auto begin = list.partner_id.begin() + list.offsets[a],
+               end = list.partner_id.begin() + list.offsets[a + 1];
+    const auto it = std::lower_bound(begin, end, t.partner_id);
+    if (it == end || *it != t.partner_id) return;
+    const std::size_t e = std::size_t(it - list.partner_id.begin());
+    list.tangential.set(e, t.tangential);
+    list.overlap[e] = t.overlap;
   });
 }
 
 void rebuild(const ParticleState& state, const ParticleProperties& props,
              const DemSettings& settings, NeighbourList& list) {
   const std::size_t n = state.size();
-  const std::vector<TouchingPair> old = touching_pairs(list);
+  const std::vector<TouchingEntry> old = touching_entries(list);
   const bool same_slots = list.built_for_version == props.version && list.builds > 0;
 
   const double r_max = n ? *std::max_element(props.radius.begin(), props.radius.end()) : 0.0;
@@ -357,18 +358,12 @@ void rebuild(const ParticleState& state, const ParticleProperties& props,
     list.cell_size = grid.h;
     find_pairs(state, props, list, grid, pairs);
   }
-  list.i.clear();
-  list.j.clear();
-  list.id_i.clear();
-  list.id_j.clear();
+  list.offsets.clear();
+  list.partner.clear();
+  list.partner_id.clear();
   list.tangential.clear();
   list.overlap.clear();
-  list.normal_force.clear();
-  list.force_on_i.clear();
-  list.torque_on_i.clear();
-  list.torque_on_j.clear();
-  append_entries(props, pairs, list);
-  build_particle_index(n, list);
+  insert_pairs(props, pairs, list);
   carry_history(props, old, same_slots, list);
 }
 

@@ -2,6 +2,7 @@
 #include "systems/pair_contact.hpp"
 #include "systems/pair_kernel.hpp"
 #include "systems/parallel.hpp"
+#include <atomic>
 
 namespace elbow {
 
@@ -9,90 +10,102 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
                   const MaterialTable& materials, const DemSettings& settings,
                   NeighbourList& list, ContactForces& forces) {
   const std::size_t n = state.size();
-  const std::size_t m = list.size();
-  const double dt = settings.dt;
-  const Vec3Array &x = state.position, &v = state.velocity, &w = state.angular_velocity;
-  // Pairs in blocks: gather each pair's inputs into lanes, run the vectorised kernel over
-  // runs of one material pair, scatter the results back to the pair's entry.
-  for_each_range(m, [&](std::size_t begin, std::size_t end) {
-    PairBlock b;
-    for (std::size_t first = begin; first < end; first += pair_block) {
-      const std::size_t count = std::min(pair_block, end - first);
-      for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t e = first + k;
-        const std::uint32_t i = list.i[e], j = list.j[e];
-        b.dx[k] = x.x[i] - x.x[j];
-        b.dy[k] = x.y[i] - x.y[j];
-        b.dz[k] = x.z[i] - x.z[j];
-        b.ra[k] = props.radius[i];
-        b.rb[k] = props.radius[j];
-        b.ma[k] = props.mass[i];
-        b.mb[k] = props.mass[j];
-        b.ia[k] = props.inertia[i];
-        b.ib[k] = props.inertia[j];
-        b.vx[k] = v.x[i] - v.x[j];
-        b.vy[k] = v.y[i] - v.y[j];
-        b.vz[k] = v.z[i] - v.z[j];
-        b.wax[k] = w.x[i], b.way[k] = w.y[i], b.waz[k] = w.z[i];
-        b.wbx[k] = w.x[j], b.wby[k] = w.y[j], b.wbz[k] = w.z[j];
-        b.tx[k] = list.tangential.x[e];
-        b.ty[k] = list.tangential.y[e];
-        b.tz[k] = list.tangential.z[e];
-      }
-      for (std::size_t run = 0; run < count;) {
-        const PairConstants* pc = &materials.pair(props.material[list.i[first + run]],
-                                                  props.material[list.j[first + run]]);
-        std::size_t stop = run + 1;
-        while (stop < count && &materials.pair(props.material[list.i[first + stop]],
-                                               props.material[list.j[first + stop]]) == pc)
-          ++stop;
-        hertz_mindlin_block(*pc, dt, run, stop, b);
-        run = stop;
-      }
-      for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t e = first + k;
-        list.overlap[e] = b.overlap[k];
-        list.normal_force[e] = b.fn[k];
-        list.tangential.x[e] = b.tx[k];
-        list.tangential.y[e] = b.ty[k];
-        list.tangential.z[e] = b.tz[k];
-        list.force_on_i.x[e] = b.fx[k];
-        list.force_on_i.y[e] = b.fy[k];
-        list.force_on_i.z[e] = b.fz[k];
-        list.torque_on_i.x[e] = b.tix[k];
-        list.torque_on_i.y[e] = b.tiy[k];
-        list.torque_on_i.z[e] = b.tiz[k];
-        list.torque_on_j.x[e] = b.tjx[k];
-        list.torque_on_j.y[e] = b.tjy[k];
-        list.torque_on_j.z[e] = b.tjz[k];
-      }
-    }
-  });
-
-  if (list.particle_offsets.size() != n + 1) { // no list (fewer than 2 particles)
+  list.max_overlap_ratio = 0.0;
+  list.overlaps_over_limit = 0;
+  if (list.offsets.size() != n + 1) { // no list (fewer than 2 particles)
     forces.reset(n);
     return;
   }
   forces.resize_for_overwrite(n); // every slot is written below
-  // Each particle sums its touching pairs in partner-id order (independent of slots).
-  for_each_slot(n, [&](std::size_t p) {
+  const double dt = settings.dt, limit = settings.overlap_warning;
+  const Vec3Array &x = state.position, &v = state.velocity, &w = state.angular_velocity;
+  std::atomic<double> max_ratio{0.0};    // a max and a count: the same for any split
+  std::atomic<std::uint64_t> over{0};
+  // Rows of a range of particles. Entries that touch are packed into the lanes of a block
+  // (in entry order), the vectorised kernel runs over runs of one material pair, and each
+  // owner's forces are summed in row order (partner-id order, whatever the blocks).
+  for_each_range(n, [&](std::size_t p_begin, std::size_t p_end) {
+    PairBlock b;
+    std::uint32_t owner[pair_block], entry[pair_block];
+    std::size_t lanes = 0;
+    std::size_t summing = p_begin; // owner whose sums are being accumulated
     double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
-    for (auto k = list.particle_offsets[p]; k < list.particle_offsets[p + 1]; ++k) {
-      const std::uint32_t e = list.particle_entries[k];
-      if (list.overlap[e] <= 0.0) continue;
-      const bool is_i = list.i[e] == p;
-      const double sign = is_i ? 1.0 : -1.0;
-      const Vec3Array& torque = is_i ? list.torque_on_i : list.torque_on_j;
-      f[0] += sign * list.force_on_i.x[e];
-      f[1] += sign * list.force_on_i.y[e];
-      f[2] += sign * list.force_on_i.z[e];
-      t[0] += torque.x[e];
-      t[1] += torque.y[e];
-      t[2] += torque.z[e];
+    double range_max = 0.0;
+    std::uint64_t range_over = 0;
+    auto finish_rows_before = [&](std::size_t q) {
+      for (; summing < q; ++summing) {
+        forces.force.x[summing] = f[0], forces.force.y[summing] = f[1], forces.force.z[summing] = f[2];
+        forces.torque.x[summing] = t[0], forces.torque.y[summing] = t[1], forces.torque.z[summing] = t[2];
+        f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0.0;
+      }
+    };
+    auto run_block = [&] {
+      for (std::size_t run = 0; run < lanes;) {
+        auto constants = [&](std::size_t k) {
+          return &materials.pair(props.material[owner[k]], props.material[list.partner[entry[k]]]);
+        };
+        const PairConstants* pc = constants(run);
+        std::size_t stop = run + 1;
+        while (stop < lanes && constants(stop) == pc) ++stop;
+        hertz_mindlin_block(*pc, dt, run, stop, b);
+        run = stop;
+      }
+      for (std::size_t k = 0; k < lanes; ++k) {
+        const std::size_t e = entry[k];
+        list.overlap[e] = b.overlap[k];
+        list.tangential.x[e] = b.tx[k];
+        list.tangential.y[e] = b.ty[k];
+        list.tangential.z[e] = b.tz[k];
+        finish_rows_before(owner[k]);
+        f[0] += b.fx[k], f[1] += b.fy[k], f[2] += b.fz[k];
+        t[0] += b.tix[k], t[1] += b.tiy[k], t[2] += b.tiz[k];
+        if (owner[k] < list.partner[e]) { // each pair once
+          const double ratio = b.overlap[k] / std::min(b.ra[k], b.rb[k]);
+          range_max = std::max(range_max, ratio);
+          range_over += ratio > limit;
+        }
+      }
+      lanes = 0;
+    };
+    std::size_t p = p_begin;
+    for (std::size_t e = list.offsets[p_begin]; e < list.offsets[p_end]; ++e) {
+      while (list.offsets[p + 1] <= e) ++p;
+      const std::size_t i = p, j = list.partner[e];
+      const double dx = x.x[i] - x.x[j], dy = x.y[i] - x.y[j], dz = x.z[i] - x.z[j];
+      const double reach = props.radius[i] + props.radius[j];
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) { // apart: no force, no history
+        if (list.overlap[e] > 0.0) list.tangential.set(e, Vec3::Zero());
+        list.overlap[e] = -1.0;
+        continue;
+      }
+      const std::size_t k = lanes++;
+      owner[k] = std::uint32_t(i);
+      entry[k] = std::uint32_t(e);
+      b.dx[k] = dx, b.dy[k] = dy, b.dz[k] = dz;
+      b.ra[k] = props.radius[i];
+      b.rb[k] = props.radius[j];
+      b.ma[k] = props.mass[i];
+      b.mb[k] = props.mass[j];
+      b.ia[k] = props.inertia[i];
+      b.ib[k] = props.inertia[j];
+      b.vx[k] = v.x[i] - v.x[j];
+      b.vy[k] = v.y[i] - v.y[j];
+      b.vz[k] = v.z[i] - v.z[j];
+      b.wax[k] = w.x[i], b.way[k] = w.y[i], b.waz[k] = w.z[i];
+      b.wbx[k] = w.x[j], b.wby[k] = w.y[j], b.wbz[k] = w.z[j];
+      b.tx[k] = list.tangential.x[e];
+      b.ty[k] = list.tangential.y[e];
+      b.tz[k] = list.tangential.z[e];
+      if (lanes == pair_block) run_block();
     }
-    forces.force.x[p] = f[0], forces.force.y[p] = f[1], forces.force.z[p] = f[2];
-    forces.torque.x[p] = t[0], forces.torque.y[p] = t[1], forces.torque.z[p] = t[2];
+    run_block();
+    finish_rows_before(p_end);
+    for (double seen = max_ratio.load(); range_max > seen && !max_ratio.compare_exchange_weak(seen, range_max);) {
+    }
+    over += range_over;
   });
+  list.max_overlap_ratio = max_ratio.load();
+  list.overlaps_over_limit = over.load();
 }
 
 } // namespace elbow

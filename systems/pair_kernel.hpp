@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Hertz-Mindlin particle-particle contacts for a block of pairs at once (Du et al. 2015,
-// Table 1), written branch-free over plain arrays so the compiler vectorises it. The same
-// law as hertz_mindlin_force + rolling_resistance/rolling_torque (a test keeps the two in
-// agreement); this form spends fewer square roots and divisions per pair.
+// Hertz-Mindlin particle-particle contacts for a block of neighbour-list entries at once
+// (Du et al. 2015, Table 1), written branch-free over plain arrays so the compiler
+// vectorises it. Entry k is the contact of particle i (the row's owner) with j; it gives
+// the force and torque on i. The same law as hertz_mindlin_force + rolling_resistance /
+// rolling_torque (a test keeps the two in agreement), with fewer square roots and
+// divisions. Swapping i and j negates every intermediate exactly (the sums are grouped
+// symmetrically), so the two entries of a pair are bitwise mirror images: F_ji = -F_ij.
 #pragma once
 #include "systems/hertz_mindlin.hpp"
 #include <algorithm>
@@ -24,11 +27,10 @@ struct PairBlock {
   double wbx[pair_block], wby[pair_block], wbz[pair_block]; // w_j
   // in/out: tangential displacement delta_t (from i's side)
   double tx[pair_block], ty[pair_block], tz[pair_block];
-  // out: overlap (-1 when apart), normal force, force on i, torques on i and j
+  // out: overlap (-1 when apart), normal force, force and torque on i
   double overlap[pair_block], fn[pair_block];
   double fx[pair_block], fy[pair_block], fz[pair_block];
   double tix[pair_block], tiy[pair_block], tiz[pair_block];
-  double tjx[pair_block], tjy[pair_block], tjz[pair_block];
 };
 
 // Lanes [begin, end) of a block, all of one material pair.
@@ -57,8 +59,8 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
                  caz = b.wax[k] * ny - b.way[k] * nx;
     const double cbx = b.wby[k] * nz - b.wbz[k] * ny, cby = b.wbz[k] * nx - b.wbx[k] * nz,
                  cbz = b.wbx[k] * ny - b.wby[k] * nx;
-    const double rx = b.vx[k] + la * cax - lb * cbx, ry = b.vy[k] + la * cay - lb * cby,
-                 rz = b.vz[k] + la * caz - lb * cbz;
+    const double rx = b.vx[k] + (la * cax - lb * cbx), ry = b.vy[k] + (la * cay - lb * cby),
+                 rz = b.vz[k] + (la * caz - lb * cbz);
     const double r_eff = b.ra[k] * b.rb[k] / reach;
     const double m_eff = b.ma[k] * b.mb[k] / (b.ma[k] + b.mb[k]);
     const double sqrt_rd = std::sqrt(r_eff * ov);
@@ -95,9 +97,9 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     const double spin_per_torque = dt * (b.ra[k] / b.ia[k] + b.rb[k] / b.ib[k]);
     const double roll = std::min(mu_r * std::abs(f_n), spin / spin_per_torque);
     const double roll_per_spin = spin > 0.0 && mu_r != 0.0 ? roll / spin : 0.0;
-    // Torques: l_i x F_t + rolling on i; l_j x (-F_t) + rolling on j.
+    // Torque on i: l_i x F_t plus rolling.
     const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
-    const double qa = -roll_per_spin * b.ra[k], qb = roll_per_spin * b.rb[k];
+    const double qa = -roll_per_spin * b.ra[k];
     b.overlap[k] = touching ? ov : -1.0;
     b.fn[k] = f_n;
     b.fx[k] = touching ? f_n * nx + ftx : 0.0;
@@ -106,9 +108,6 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     b.tix[k] = touching ? la * nfx + qa * wrx : 0.0;
     b.tiy[k] = touching ? la * nfy + qa * wry : 0.0;
     b.tiz[k] = touching ? la * nfz + qa * wrz : 0.0;
-    b.tjx[k] = touching ? -lb * nfx + qb * wrx : 0.0;
-    b.tjy[k] = touching ? -lb * nfy + qb * wry : 0.0;
-    b.tjz[k] = touching ? -lb * nfz + qb * wrz : 0.0;
     b.tx[k] = touching ? px : 0.0;
     b.ty[k] = touching ? py : 0.0;
     b.tz[k] = touching ? pz : 0.0;

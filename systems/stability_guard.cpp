@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "systems/stability_guard.hpp"
+#include "systems/parallel.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -46,7 +47,7 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
   const std::size_t n = state.size();
   const double limit = settings.overlap_warning;
   const Scan particles = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, 2048), Scan{},
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), Scan{},
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.
@@ -69,23 +70,11 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
         a.join(b);
         return a;
       });
-  const std::size_t m = neighbours.size();
-  const Scan pairs = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, m, 4096), Scan{},
-      [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
-        for (std::size_t e = r.begin(); e != r.end(); ++e) {
-          if (neighbours.overlap[e] <= 0.0) continue;
-          const double ratio = neighbours.overlap[e] /
-                               std::min(props.radius[neighbours.i[e]], props.radius[neighbours.j[e]]);
-          acc.max_ratio = std::max(acc.max_ratio, ratio);
-          acc.over += ratio > limit;
-        }
-        return acc;
-      },
-      [](Scan a, const Scan& b) {
-        a.join(b);
-        return a;
-      });
+  // Pairs: measured by the contact pass itself (each pair once).
+  const std::size_t rows = neighbours.offsets.size() == n + 1 ? n : 0;
+  Scan pairs;
+  pairs.max_ratio = neighbours.max_overlap_ratio;
+  pairs.over = neighbours.overlaps_over_limit;
   diagnostics.max_overlap_ratio =
       std::max({diagnostics.max_overlap_ratio, particles.max_ratio, pairs.max_ratio});
 
@@ -114,14 +103,18 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
     }
   }
   if (pairs.over > 0 && diagnostics.overlap_warnings == 0 && particles.over == 0)
-    for (std::size_t e = 0; e < m; ++e) {
-      const auto a = neighbours.i[e], b = neighbours.j[e];
-      const double ratio = neighbours.overlap[e] / std::min(props.radius[a], props.radius[b]);
-      if (ratio > limit) {
-        diagnostics.add(event("overlap", state, props, a, clock,
-                              fmt::format("particle {}", props.id[b]), ratio));
-        break;
+    for (std::size_t p = 0; p < rows; ++p) {
+      bool found = false;
+      for (auto k = neighbours.offsets[p]; k < neighbours.offsets[p + 1] && !found; ++k) {
+        const std::uint32_t q = neighbours.partner[k];
+        const double ratio = neighbours.overlap[k] / std::min(props.radius[p], props.radius[q]);
+        if (q > p && ratio > limit) {
+          diagnostics.add(event("overlap", state, props, p, clock,
+                                fmt::format("particle {}", props.id[q]), ratio));
+          found = true;
+        }
       }
+      if (found) break;
     }
   diagnostics.overlap_warnings += particles.over + pairs.over;
   diagnostics.escapes += particles.crossed;

@@ -163,7 +163,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
           forces.torque.set(i, Vec3::Zero());
         }
       },
-      1);
+      chunk);
   contacts.overflow += overflowed.load();
 }
 

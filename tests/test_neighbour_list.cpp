@@ -16,17 +16,43 @@ std::size_t missing_pairs(const Simulation& sim) {
   const auto& state = sim.world().get<ParticleState>();
   const auto& props = sim.world().get<ParticleProperties>();
   const auto& list = sim.world().get<NeighbourList>();
-  std::set<std::pair<std::uint64_t, std::uint64_t>> listed;
-  for (std::size_t e = 0; e < list.size(); ++e) listed.insert({list.id_i[e], list.id_j[e]});
+  std::set<std::pair<std::uint64_t, std::uint64_t>> listed; // (owner id, partner id)
+  for (std::size_t p = 0; p + 1 < list.offsets.size(); ++p)
+    for (auto k = list.offsets[p]; k < list.offsets[p + 1]; ++k)
+      listed.insert({props.id[p], list.partner_id[k]});
   std::size_t missing = 0;
   for (std::size_t p = 0; p < state.size(); ++p)
     for (std::size_t q = p + 1; q < state.size(); ++q) {
       const double reach = props.radius[p] + props.radius[q];
       if ((state.position.get(p) - state.position.get(q)).squaredNorm() >= reach * reach) continue;
-      const auto key = std::minmax(props.id[p], props.id[q]);
-      missing += listed.count({key.first, key.second}) == 0;
+      // Full list: the pair must be in both rows.
+      missing += listed.count({props.id[p], props.id[q]}) == 0;
+      missing += listed.count({props.id[q], props.id[p]}) == 0;
     }
   return missing;
+}
+
+// Entries whose mirror entry (the same pair in the partner's row) is missing, or differs:
+// the two must hold the same overlap and exactly opposite tangential histories, bit for
+// bit, since the contact kernel is antisymmetric (momentum is then conserved exactly).
+std::size_t mirror_mismatches(const Simulation& sim) {
+  const auto& props = sim.world().get<ParticleProperties>();
+  const auto& list = sim.world().get<NeighbourList>();
+  std::size_t bad = 0;
+  for (std::size_t p = 0; p + 1 < list.offsets.size(); ++p)
+    for (auto k = list.offsets[p]; k < list.offsets[p + 1]; ++k) {
+      const std::uint32_t q = list.partner[k];
+      bool found = false;
+      for (auto m = list.offsets[q]; m < list.offsets[q + 1]; ++m) {
+        if (list.partner[m] != p) continue;
+        found = true;
+        bad += list.overlap[m] != list.overlap[k];
+        bad += list.tangential.get(m) != -list.tangential.get(k);
+        bad += list.partner_id[k] != props.id[q] || list.partner_id[m] != props.id[p];
+      }
+      bad += !found;
+    }
+  return bad;
 }
 
 } // namespace
@@ -36,16 +62,18 @@ TEST_CASE("neighbour list: no overlapping pair is ever missing (pipe with inlet 
   // (added to the list without a rebuild), fly at 7 m/s, collide in the bend and pile up;
   // reordering every 50 steps forces rebuilds.
   Simulation sim(test::scene("tests/scenes/pipe_inlet.toml", {"dem.reorder_interval=50"}));
-  std::size_t missing = 0, touching_steps = 0;
+  std::size_t missing = 0, mismatched = 0, touching_steps = 0;
   for (int k = 0; k < 13000; ++k) { // 0.065 s: the first particles reach the outlet
     REQUIRE(sim.advance(1, true));
     if (k % 20 == 0) {
       missing += missing_pairs(sim);
+      mismatched += mirror_mismatches(sim);
       touching_steps += sim.world().get<NeighbourList>().size() > 0;
     }
   }
   const auto& list = sim.world().get<NeighbourList>();
   CHECK(missing == 0);
+  CHECK(mismatched == 0);
   CHECK(list.builds > 1);
   CHECK(list.extensions > 10); // inserted particles were added without a rebuild
   CHECK(touching_steps > 100);
