@@ -42,8 +42,9 @@ Timing time_steps(const std::string& scene, const std::vector<std::string>& set,
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.profile = sim.profiler().table(t.seconds);
   const auto& list = sim.world().get<NeighbourList>();
-  t.profile += fmt::format("neighbour list: {} rebuilds, {} extensions by inserted particles, {} pairs\n",
-                           list.builds, list.extensions, list.pairs());
+  t.profile +=
+      fmt::format("neighbour list: {} rebuilds, {} extensions by inserted particles, {} pairs\n",
+                  list.builds, list.extensions, list.pairs());
   return t;
 }
 
@@ -78,17 +79,26 @@ int main(int argc, char** argv) {
   int rounds = 3;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--steps-bend" && a + 1 < argc) steps_bend = std::stoull(argv[++a]);
-    else if (arg == "--steps-box" && a + 1 < argc) steps_box = std::stoull(argv[++a]);
-    else if (arg == "--rounds" && a + 1 < argc) rounds = std::max(1, std::stoi(argv[++a]));
-    else if (arg == "--skip-bend") bend = false;
-    else if (arg == "--skip-box") box = false;
-    else if (arg == "--reuse-fill") reuse_fill = true;
-    else if (arg == "--graph") sequential_stages = false;
-    else if (arg == "--set" && a + 1 < argc) extra.push_back(argv[++a]);
+    if (arg == "--steps-bend" && a + 1 < argc)
+      steps_bend = std::stoull(argv[++a]);
+    else if (arg == "--steps-box" && a + 1 < argc)
+      steps_box = std::stoull(argv[++a]);
+    else if (arg == "--rounds" && a + 1 < argc)
+      rounds = std::max(1, std::stoi(argv[++a]));
+    else if (arg == "--skip-bend")
+      bend = false;
+    else if (arg == "--skip-box")
+      box = false;
+    else if (arg == "--reuse-fill")
+      reuse_fill = true;
+    else if (arg == "--graph")
+      sequential_stages = false;
+    else if (arg == "--set" && a + 1 < argc)
+      extra.push_back(argv[++a]);
     else {
-      fmt::print(stderr, "usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] "
-                         "[--skip-bend] [--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n");
+      fmt::print(stderr,
+                 "usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] "
+                 "[--skip-bend] [--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n");
       return 2;
     }
   }
@@ -119,7 +129,8 @@ int main(int argc, char** argv) {
     }
     if (box) {
       const std::string csv = (work / "dense_box.csv").string();
-      const std::string cmd = fmt::format("/usr/bin/python3 '{}/bench/make_dense_box.py' '{}' 20000", src, csv);
+      const std::string cmd =
+          fmt::format("/usr/bin/python3 '{}/bench/make_dense_box.py' '{}' 20000", src, csv);
       if (std::system(cmd.c_str()) != 0) throw std::runtime_error("generator failed: " + cmd);
       std::filesystem::copy_file(src + "/bench/dense_box.toml", work / "dense_box.toml",
                                  std::filesystem::copy_options::overwrite_existing);

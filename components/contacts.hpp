@@ -13,23 +13,23 @@ namespace elbow {
 // pieces keeps one continuous contact.
 struct WallContacts {
   static constexpr std::size_t slots = 4;
-  std::vector<std::int16_t> wall;     // wall surface of the slot, -1 = free
-  std::vector<std::int8_t> side;      // side of the wall the centre is on (+1 / -1)
-  Vec3Array tangential;               // accumulated tangential displacement delta_t, m
-  std::vector<double> normal_force;   // N, incl. damping
+  std::vector<std::int16_t> wall;   // wall surface of the slot, -1 = free
+  std::vector<std::int8_t> side;    // side of the wall the centre is on (+1 / -1)
+  Vec3Array tangential;             // accumulated tangential displacement delta_t, m
+  std::vector<double> normal_force; // N, incl. damping
   // Per particle:
   // Largest signed overlap over all walls, m (< 0: apart; when the pipe query was skipped,
   // the pipe's term is minus the clearance of the last query).
   std::vector<double> max_overlap;
-  std::vector<std::uint8_t> flags;    // see below
+  std::vector<std::uint8_t> flags; // see below
   // Pipe clearance: the particle was `clearance` m clear of the pipe wall when at
   // `clearance_origin`; until it has moved that far it cannot touch it (no query needed).
-  std::vector<double> clearance;      // m, <= 0: unknown
+  std::vector<double> clearance; // m, <= 0: unknown
   Vec3Array clearance_origin;
 
-  std::uint64_t overflow = 0;         // contacts beyond `slots` (ignored; reported)
-  static constexpr std::uint8_t crossed_wall = 1;  // centre changed side of a wall this step
-  static constexpr std::uint8_t outside_pipe = 2;  // outside the pipe by more than the radius
+  std::uint64_t overflow = 0;                     // contacts beyond `slots` (ignored; reported)
+  static constexpr std::uint8_t crossed_wall = 1; // centre changed side of a wall this step
+  static constexpr std::uint8_t outside_pipe = 2; // outside the pipe by more than the radius
   static constexpr std::uint8_t pipe_query_skipped = 4; // inside its clearance: no query
 
   std::size_t particles() const { return max_overlap.size(); }
@@ -63,7 +63,7 @@ struct NeighbourList {
   Vec3Array reference_position;          // positions at the last build
   std::vector<double> allowance;         // a_p, m
   std::uint64_t built_for_version = ~std::uint64_t(0);
-  double max_allowance = 0, cell_size = 0; // of the last build, m
+  double max_allowance = 0, cell_size = 0;  // of the last build, m
   std::uint64_t builds = 0, extensions = 0; // full rebuilds; additions of inserted particles
   // Of the last contact pass, over touching pairs: the largest overlap / smaller radius and
   // how many pairs exceed dem.overlap_warning (each pair counted once).

@@ -7,18 +7,18 @@
 namespace elbow {
 
 struct DemSettings {
-  double dt = 5e-6;            // s
-  Vec3 gravity{0, 0, -9.81};   // m/s^2
-  double overlap_warning = 0.05; // overlap / radius that raises a warning
-  double skin_ratio = 1.0;       // largest neighbour-list skin / largest radius
-  std::uint64_t skin_steps = 40; // steps at its speed that a particle's allowance covers
+  double dt = 5e-6;                   // s
+  Vec3 gravity{0, 0, -9.81};          // m/s^2
+  double overlap_warning = 0.05;      // overlap / radius that raises a warning
+  double skin_ratio = 1.0;            // largest neighbour-list skin / largest radius
+  std::uint64_t skin_steps = 40;      // steps at its speed that a particle's allowance covers
   std::uint64_t reorder_interval = 0; // steps between reorderings by cell (0 = never)
 };
 
 struct SimClock {
   std::uint64_t step = 0;     // DEM steps done
   std::uint64_t gas_step = 0; // gas steps done
-  double time = 0; // s, time at the end of the step being computed
+  double time = 0;            // s, time at the end of the step being computed
 };
 
 } // namespace elbow

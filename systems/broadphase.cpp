@@ -39,9 +39,12 @@ void insert_pairs(const ParticleProperties& props, const std::vector<SlotPair>& 
   const std::size_t old_rows = list.offsets.empty() ? 0 : list.offsets.size() - 1;
   auto& s = list.scratch;
   s.offsets.assign(n + 1, 0);
-  for (std::size_t p = 0; p < old_rows; ++p) s.offsets[p + 1] = list.offsets[p + 1] - list.offsets[p];
-  for (const auto& [a, b] : pairs) ++s.offsets[a + 1], ++s.offsets[b + 1];
-  for (std::size_t p = 0; p < n; ++p) s.offsets[p + 1] += s.offsets[p];
+  for (std::size_t p = 0; p < old_rows; ++p)
+    s.offsets[p + 1] = list.offsets[p + 1] - list.offsets[p];
+  for (const auto& [a, b] : pairs)
+    ++s.offsets[a + 1], ++s.offsets[b + 1];
+  for (std::size_t p = 0; p < n; ++p)
+    s.offsets[p + 1] += s.offsets[p];
   const std::size_t total = s.offsets[n];
   s.partner.resize(total);
   s.partner_id.resize(total);
@@ -63,7 +66,8 @@ void insert_pairs(const ParticleProperties& props, const std::vector<SlotPair>& 
     s.tangential.set(t, Vec3::Zero());
     s.overlap[t] = -1.0;
   };
-  for (const auto& [a, b] : pairs) add(a, b), add(b, a);
+  for (const auto& [a, b] : pairs)
+    add(a, b), add(b, a);
   // Order each row by partner id (insertion sort: rows are short and mostly sorted).
   for_each_slot(n, [&](std::size_t p) {
     for (std::size_t k = s.offsets[p] + 1; k < s.offsets[p + 1]; ++k) {
@@ -123,7 +127,8 @@ bool list_still_valid(const ParticleState& state, const ParticleProperties& prop
       list.builds == 0)
     return false;
   const std::size_t n = list.reference_position.size(); // appended particles are checked later
-  const double *x = state.position.x.data(), *y = state.position.y.data(), *z = state.position.z.data();
+  const double *x = state.position.x.data(), *y = state.position.y.data(),
+               *z = state.position.z.data();
   const double *x0 = list.reference_position.x.data(), *y0 = list.reference_position.y.data(),
                *z0 = list.reference_position.z.data(), *a = list.allowance.data();
   // A count is the same whatever the split: deterministic.
@@ -161,21 +166,29 @@ CellGrid cell_grid(const ParticleState& state, double h) {
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
           const double c[3] = {x.x[p], x.y[p], x.z[p]};
           if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) continue;
-          for (int d = 0; d < 3; ++d) b.lo[d] = std::min(b.lo[d], c[d]), b.hi[d] = std::max(b.hi[d], c[d]);
+          for (int d = 0; d < 3; ++d)
+            b.lo[d] = std::min(b.lo[d], c[d]), b.hi[d] = std::max(b.hi[d], c[d]);
         }
         return b;
       },
       [](Box a, const Box& b) {
-        for (int d = 0; d < 3; ++d) a.lo[d] = std::min(a.lo[d], b.lo[d]), a.hi[d] = std::max(a.hi[d], b.hi[d]);
+        for (int d = 0; d < 3; ++d)
+          a.lo[d] = std::min(a.lo[d], b.lo[d]), a.hi[d] = std::max(a.hi[d], b.hi[d]);
         return a;
       });
   if (!(box.lo[0] <= box.hi[0])) return {0, 0, 0, h, 3, 3, 27}; // no finite position
   // Coarser cells if the grid would not fit the key (particles spread over kilometres).
   for (;;) {
     double cells[3];
-    for (int d = 0; d < 3; ++d) cells[d] = std::floor((box.hi[d] - box.lo[d]) / h) + 3.0;
+    for (int d = 0; d < 3; ++d)
+      cells[d] = std::floor((box.hi[d] - box.lo[d]) / h) + 3.0;
     if (cells[0] * cells[1] * cells[2] < 0x1p60)
-      return {box.lo[0], box.lo[1], box.lo[2], h, std::uint64_t(cells[1]), std::uint64_t(cells[2]),
+      return {box.lo[0],
+              box.lo[1],
+              box.lo[2],
+              h,
+              std::uint64_t(cells[1]),
+              std::uint64_t(cells[2]),
               std::uint64_t(cells[0] * cells[1] * cells[2])};
     h *= 2.0;
   }
@@ -194,7 +207,8 @@ void radix_sort(std::vector<std::uint64_t>& key, std::vector<std::uint32_t>& ord
   std::vector<std::uint32_t> count(radix);
   for (int shift = 0; shift < bits; shift += digit) {
     std::fill(count.begin(), count.end(), 0u);
-    for (std::size_t k = 0; k < n; ++k) ++count[(key[k] >> shift) & (radix - 1)];
+    for (std::size_t k = 0; k < n; ++k)
+      ++count[(key[k] >> shift) & (radix - 1)];
     std::uint32_t sum = 0;
     for (auto& c : count) {
       const std::uint32_t here = c;
@@ -248,10 +262,10 @@ void find_pairs(const ParticleState& state, const ParticleProperties& props, Nei
   // order, and z+1), and the full columns (dx, dy) = (0, 1), (1, -1), (1, 0), (1, 1).
   const std::int64_t ny = std::int64_t(grid.ny), nz = std::int64_t(grid.nz);
   // Key offsets of the bottom cell (dz = -1) of each full column.
-  const std::uint64_t column[4] = {std::uint64_t(nz - 1),            // (0, 1)
-                                   std::uint64_t((ny - 1) * nz - 1), // (1, -1)
-                                   std::uint64_t(ny * nz - 1),       // (1, 0)
-                                   std::uint64_t((ny + 1) * nz - 1)};// (1, 1)
+  const std::uint64_t column[4] = {std::uint64_t(nz - 1),             // (0, 1)
+                                   std::uint64_t((ny - 1) * nz - 1),  // (1, -1)
+                                   std::uint64_t(ny * nz - 1),        // (1, 0)
+                                   std::uint64_t((ny + 1) * nz - 1)}; // (1, 1)
   constexpr std::size_t chunk = 512;
   const std::size_t chunks = (n + chunk - 1) / chunk;
   s.found.resize(std::max(s.found.size(), chunks));
@@ -277,19 +291,23 @@ void find_pairs(const ParticleState& state, const ParticleProperties& props, Nei
         for (std::size_t a = k0; a < k1; ++a) {
           const std::uint64_t ka = key[a];
           if (ka == 0) continue; // non-finite position
-          for (std::size_t b = a + 1; b < n && key[b] <= ka + 1; ++b) test(a, b);
+          for (std::size_t b = a + 1; b < n && key[b] <= ka + 1; ++b)
+            test(a, b);
           for (int t = 0; t < 4; ++t) {
             const std::uint64_t lo = ka + column[t], hi = lo + 2;
             std::size_t b = cursor[t];
-            while (b < n && key[b] < lo) ++b;
+            while (b < n && key[b] < lo)
+              ++b;
             cursor[t] = b;
-            for (; b < n && key[b] <= hi; ++b) test(a, b);
+            for (; b < n && key[b] <= hi; ++b)
+              test(a, b);
           }
         }
       },
       chunk);
   pairs.clear();
-  for (std::size_t c = 0; c < chunks; ++c) pairs.insert(pairs.end(), s.found[c].begin(), s.found[c].end());
+  for (std::size_t c = 0; c < chunks; ++c)
+    pairs.insert(pairs.end(), s.found[c].begin(), s.found[c].end());
 }
 
 // An entry that touched at the last step, to be found again in the new rows.
@@ -318,7 +336,8 @@ void carry_history(const ParticleProperties& props, const std::vector<TouchingEn
   std::vector<std::pair<std::uint64_t, std::uint32_t>> slot_of_id; // sorted by id
   if (!same_slots) {
     slot_of_id.resize(props.size());
-    for (std::size_t p = 0; p < props.size(); ++p) slot_of_id[p] = {props.id[p], std::uint32_t(p)};
+    for (std::size_t p = 0; p < props.size(); ++p)
+      slot_of_id[p] = {props.id[p], std::uint32_t(p)};
     std::sort(slot_of_id.begin(), slot_of_id.end());
   }
   for_each_slot(old.size(), [&](std::size_t k) {

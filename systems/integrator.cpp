@@ -19,8 +19,7 @@ struct ForceView {
 // v += dt/2 (F/m + g), w += dt/2 T/I, summing the sources in a fixed order (wall, contact,
 // fluid); then, if `drift`, x += dt v.
 void kick(const ParticleProperties& props, const WallForces& wall, const ContactForces& contact,
-          const FluidForces& fluid, const DemSettings& settings, ParticleState& state,
-          bool drift) {
+          const FluidForces& fluid, const DemSettings& settings, ParticleState& state, bool drift) {
   const double h = 0.5 * settings.dt, dt = settings.dt;
   const double gx = settings.gravity.x(), gy = settings.gravity.y(), gz = settings.gravity.z();
   const ForceView sources[3] = {ForceView(wall), ForceView(contact), ForceView(fluid)};
@@ -43,7 +42,8 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
         const double* src[6] = {s.fx, s.fy, s.fz, s.tx, s.ty, s.tz};
         const std::size_t stop = std::min(e, s.n);
         for (int c = 0; c < 6; ++c)
-          for (std::size_t i = b; i < stop; ++i) f[c][i - b] += src[c][i];
+          for (std::size_t i = b; i < stop; ++i)
+            f[c][i - b] += src[c][i];
       }
       for (std::size_t i = b; i < e; ++i) {
         const std::size_t k = i - b;

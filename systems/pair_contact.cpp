@@ -7,8 +7,8 @@
 namespace elbow {
 
 void pair_contact(const ParticleState& state, const ParticleProperties& props,
-                  const MaterialTable& materials, const DemSettings& settings,
-                  NeighbourList& list, ContactForces& forces) {
+                  const MaterialTable& materials, const DemSettings& settings, NeighbourList& list,
+                  ContactForces& forces) {
   const std::size_t n = state.size();
   list.max_overlap_ratio = 0.0;
   list.overlaps_over_limit = 0;
@@ -19,7 +19,7 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
   forces.resize_for_overwrite(n); // every slot is written below
   const double dt = settings.dt, limit = settings.overlap_warning;
   const Vec3Array &x = state.position, &v = state.velocity, &w = state.angular_velocity;
-  std::atomic<double> max_ratio{0.0};    // a max and a count: the same for any split
+  std::atomic<double> max_ratio{0.0}; // a max and a count: the same for any split
   std::atomic<std::uint64_t> over{0};
   // Rows of a range of particles. Entries that touch are packed into the lanes of a block
   // (in entry order), the vectorised kernel runs over runs of one material pair, and each
@@ -34,8 +34,10 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
     std::uint64_t range_over = 0;
     auto finish_rows_before = [&](std::size_t q) {
       for (; summing < q; ++summing) {
-        forces.force.x[summing] = f[0], forces.force.y[summing] = f[1], forces.force.z[summing] = f[2];
-        forces.torque.x[summing] = t[0], forces.torque.y[summing] = t[1], forces.torque.z[summing] = t[2];
+        forces.force.x[summing] = f[0], forces.force.y[summing] = f[1],
+        forces.force.z[summing] = f[2];
+        forces.torque.x[summing] = t[0], forces.torque.y[summing] = t[1],
+        forces.torque.z[summing] = t[2];
         f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0.0;
       }
     };
@@ -46,7 +48,8 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
         };
         const PairConstants* pc = constants(run);
         std::size_t stop = run + 1;
-        while (stop < lanes && constants(stop) == pc) ++stop;
+        while (stop < lanes && constants(stop) == pc)
+          ++stop;
         hertz_mindlin_block(*pc, dt, run, stop, b);
         run = stop;
       }
@@ -69,7 +72,8 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
     };
     std::size_t p = p_begin;
     for (std::size_t e = list.offsets[p_begin]; e < list.offsets[p_end]; ++e) {
-      while (list.offsets[p + 1] <= e) ++p;
+      while (list.offsets[p + 1] <= e)
+        ++p;
       const std::size_t i = p, j = list.partner[e];
       const double dx = x.x[i] - x.x[j], dy = x.y[i] - x.y[j], dz = x.z[i] - x.z[j];
       const double reach = props.radius[i] + props.radius[j];
@@ -100,7 +104,8 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
     }
     run_block();
     finish_rows_before(p_end);
-    for (double seen = max_ratio.load(); range_max > seen && !max_ratio.compare_exchange_weak(seen, range_max);) {
+    for (double seen = max_ratio.load();
+         range_max > seen && !max_ratio.compare_exchange_weak(seen, range_max);) {
     }
     over += range_over;
   });

@@ -80,7 +80,8 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     py = py * keep + vty * dt;
     pz = pz * keep + vtz * dt;
     const double damp_t = damping * shear_ratio * std::sqrt(sn * m_eff);
-    double ftx = -st * px + damp_t * vtx, fty = -st * py + damp_t * vty, ftz = -st * pz + damp_t * vtz;
+    double ftx = -st * px + damp_t * vtx, fty = -st * py + damp_t * vty,
+           ftz = -st * pz + damp_t * vtz;
     // Coulomb: scale to mu |F_n| and reset delta_t so that the spring alone gives it.
     const double cap = mu * std::abs(f_n);
     const double ft_sq = ftx * ftx + fty * fty + ftz * ftz;

@@ -11,8 +11,8 @@
 
 namespace elbow {
 
-inline constexpr std::size_t particle_grain = 1024;     // particles per task
-inline constexpr std::size_t serial_below = 8192;       // particles: smaller loops run serially
+inline constexpr std::size_t particle_grain = 1024; // particles per task
+inline constexpr std::size_t serial_below = 8192;   // particles: smaller loops run serially
 
 // `particles_per_item` > 1 when each item is a chunk of that many particles.
 template <class Body>
@@ -33,12 +33,15 @@ void for_each_slot(std::size_t n, Body&& body, std::size_t particles_per_item = 
   for_each_range(
       n,
       [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i != end; ++i) body(i);
+        for (std::size_t i = begin; i != end; ++i)
+          body(i);
       },
       particles_per_item);
 }
 
 // Grain of a parallel_reduce over particles (serial below `serial_below`).
-inline std::size_t reduce_grain(std::size_t n) { return n < serial_below ? serial_below : particle_grain; }
+inline std::size_t reduce_grain(std::size_t n) {
+  return n < serial_below ? serial_below : particle_grain;
+}
 
 } // namespace elbow

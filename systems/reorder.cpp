@@ -10,7 +10,8 @@ void reorder_particles(const DemSettings& settings, const SimClock& clock, Parti
                        ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
                        ContactForces& contact, FluidForces& fluid) {
   const std::size_t n = state.size();
-  if (settings.reorder_interval == 0 || clock.step % settings.reorder_interval != 0 || n < 2) return;
+  if (settings.reorder_interval == 0 || clock.step % settings.reorder_interval != 0 || n < 2)
+    return;
   // Z-order (Morton) curve over cells of one diameter: neighbours in all three directions
   // sit close in memory, so the contact loops touch few cache lines per particle.
   const double h = 2.0 * *std::max_element(props.radius.begin(), props.radius.end());
@@ -18,7 +19,8 @@ void reorder_particles(const DemSettings& settings, const SimClock& clock, Parti
   const Vec3Array& x = state.position;
   for (std::size_t i = 0; i < n; ++i)
     if (std::isfinite(x.x[i]) && std::isfinite(x.y[i]) && std::isfinite(x.z[i]))
-      lo[0] = std::min(lo[0], x.x[i]), lo[1] = std::min(lo[1], x.y[i]), lo[2] = std::min(lo[2], x.z[i]);
+      lo[0] = std::min(lo[0], x.x[i]), lo[1] = std::min(lo[1], x.y[i]),
+      lo[2] = std::min(lo[2], x.z[i]);
   auto spread = [](std::uint64_t v) { // 21 bits -> every third bit
     v &= 0x1FFFFF;
     v = (v | v << 32) & 0x1F00000000FFFFULL;
@@ -41,7 +43,8 @@ void reorder_particles(const DemSettings& settings, const SimClock& clock, Parti
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return key[a] < key[b]; });
   bool identity = true;
-  for (std::size_t k = 0; k < n && identity; ++k) identity = order[k] == k;
+  for (std::size_t k = 0; k < n && identity; ++k)
+    identity = order[k] == k;
   if (identity) return;
   permute_wall_contacts(wall_contacts, order);
   permute_forces(wall, order);

@@ -16,8 +16,9 @@ bool finite(const Vec3Array& a, std::size_t i) {
 
 TroubleEvent event(const char* kind, const ParticleState& s, const ParticleProperties& p,
                    std::size_t i, const SimClock& clock, std::string where, double value) {
-  return {kind, p.id[i], clock.step, clock.time, s.position.get(i), s.velocity.get(i),
-          std::move(where), value};
+  return {
+      kind, p.id[i], clock.step, clock.time, s.position.get(i), s.velocity.get(i), std::move(where),
+      value};
 }
 
 std::string wall_name(const Walls& walls, std::size_t w) {
@@ -51,10 +52,11 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.
-          acc.non_finite += !std::isfinite(
-              state.position.x[i] + state.position.y[i] + state.position.z[i] +
-              state.velocity.x[i] + state.velocity.y[i] + state.velocity.z[i] +
-              state.angular_velocity.x[i] + state.angular_velocity.y[i] + state.angular_velocity.z[i]);
+          acc.non_finite +=
+              !std::isfinite(state.position.x[i] + state.position.y[i] + state.position.z[i] +
+                             state.velocity.x[i] + state.velocity.y[i] + state.velocity.z[i] +
+                             state.angular_velocity.x[i] + state.angular_velocity.y[i] +
+                             state.angular_velocity.z[i]);
           if (i < wall_contacts.particles())
             acc.skipped += (wall_contacts.flags[i] & WallContacts::pipe_query_skipped) != 0;
           if (i < wall_contacts.particles() && wall_contacts.max_overlap[i] > 0.0) {

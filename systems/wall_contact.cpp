@@ -97,7 +97,8 @@ void resolve_particle(const WallContext& c, std::size_t i, bool pipe_skipped) {
     else
       max_overlap = std::max(max_overlap, radius - std::abs(q.signed_distance));
   }
-  for (std::size_t k = used; k < slots; ++k) contacts.wall[i * slots + k] = -1;
+  for (std::size_t k = used; k < slots; ++k)
+    contacts.wall[i * slots + k] = -1;
   contacts.max_overlap[i] = max_overlap;
   contacts.flags[i] = flags;
   c.forces.force.set(i, force);
@@ -111,9 +112,10 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
                   WallContacts& contacts, WallForces& forces) {
   const std::size_t n = state.size();
   contacts.resize(n);
-  forces.resize_for_overwrite(n); // every slot is written below
+  forces.resize_for_overwrite(n);           // every slot is written below
   std::atomic<std::uint64_t> overflowed{0}; // rare: contention does not matter
-  const WallContext context{state, props, walls, materials, settings.dt, contacts, forces, overflowed};
+  const WallContext context{state,       props,    walls,  materials,
+                            settings.dt, contacts, forces, overflowed};
   const bool pipe = walls.pipe.has_value();
   const std::size_t chunks = (n + chunk - 1) / chunk;
   for_each_slot(
@@ -128,7 +130,8 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
         bool skip_pipe[chunk];
         const double *x = state.position.x.data(), *y = state.position.y.data(),
                      *z = state.position.z.data(), *r = props.radius.data();
-        for (std::size_t i = begin; i < end; ++i) overlap[i - begin] = -HUGE_VAL;
+        for (std::size_t i = begin; i < end; ++i)
+          overlap[i - begin] = -HUGE_VAL;
         for (const Plane& plane : walls.planes) {
           const double nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z();
           const double offset = plane.point.dot(plane.normal);
@@ -138,7 +141,8 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
           }
         }
         if (pipe) {
-          const double *ox = contacts.clearance_origin.x.data(), *oy = contacts.clearance_origin.y.data(),
+          const double *ox = contacts.clearance_origin.x.data(),
+                       *oy = contacts.clearance_origin.y.data(),
                        *oz = contacts.clearance_origin.z.data(), *clear = contacts.clearance.data();
           for (std::size_t i = begin; i < end; ++i) {
             const double dx = x[i] - ox[i], dy = y[i] - oy[i], dz = z[i] - oz[i];
