@@ -69,6 +69,7 @@ struct NeighbourList {
   // how many pairs exceed dem.overlap_warning (each pair counted once).
   double max_overlap_ratio = 0;
   std::uint64_t overlaps_over_limit = 0;
+  std::uint64_t touching_entries = 0;                 // entries in contact at the last pass
   std::size_t size() const { return partner.size(); } // entries (2 per pair)
   std::size_t pairs() const { return partner.size() / 2; }
 

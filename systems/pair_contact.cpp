@@ -20,7 +20,9 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
   const double dt = settings.dt, limit = settings.overlap_warning;
   const Vec3Array &x = state.position, &v = state.velocity, &w = state.angular_velocity;
   std::atomic<double> max_ratio{0.0}; // a max and a count: the same for any split
-  std::atomic<std::uint64_t> over{0};
+  std::atomic<std::uint64_t> over{0}, touching{0};
+  // Dense when most entries touched at the last pass.
+  const bool dense = 2 * list.touching_entries > list.size();
   // Rows of a range of particles. Entries that touch are packed into the lanes of a block
   // (in entry order), the vectorised kernel runs over runs of one material pair, and each
   // owner's forces are summed in row order (partner-id order, whatever the blocks).
@@ -31,6 +33,7 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
     std::size_t summing = p_begin; // owner whose sums are being accumulated
     double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
     double range_max = 0.0;
+    std::uint64_t range_touching = 0;
     std::uint64_t range_over = 0;
     auto finish_rows_before = [&](std::size_t q) {
       for (; summing < q; ++summing) {
@@ -70,47 +73,66 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
       }
       lanes = 0;
     };
-    std::size_t p = p_begin;
-    for (std::size_t e = list.offsets[p_begin]; e < list.offsets[p_end]; ++e) {
-      while (list.offsets[p + 1] <= e)
-        ++p;
-      const std::size_t i = p, j = list.partner[e];
-      const double dx = x.x[i] - x.x[j], dy = x.y[i] - x.y[j], dz = x.z[i] - x.z[j];
-      const double reach = props.radius[i] + props.radius[j];
-      if (dx * dx + dy * dy + dz * dz >= reach * reach) { // apart: no force, no history
-        if (list.overlap[e] > 0.0) list.tangential.set(e, Vec3::Zero());
-        list.overlap[e] = -1.0;
-        continue;
+    // Gather in two steps. First every entry's distance test: the entry is written to the
+    // next lane, and the lane is kept (lanes += 1) only if the pair touches; an entry that
+    // is apart gets overlap -1 and its history cleared. Then, for a full block, the rest of
+    // the kept lanes' inputs. In a dense list (most entries touching, as in a packing) this
+    // runs without data-dependent branches; in a sparse one (the dilute bend) apart
+    // entries leave early. Both give the same values: the choice only changes the speed.
+    auto gather_rest = [&] {
+      for (std::size_t k = 0; k < lanes; ++k) {
+        const std::size_t i = owner[k], e = entry[k], j = list.partner[e];
+        b.ma[k] = props.mass[i];
+        b.mb[k] = props.mass[j];
+        b.ia[k] = props.inertia[i];
+        b.ib[k] = props.inertia[j];
+        b.vx[k] = v.x[i] - v.x[j];
+        b.vy[k] = v.y[i] - v.y[j];
+        b.vz[k] = v.z[i] - v.z[j];
+        b.wax[k] = w.x[i], b.way[k] = w.y[i], b.waz[k] = w.z[i];
+        b.wbx[k] = w.x[j], b.wby[k] = w.y[j], b.wbz[k] = w.z[j];
       }
-      const std::size_t k = lanes++;
-      owner[k] = std::uint32_t(i);
-      entry[k] = std::uint32_t(e);
-      b.dx[k] = dx, b.dy[k] = dy, b.dz[k] = dz;
-      b.ra[k] = props.radius[i];
-      b.rb[k] = props.radius[j];
-      b.ma[k] = props.mass[i];
-      b.mb[k] = props.mass[j];
-      b.ia[k] = props.inertia[i];
-      b.ib[k] = props.inertia[j];
-      b.vx[k] = v.x[i] - v.x[j];
-      b.vy[k] = v.y[i] - v.y[j];
-      b.vz[k] = v.z[i] - v.z[j];
-      b.wax[k] = w.x[i], b.way[k] = w.y[i], b.waz[k] = w.z[i];
-      b.wbx[k] = w.x[j], b.wby[k] = w.y[j], b.wbz[k] = w.z[j];
-      b.tx[k] = list.tangential.x[e];
-      b.ty[k] = list.tangential.y[e];
-      b.tz[k] = list.tangential.z[e];
-      if (lanes == pair_block) run_block();
+      run_block();
+    };
+    for (std::size_t i = p_begin; i < p_end; ++i) {
+      const double xi = x.x[i], yi = x.y[i], zi = x.z[i], ri = props.radius[i];
+      for (std::size_t e = list.offsets[i]; e < list.offsets[i + 1]; ++e) {
+        const std::size_t j = list.partner[e], k = lanes;
+        const double dx = xi - x.x[j], dy = yi - x.y[j], dz = zi - x.z[j];
+        const double rj = props.radius[j], reach = ri + rj;
+        const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+        if (!dense && !touching) { // sparse lists: most entries are apart, so this is cheap
+          if (list.overlap[e] > 0.0) list.tangential.set(e, Vec3::Zero()); // just ended
+          list.overlap[e] = -1.0;
+          continue;
+        }
+        owner[k] = std::uint32_t(i);
+        entry[k] = std::uint32_t(e);
+        b.dx[k] = dx, b.dy[k] = dy, b.dz[k] = dz;
+        b.ra[k] = ri, b.rb[k] = rj;
+        const double tx = list.tangential.x[e], ty = list.tangential.y[e],
+                     tz = list.tangential.z[e];
+        b.tx[k] = tx, b.ty[k] = ty, b.tz[k] = tz;
+        list.tangential.x[e] = touching ? tx : 0.0;
+        list.tangential.y[e] = touching ? ty : 0.0;
+        list.tangential.z[e] = touching ? tz : 0.0;
+        list.overlap[e] = -1.0;
+        lanes += touching;
+        range_touching += touching;
+        if (lanes == pair_block) gather_rest();
+      }
     }
-    run_block();
+    gather_rest();
     finish_rows_before(p_end);
     for (double seen = max_ratio.load();
          range_max > seen && !max_ratio.compare_exchange_weak(seen, range_max);) {
     }
     over += range_over;
+    touching += range_touching;
   });
   list.max_overlap_ratio = max_ratio.load();
   list.overlaps_over_limit = over.load();
+  list.touching_entries = touching.load();
 }
 
 } // namespace elbow
