@@ -16,6 +16,35 @@ struct ForceView {
         ty(b.torque.y.data()), tz(b.torque.z.data()), n(b.force.size()) {}
 };
 
+constexpr std::size_t kick_block_size = 256;
+
+// The kick of one block (plain restrict pointers, so that the loop vectorises).
+void kick_block(std::size_t count, const double (*f)[kick_block_size], double h, double gx,
+                double gy, double gz, const double* __restrict mass,
+                const double* __restrict inertia, double* __restrict vx, double* __restrict vy,
+                double* __restrict vz, double* __restrict wx, double* __restrict wy,
+                double* __restrict wz) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const double hm = h / mass[k], hi = h / inertia[k];
+    vx[k] += hm * f[0][k] + h * gx;
+    vy[k] += hm * f[1][k] + h * gy;
+    vz[k] += hm * f[2][k] + h * gz;
+    wx[k] += hi * f[3][k];
+    wy[k] += hi * f[4][k];
+    wz[k] += hi * f[5][k];
+  }
+}
+
+void drift_block(std::size_t count, double dt, const double* __restrict vx,
+                 const double* __restrict vy, const double* __restrict vz, double* __restrict x,
+                 double* __restrict y, double* __restrict z) {
+  for (std::size_t k = 0; k < count; ++k) {
+    x[k] += dt * vx[k];
+    y[k] += dt * vy[k];
+    z[k] += dt * vz[k];
+  }
+}
+
 // v += dt/2 (F/m + g), w += dt/2 T/I, summing the sources in a fixed order (wall, contact,
 // fluid); then, if `drift`, x += dt v.
 void kick(const ParticleProperties& props, const WallForces& wall, const ContactForces& contact,
@@ -34,10 +63,9 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
   double* __restrict z = state.position.z.data();
   const double *mass = props.mass.data(), *inertia = props.inertia.data();
   for_each_range(state.size(), [&](std::size_t begin, std::size_t end) {
-    constexpr std::size_t block = 256;
-    for (std::size_t b = begin; b < end; b += block) {
-      const std::size_t e = std::min(end, b + block);
-      double f[6][block] = {}; // force and torque sums of this block
+    for (std::size_t b = begin; b < end; b += kick_block_size) {
+      const std::size_t e = std::min(end, b + kick_block_size);
+      double f[6][kick_block_size] = {}; // force and torque sums of this block
       for (const ForceView& s : sources) {
         const double* src[6] = {s.fx, s.fy, s.fz, s.tx, s.ty, s.tz};
         const std::size_t stop = std::min(e, s.n);
@@ -45,22 +73,9 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
           for (std::size_t i = b; i < stop; ++i)
             f[c][i - b] += src[c][i];
       }
-      for (std::size_t i = b; i < e; ++i) {
-        const std::size_t k = i - b;
-        const double hm = h / mass[i], hi = h / inertia[i];
-        vx[i] += hm * f[0][k] + h * gx;
-        vy[i] += hm * f[1][k] + h * gy;
-        vz[i] += hm * f[2][k] + h * gz;
-        wx[i] += hi * f[3][k];
-        wy[i] += hi * f[4][k];
-        wz[i] += hi * f[5][k];
-      }
-      if (drift)
-        for (std::size_t i = b; i < e; ++i) {
-          x[i] += dt * vx[i];
-          y[i] += dt * vy[i];
-          z[i] += dt * vz[i];
-        }
+      kick_block(e - b, f, h, gx, gy, gz, mass + b, inertia + b, vx + b, vy + b, vz + b, wx + b,
+                 wy + b, wz + b);
+      if (drift) drift_block(e - b, dt, vx + b, vy + b, vz + b, x + b, y + b, z + b);
     }
   });
 }
