@@ -22,14 +22,36 @@ void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& st
   if (!walls.pipe) return;
   const PipeSystem& pipe = *walls.pipe;
   const std::size_t n = state.size();
-  // 1 outlet, 2 inlet, 3 escaped
+  // 1 outlet, 2 inlet, 3 escaped. A branch-free screen first: past either face plane, or
+  // flagged outside by the wall contacts; the exact tests only for those.
   std::vector<char> reason(n, 0);
-  for_each_slot(n, [&](std::size_t i) {
-    const Vec3 x = state.position.get(i);
-    if (beyond_face(x, pipe.outlet_point, pipe.outlet_axis, pipe.radius)) reason[i] = 1;
-    else if (beyond_face(x, pipe.inlet_point, -pipe.inlet_axis, pipe.radius)) reason[i] = 2;
-    else if (i < wall_contacts.particles() && (wall_contacts.flags[i] & WallContacts::outside_pipe))
-      reason[i] = 3;
+  const std::size_t flagged_walls = std::min(n, wall_contacts.particles());
+  for_each_range(n, [&](std::size_t begin, std::size_t end) {
+    const double *x = state.position.x.data(), *y = state.position.y.data(),
+                 *z = state.position.z.data();
+    const Vec3 &po = pipe.outlet_point, &ao = pipe.outlet_axis, &pi = pipe.inlet_point,
+               &ai = pipe.inlet_axis;
+    // Planes moved a pipe radius inwards, so rounding can never hide a particle past a face.
+    const double out0 = po.dot(ao) - pipe.radius, in0 = pi.dot(ai) + pipe.radius;
+    for (std::size_t i = begin; i < end; ++i) {
+      const bool past_outlet = x[i] * ao.x() + y[i] * ao.y() + z[i] * ao.z() > out0;
+      const bool before_inlet = x[i] * ai.x() + y[i] * ai.y() + z[i] * ai.z() < in0;
+      reason[i] = char(past_outlet || before_inlet);
+    }
+    for (std::size_t i = begin; i < std::min(end, flagged_walls); ++i)
+      reason[i] |= char((wall_contacts.flags[i] & WallContacts::outside_pipe) != 0);
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!reason[i]) continue;
+      const Vec3 xi = state.position.get(i);
+      if (beyond_face(xi, pipe.outlet_point, pipe.outlet_axis, pipe.radius))
+        reason[i] = 1;
+      else if (beyond_face(xi, pipe.inlet_point, -pipe.inlet_axis, pipe.radius))
+        reason[i] = 2;
+      else if (i < flagged_walls && (wall_contacts.flags[i] & WallContacts::outside_pipe))
+        reason[i] = 3;
+      else
+        reason[i] = 0;
+    }
   });
   std::size_t removed = 0;
   for (std::size_t i = 0; i < n; ++i) {
