@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   std::uint64_t steps_bend = 4000, steps_box = 20000;
   std::vector<std::string> extra; // --set overrides for the timed runs
   bool bend = true, box = true, reuse_fill = false;
-  int rounds = 3;
+  int rounds_bend = 7, rounds_box = 3; // the bend's rounds are short (~1 s): take more
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--steps-bend" && a + 1 < argc)
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     else if (arg == "--steps-box" && a + 1 < argc)
       steps_box = std::stoull(argv[++a]);
     else if (arg == "--rounds" && a + 1 < argc)
-      rounds = std::max(1, std::stoi(argv[++a]));
+      rounds_bend = rounds_box = std::max(1, std::stoi(argv[++a]));
     else if (arg == "--skip-bend")
       bend = false;
     else if (arg == "--skip-box")
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> set = {"particles.file=\"" + fill_dir + "/particles.h5\"",
                                       "scene.duration=10"};
       set.insert(set.end(), extra.begin(), extra.end());
-      compare("dry H-V bend", scene, set, steps_bend, rounds);
+      compare("dry H-V bend", scene, set, steps_bend, rounds_bend);
     }
     if (box) {
       const std::string csv = (work / "dense_box.csv").string();
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       const std::string scene = (work / "dense_box.toml").string();
       std::vector<std::string> set = {"scene.duration=10"};
       set.insert(set.end(), extra.begin(), extra.end());
-      compare("dense box, 20,000 particles", scene, set, steps_box, rounds);
+      compare("dense box, 20,000 particles", scene, set, steps_box, rounds_box);
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench_dem: {}\n", e.what());
