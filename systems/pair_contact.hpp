@@ -7,11 +7,13 @@
 
 namespace elbow {
 
-// Hertz-Mindlin particle-particle contacts over the neighbour list: each touching pair's
-// force is computed once (in parallel) and gathered per particle in partner-id order,
-// so the result depends neither on the thread count nor on the storage order.
+// Hertz-Mindlin particle-particle contacts over the full neighbour list: each particle
+// computes and sums its own contacts in partner-id order (the two entries of a pair are
+// exact mirror images), so the result depends neither on the thread count nor on the
+// storage order. Also records the largest pair overlap ratio and how many pairs exceed
+// dem.overlap_warning, for the stability guard.
 void pair_contact(const ParticleState& state, const ParticleProperties& props,
-                  const MaterialTable& materials, const DemSettings& settings,
-                  NeighbourList& list, ContactForces& forces);
+                  const MaterialTable& materials, const DemSettings& settings, NeighbourList& list,
+                  ContactForces& forces);
 
 } // namespace elbow

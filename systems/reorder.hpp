@@ -7,8 +7,8 @@
 namespace elbow {
 
 // Every dem.reorder_interval steps, sorts particle slots along a Z-order curve over cells
-// of one diameter (then by id) so that neighbours sit close in memory. Ids, and therefore all outputs, are unchanged;
-// forces are gathered in id order, so results are bitwise the same.
+// of one diameter (then by id) so that neighbours sit close in memory. Ids, and therefore all
+// outputs, are unchanged; forces are gathered in id order, so results are bitwise the same.
 void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleState& state,
                        ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
                        ContactForces& contact, FluidForces& fluid);
