@@ -20,10 +20,29 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
   const double dt = settings.dt;
   const double half_d = 0.5 * probes.diameter;
   std::vector<Crossing> crossings;
+  std::vector<unsigned char> candidate;
   for (Probe& probe : probes.probes) {
     if (clock.time <= probe.t_start || clock.time > probe.t_end) continue;
     crossings.clear();
-    for (std::size_t i = 0; i < state.size(); ++i) {
+    // A branch-free screen over all particles (signed distances to the probe plane now and
+    // a step ago, with a margin far above rounding), then the exact test for candidates.
+    const std::size_t n = state.size();
+    candidate.resize(n);
+    {
+      const double *x = state.position.x.data(), *y = state.position.y.data(),
+                   *z = state.position.z.data(), *vx = state.velocity.x.data(),
+                   *vy = state.velocity.y.data(), *vz = state.velocity.z.data();
+      const double ax = probe.axis.x(), ay = probe.axis.y(), az = probe.axis.z();
+      const double offset = probe.point.dot(probe.axis), margin = 1e-9;
+      unsigned char* flag = candidate.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double now = x[i] * ax + y[i] * ay + z[i] * az - offset;
+        const double moved = dt * (vx[i] * ax + vy[i] * ay + vz[i] * az);
+        flag[i] = (now >= -margin) & (now - moved < margin);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!candidate[i]) continue;
       // Runs right after the drift: x = x_before + dt v exactly, v the drift velocity.
       const Vec3 x = state.position.get(i);
       const Vec3 v = state.velocity.get(i);
