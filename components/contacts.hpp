@@ -63,7 +63,6 @@ struct NeighbourList {
   Vec3Array reference_position;          // positions at the last build
   std::vector<double> allowance;         // a_p, m
   std::uint64_t built_for_version = ~std::uint64_t(0);
-  double max_allowance = 0, cell_size = 0;  // of the last build, m
   std::uint64_t builds = 0, extensions = 0; // full rebuilds; additions of inserted particles
   // Of the last contact pass, over touching pairs: the largest overlap / smaller radius and
   // how many pairs exceed dem.overlap_warning (each pair counted once).

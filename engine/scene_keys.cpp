@@ -9,28 +9,6 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-KeySpec real(std::string_view name, std::string_view unit, std::string_view def, double lo,
-             double hi, bool lo_ex, bool hi_ex, std::string_view desc) {
-  KeySpec k;
-  k.name = name;
-  k.type = KeyType::real;
-  k.unit = unit;
-  k.default_value = def;
-  k.min = lo;
-  k.max = hi;
-  k.min_exclusive = lo_ex;
-  k.max_exclusive = hi_ex;
-  k.description = desc;
-  return k;
-}
-KeySpec positive(std::string_view name, std::string_view unit, std::string_view def,
-                 std::string_view desc) {
-  return real(name, unit, def, 0.0, inf, true, false, desc);
-}
-KeySpec non_negative(std::string_view name, std::string_view unit, std::string_view def,
-                     std::string_view desc) {
-  return real(name, unit, def, 0.0, inf, false, false, desc);
-}
 KeySpec typed(std::string_view name, KeyType type, std::string_view unit, std::string_view def,
               std::string_view desc) {
   KeySpec k;
@@ -40,6 +18,23 @@ KeySpec typed(std::string_view name, KeyType type, std::string_view unit, std::s
   k.default_value = def;
   k.description = desc;
   return k;
+}
+KeySpec real(std::string_view name, std::string_view unit, std::string_view def, double lo,
+             double hi, bool lo_ex, bool hi_ex, std::string_view desc) {
+  KeySpec k = typed(name, KeyType::real, unit, def, desc);
+  k.min = lo;
+  k.max = hi;
+  k.min_exclusive = lo_ex;
+  k.max_exclusive = hi_ex;
+  return k;
+}
+KeySpec positive(std::string_view name, std::string_view unit, std::string_view def,
+                 std::string_view desc) {
+  return real(name, unit, def, 0.0, inf, true, false, desc);
+}
+KeySpec non_negative(std::string_view name, std::string_view unit, std::string_view def,
+                     std::string_view desc) {
+  return real(name, unit, def, 0.0, inf, false, false, desc);
 }
 KeySpec integer(std::string_view name, std::string_view def, double lo, double hi,
                 std::string_view desc) {

@@ -195,7 +195,9 @@ def _by_station(stations):
     return sorted(stations, key=lambda s: (s["station"], s["name"]))
 
 
-def plot_distribution(stations, labels, title, png):
+def _plot_profiles(stations, labels, png, key, line_label, ylabel, y_floor, title,
+                   before_legend=None, note=None):
+    """One line per station of s[key] across the pipe (the frame of Figs. 6-7)."""
     stations = _by_station(stations)
     many = len(stations) > 5
     fig, ax = plt.subplots(figsize=(8.4 if many else 6.4, 4.6), layout="constrained")
@@ -203,48 +205,42 @@ def plot_distribution(stations, labels, title, png):
     empty = [s for s in stations if s["crossings"] == 0]
     top = 0.0
     for s, (colour, marker) in zip(have, _line_styles(len(have))):
-        ax.plot(s["xi"], s["pct"], marker=marker, ms=5, lw=1.6, color=colour,
-                label=f"{labels.station_label(s)}  ({s['crossings']} crossings)")
-        top = max(top, max((p for p in s["pct"] if not math.isnan(p)), default=0.0))
+        ax.plot(s["xi"], s[key], marker=marker, ms=5, lw=1.6, color=colour, label=line_label(s))
+        top = max(top, max((p for p in s[key] if not math.isnan(p)), default=0.0))
     if have:
-        uniform = 100.0 / len(have[0]["xi"])
-        ax.axhline(uniform, color="0.5", ls=":", lw=1, label=f"uniform ({uniform:.3g} %)")
+        if before_legend:
+            before_legend(ax, have)
         _legend(ax, fig, len(have))
     ax.set_xlim(0, 1)
-    ax.set_ylim(0, max(10.0, 1.12 * top))
+    ax.set_ylim(0, max(y_floor, 1.12 * top))
     ax.set_xlabel(labels.across_label())
-    ax.set_ylabel("particle mass flux per bin [%]")
-    ax.set_title(f"{title}: particle distribution (cf. Du et al. 2015, Figs. 6a/7a)", fontsize=10)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
+    if note:
+        ax.text(0.01, 0.01, note, transform=ax.transAxes, fontsize=7, color="0.4", va="bottom")
     _no_data_note(ax, empty, labels)
     fig.savefig(png, dpi=DPI)
     plt.close(fig)
+
+
+def plot_distribution(stations, labels, title, png):
+    def uniform_line(ax, have):
+        uniform = 100.0 / len(have[0]["xi"])
+        ax.axhline(uniform, color="0.5", ls=":", lw=1, label=f"uniform ({uniform:.3g} %)")
+
+    _plot_profiles(stations, labels, png, "pct",
+                   lambda s: f"{labels.station_label(s)}  ({s['crossings']} crossings)",
+                   "particle mass flux per bin [%]", 10.0,
+                   f"{title}: particle distribution (cf. Du et al. 2015, Figs. 6a/7a)",
+                   before_legend=uniform_line)
 
 
 def plot_velocity(stations, labels, title, png):
-    stations = _by_station(stations)
-    many = len(stations) > 5
-    fig, ax = plt.subplots(figsize=(8.4 if many else 6.4, 4.6), layout="constrained")
-    have = [s for s in stations if s["crossings"] > 0]
-    empty = [s for s in stations if s["crossings"] == 0]
-    top = 0.0
-    for s, (colour, marker) in zip(have, _line_styles(len(have))):
-        ax.plot(s["xi"], s["speed"], marker=marker, ms=5, lw=1.6, color=colour,
-                label=labels.station_label(s))
-        top = max(top, max((v for v in s["speed"] if not math.isnan(v)), default=0.0))
-    if have:
-        _legend(ax, fig, len(have))
-    ax.set_xlim(0, 1)
-    ax.set_ylim(0, max(1.0, 1.12 * top))
-    ax.set_xlabel(labels.across_label())
-    ax.set_ylabel("mean particle speed [m/s]")
-    ax.set_title(f"{title}: particle velocity (cf. Du et al. 2015, Figs. 6b/7b)", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.text(0.01, 0.01, "mass-weighted mean |v| of crossing particles; empty bins blank",
-            transform=ax.transAxes, fontsize=7, color="0.4", va="bottom")
-    _no_data_note(ax, empty, labels)
-    fig.savefig(png, dpi=DPI)
-    plt.close(fig)
+    _plot_profiles(stations, labels, png, "speed", labels.station_label,
+                   "mean particle speed [m/s]", 1.0,
+                   f"{title}: particle velocity (cf. Du et al. 2015, Figs. 6b/7b)",
+                   note="mass-weighted mean |v| of crossing particles; empty bins blank")
 
 
 def mean_speed(s):

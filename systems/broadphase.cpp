@@ -318,7 +318,7 @@ struct TouchingEntry {
   Vec3 tangential;
 };
 
-std::vector<TouchingEntry> touching_entries(const NeighbourList& list) {
+std::vector<TouchingEntry> entries_in_contact(const NeighbourList& list) {
   std::vector<TouchingEntry> out;
   const std::size_t rows = list.offsets.empty() ? 0 : list.offsets.size() - 1;
   for (std::size_t p = 0; p < rows; ++p)
@@ -361,20 +361,19 @@ void carry_history(const ParticleProperties& props, const std::vector<TouchingEn
 void rebuild(const ParticleState& state, const ParticleProperties& props,
              const DemSettings& settings, NeighbourList& list) {
   const std::size_t n = state.size();
-  const std::vector<TouchingEntry> old = touching_entries(list);
+  const std::vector<TouchingEntry> old = entries_in_contact(list);
   const bool same_slots = list.built_for_version == props.version && list.builds > 0;
 
   const double r_max = n ? *std::max_element(props.radius.begin(), props.radius.end()) : 0.0;
   assign_allowances(state, settings, r_max, 0, list.allowance);
-  list.max_allowance = n ? *std::max_element(list.allowance.begin(), list.allowance.end()) : 0.0;
+  const double a_max = n ? *std::max_element(list.allowance.begin(), list.allowance.end()) : 0.0;
   list.reference_position = state.position;
   list.built_for_version = props.version;
   ++list.builds;
 
   std::vector<SlotPair> pairs;
   if (n >= 2) {
-    const CellGrid grid = cell_grid(state, std::max(2.0 * (r_max + list.max_allowance), 1e-300));
-    list.cell_size = grid.h;
+    const CellGrid grid = cell_grid(state, std::max(2.0 * (r_max + a_max), 1e-300));
     find_pairs(state, props, list, grid, pairs);
   }
   list.offsets.clear();

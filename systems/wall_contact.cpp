@@ -133,10 +133,11 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
         for (std::size_t i = begin; i < end; ++i)
           overlap[i - begin] = -HUGE_VAL;
         for (const Plane& plane : walls.planes) {
+          // The same expression as the contact work's (x - point) . normal.
           const double nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z();
-          const double offset = plane.point.dot(plane.normal);
+          const double px = plane.point.x(), py = plane.point.y(), pz = plane.point.z();
           for (std::size_t i = begin; i < end; ++i) {
-            const double d = x[i] * nx + y[i] * ny + z[i] * nz - offset;
+            const double d = (x[i] - px) * nx + (y[i] - py) * ny + (z[i] - pz) * nz;
             overlap[i - begin] = std::max(overlap[i - begin], r[i] - std::abs(d));
           }
         }
