@@ -4,7 +4,7 @@
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
 #include "systems/gas/gas_io.hpp"
-#include "systems/gas/gas_systems.hpp"
+#include "engine/gas_stage.hpp"
 #include "engine/snapshot_writer.hpp"
 #include "engine/summary.hpp"
 #include "systems/broadphase.hpp"
@@ -277,31 +277,16 @@ void Simulation::build_gas(const Params& p) {
   if (s.dt > info_.duration)
     p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dt, info_.duration));
   try {
-    GasPhase phase = make_gas_phase(*walls.pipe, s);
-    world_.get<FluidGrid>() = std::move(phase.grid);
-    world_.get<FluidCells>() = std::move(phase.cells);
-    world_.get<GasWorkspace>() = std::move(phase.work);
-    world_.get<PressureSolverState>() = std::move(phase.pressure);
+    init_gas_world(world_, *walls.pipe, s, FluidGridOptions{});
   } catch (const std::invalid_argument& e) {
     p.fail("gas.model", e.what());
   }
-  // Pressure-drop stations: one diameter inside the inlet and one before the outlet.
-  GasMonitor& m = world_.get<GasMonitor>();
-  const PipeSystem& pipe = *walls.pipe;
-  const double d = 2.0 * pipe.radius;
-  m.upstream_point = centreline_at(pipe, d).point;
-  m.downstream_point = centreline_at(pipe, pipe.total_length - d).point;
-  m.station_distance = pipe.total_length - 2.0 * d;
+  set_gas_pressure_stations(world_, *walls.pipe);
 }
 
 void Simulation::build_stages() {
   if (info_.gas) {
-    gas_.add(system_node<&gas_boundary>("gas_boundary"));
-    gas_.add(system_node<&gas_turbulence_system>("gas_turbulence"));
-    gas_.add(system_node<&gas_predictor>("gas_momentum_predictor"));
-    gas_.add(system_node<&gas_pressure>("gas_pressure_solve"));
-    gas_.add(system_node<&gas_correction>("gas_velocity_correction"));
-    gas_.add(system_node<&gas_finish_step>("gas_finish_step"));
+    add_gas_systems(gas_, world_.get<GasSolverSettings>());
     gas_.build(world_, profiler_);
   }
   if (!info_.dem) return; // gas-only scene: no DEM systems at all
@@ -410,7 +395,8 @@ RunResult Simulation::run(const RunOptions& options) {
   gas_series.dir = options.out_dir;
   auto write_gas = [&] {
     if (info_.gas && !options.out_dir.empty())
-      write_fluid_output(world_.get<FluidGrid>(), world_.get<FluidCells>(), clock.time, gas_series);
+      write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), clock.time,
+                         gas_series);
   };
   std::unique_ptr<SnapshotWriter> snapshots;
   if (!options.out_dir.empty()) {

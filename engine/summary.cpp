@@ -102,7 +102,12 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                {"outlet_flux_last", m.last.outlet_flux},
                {"pressure_drop_Pa", mean},
                {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
-               {"pressure_drop_stations_m", m.station_distance}};
+               {"pressure_drop_stations_m", m.station_distance},
+               {"limiters",
+                {{"nu_t_cap", m.limiters.nu_t_cap},
+                 {"wall_distance_floor", m.limiters.wall_distance_floor},
+                 {"log_law_floor", m.limiters.log_law_floor},
+                 {"wall_law_clip", m.limiters.wall_law_clip}}}};
     if (m.max_cfl > 1.0)
       warnings.push_back(fmt::format("gas CFL reached {:.3g}: convection was sub-stepped ({} sub-steps "
                                      "at most); a smaller gas.dt avoids the extra passes",

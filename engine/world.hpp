@@ -4,11 +4,14 @@
 #pragma once
 #include "components/contacts.hpp"
 #include "components/diagnostics.hpp"
-#include "components/fluid_cells.hpp"
-#include "components/gas_monitor.hpp"
+#include "components/fluid_grid.hpp"
+#include "components/gas_fields.hpp"
+#include "components/gas_reports.hpp"
+#include "components/gas_settings.hpp"
 #include "components/materials.hpp"
 #include "components/particles.hpp"
 #include "components/population.hpp"
+#include "components/pressure_solver.hpp"
 #include "components/probes.hpp"
 #include "components/settings.hpp"
 #include "components/walls.hpp"
@@ -22,15 +25,46 @@ using ComponentTypes =
     std::tuple<ParticleState, ParticleProperties, WallForces, ContactForces, FluidForces,
                WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, SimClock,
                Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, FluidGrid,
-               FluidCells, GasWorkspace, PressureSolverState, GasSolverSettings, GasMonitor>;
+               GasSolverSettings, GasVelocity, GasCellVelocity, GasPressure, GasTurbulence,
+               GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasAdvectingVelocity,
+               GasPredictedVelocity, PressureSolverState, GasTurbulenceReport, GasConvectionReport,
+               GasDiffusionReport, GasPressureReport, GasFluxReport, GasMonitor>;
 
 inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
-    "ParticleState", "ParticleProperties", "WallForces",   "ContactForces",
-    "FluidForces",   "WallContacts",       "NeighbourList", "Walls",
-    "MaterialTable", "DemSettings",        "SimClock",      "Diagnostics",
-    "ImpactMonitor", "Inlet",              "ParticleCounts", "ProbeSet",
-    "FluidGrid",     "FluidCells",         "GasWorkspace",   "PressureSolverState",
-    "GasSolverSettings", "GasMonitor"};
+    "ParticleState",
+    "ParticleProperties",
+    "WallForces",
+    "ContactForces",
+    "FluidForces",
+    "WallContacts",
+    "NeighbourList",
+    "Walls",
+    "MaterialTable",
+    "DemSettings",
+    "SimClock",
+    "Diagnostics",
+    "ImpactMonitor",
+    "Inlet",
+    "ParticleCounts",
+    "ProbeSet",
+    "FluidGrid",
+    "GasSolverSettings",
+    "GasVelocity",
+    "GasCellVelocity",
+    "GasPressure",
+    "GasTurbulence",
+    "GasVolumeFraction",
+    "GasMomentumSource",
+    "GasFaceViscosity",
+    "GasAdvectingVelocity",
+    "GasPredictedVelocity",
+    "PressureSolverState",
+    "GasTurbulenceReport",
+    "GasConvectionReport",
+    "GasDiffusionReport",
+    "GasPressureReport",
+    "GasFluxReport",
+    "GasMonitor"};
 
 template <class T, class Tuple>
 struct tuple_index;

@@ -6,7 +6,8 @@
 // wall, returning along the side walls; the flow is mirror symmetric about the bend plane.
 // Shortened H-V bend (0.1 m in, 0.2 m out) on the default 5 mm grid, 11.9 m/s, 0.25 s
 // (about 8 flow-through times of the bend region) to keep the test fast.
-#include "systems/gas/gas_solver.hpp"
+#include "engine/gas_stage.hpp"
+#include "systems/gas/gas_sampling.hpp"
 #include <cmath>
 #include <doctest/doctest.h>
 
@@ -24,14 +25,13 @@ TEST_CASE("gas: bend flow has the outer-wall velocity peak and symmetric Dean vo
   GasSolverSettings s;
   s.inlet_velocity = 11.9;
   s.inlet_profile = InletProfile::developed;
-  GasPhase gas = make_gas_phase(pipe, s);
-  for (int n = 0; n < 500; ++n)
-    gas_step(gas.grid, s, gas.cells, gas.work, gas.pressure);
+  GasRig gas(pipe, s);
+  gas.steps(500);
   // cross-section one diameter past the bend exit: outlet leg axis x = 0.15, flow +z;
   // the outer wall is at x = 0.175, the inner at x = 0.125
   const double z = 0.05 + 0.05, xa = 0.15, R = 0.025;
   auto U = [&](double x, double y) {
-    return gas_sample_velocity(gas.grid, gas.cells, Vec3(x, y, z));
+    return gas_sample_velocity(gas.grid(), gas.velocity(), Vec3(x, y, z));
   };
   const double u_outer = U(xa + 0.5 * R, 0).z(), u_inner = U(xa - 0.5 * R, 0).z();
   MESSAGE("1 D past the bend: u_z outer " << u_outer << ", inner " << u_inner

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Gas HDF5 + XDMF output: the files hold the real cell geometry and the fields.
+#include "engine/gas_stage.hpp"
 #include "systems/gas/gas_io.hpp"
-#include "systems/gas/gas_solver.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fstream>
@@ -41,34 +41,34 @@ TEST_CASE("gas output: HDF5 fields and XDMF on the hexahedral cut-cell grid") {
   p[2].length = 0.05;
   const PipeSystem pipe = build_pipe(0.05, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
   GasSolverSettings s;
-  GasPhase gas = make_gas_phase(pipe, s);
-  for (int n = 0; n < 3; ++n)
-    gas_step(gas.grid, s, gas.cells, gas.work, gas.pressure);
+  GasRig gas(pipe, s);
+  gas.steps(3);
   const auto dir =
       std::filesystem::temp_directory_path() / ("elbow_gas_io_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   FluidOutputSeries series;
   series.dir = dir.string();
-  write_fluid_output(gas.grid, gas.cells, 0.0015, series);
-  gas_step(gas.grid, s, gas.cells, gas.work, gas.pressure);
-  write_fluid_output(gas.grid, gas.cells, 0.002, series);
-  const std::size_t n = gas.grid.n_fluid;
+  write_fluid_output(gas.grid(), gas_output_fields(gas.world()), 0.0015, series);
+  gas.step();
+  write_fluid_output(gas.grid(), gas_output_fields(gas.world()), 0.002, series);
+  const std::size_t n = gas.grid().n_fluid;
 
   hsize_t dims[2];
   const auto vel = read_doubles((dir / "gas_00001.h5").string(), "velocity", dims);
   CHECK(dims[0] == n);
   CHECK(dims[1] == 3);
   // cell-centre velocity of a cell on the inlet axis, half a leg in: about the inlet speed
-  const FluidGrid& g = gas.grid;
+  const FluidGrid& g = gas.grid();
   const int ci = int((0.0125 - g.origin[0]) / g.h), cj = int((0.001 - g.origin[1]) / g.h),
             ck = int((0.001 - g.origin[2]) / g.h);
   const std::int32_t q = g.dense[ci + std::size_t(g.dims[0]) * (cj + std::size_t(g.dims[1]) * ck)];
   REQUIRE(q >= 0);
-  CHECK(vel[3 * q] == doctest::Approx(0.5 * (gas.cells.u.x[q] + gas.cells.u.x[gas.grid.nb[1][q]])));
+  const Vec3Array& u = gas.velocity().u;
+  CHECK(vel[3 * q] == doctest::Approx(0.5 * (u.x[q] + u.x[g.nb[1][q]])));
   CHECK(vel[3 * q] > 0.5 * s.inlet_velocity);
   const auto pr = read_doubles((dir / "gas_00001.h5").string(), "pressure", dims);
   CHECK(dims[0] == n);
-  CHECK(pr[q] == gas.cells.p[q]);
+  CHECK(pr[q] == gas.pressure().p[q]);
   // geometry: every hexahedron is a cube of side h
   const auto nodes = read_doubles((dir / "gas_grid.h5").string(), "nodes", dims);
   CHECK(dims[1] == 3);
@@ -82,8 +82,7 @@ TEST_CASE("gas output: HDF5 fields and XDMF on the hexahedral cut-cell grid") {
     bool cubes = true;
     for (std::size_t c = 0; c < n; ++c)
       for (int a = 0; a < 3; ++a)
-        if (std::abs(nodes[3 * topo[8 * c + 6] + a] - nodes[3 * topo[8 * c] + a] - gas.grid.h) >
-            1e-12)
+        if (std::abs(nodes[3 * topo[8 * c + 6] + a] - nodes[3 * topo[8 * c] + a] - g.h) > 1e-12)
           cubes = false;
     CHECK(cubes);
   }

@@ -5,10 +5,13 @@
 // fast. The bend cases use a shortened H-V bend (0.1 m in, 0.2 m out) with the default
 // 5 mm cells, dt = 5e-4 s and 16 m/s, i.e. the same CFL number (1.6) and cut-cell
 // geometry as the full case at a fifth of its cost.
-#include "systems/gas/gas_solver.hpp"
+#include "engine/gas_stage.hpp"
+#include "systems/gas/gas_grid.hpp"
+#include "systems/gas/gas_sampling.hpp"
 #include <cmath>
 #include <cstring>
 #include <doctest/doctest.h>
+#include <memory>
 #include <stdexcept>
 #include <tbb/global_control.h>
 
@@ -38,43 +41,32 @@ PipeSystem short_hv_bend() {
   return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
 }
 
-struct Periodic {
-  FluidGrid grid;
-  FluidCells cells;
-  GasWorkspace work;
-  PressureSolverState pressure;
-};
-
 // Periodic straight pipe along x driven by a uniform body force G (Pa/m) through the
 // momentum-source field S (the equations carry -S, so S = -G x).
-Periodic make_periodic(const GasSolverSettings& s, bool centred, double G, double length = 0.04) {
-  Periodic P;
+std::unique_ptr<GasRig> make_periodic(const GasSolverSettings& s, bool centred, double G,
+                                      double length = 0.04) {
   FluidGridOptions o;
-  o.cell_size = s.cell_size;
   o.periodic = true;
   o.axis_through_cell_centres = centred;
-  P.grid = build_fluid_grid(straight_pipe(length), o);
-  init_fluid_cells(P.grid, s, P.cells);
-  init_pressure_solver(P.grid, P.pressure);
-  for (std::size_t c = 0; c < P.grid.n_cells; ++c)
-    P.cells.S.x[c] = -G;
+  auto P = std::make_unique<GasRig>(straight_pipe(length), s, o);
+  std::fill(P->source().S.x.begin(), P->source().S.x.end(), -G);
   return P;
 }
 
-double bulk_velocity(const Periodic& P) {
-  return gas_plane_flux(P.grid, P.cells, 0, 0.0) / (M_PI * kR * kR);
+double bulk_velocity(const GasRig& P) {
+  return gas_plane_flux(P.grid(), P.velocity(), 0, 0.0) / (M_PI * kR * kR);
 }
 
 // Runs the periodic turbulent pipe driven by G from the 1/7 power law at U0; returns U_b.
-double run_turbulent(Periodic& P, const GasSolverSettings& s, double U0, int steps) {
-  for (std::size_t c = 0; c < P.grid.n_cells; ++c) {
-    if (!P.grid.active[0][c]) continue;
-    const double y = P.grid.origin[1] + (P.grid.cj[c] + 0.5) * P.grid.h;
-    const double z = P.grid.origin[2] + (P.grid.ck[c] + 0.5) * P.grid.h;
-    P.cells.u.x[c] = 1.2245 * U0 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
+double run_turbulent(GasRig& P, double U0, int steps) {
+  const FluidGrid& g = P.grid();
+  for (std::size_t c = 0; c < g.n_cells; ++c) {
+    if (!g.active[0][c]) continue;
+    const double y = g.origin[1] + (g.cj[c] + 0.5) * g.h;
+    const double z = g.origin[2] + (g.ck[c] + 0.5) * g.h;
+    P.velocity().u.x[c] = 1.2245 * U0 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
   }
-  for (int n = 0; n < steps; ++n)
-    gas_step(P.grid, s, P.cells, P.work, P.pressure);
+  P.steps(steps);
   return bulk_velocity(P);
 }
 
@@ -130,12 +122,9 @@ TEST_CASE("gas grid: V-H and H-H bends (other axis pairs) and a rejected oblique
     CHECK(g.outlet_area == doctest::Approx(M_PI * kR * kR).epsilon(0.002));
     CHECK(g.fluid_volume ==
           doctest::Approx(M_PI * kR * kR * (0.3 + 0.05 * M_PI / 2)).epsilon(0.005));
-    GasSolverSettings s;
-    GasPhase gas{g, {}, {}, {}};
-    init_fluid_cells(gas.grid, s, gas.cells);
-    init_pressure_solver(gas.grid, gas.pressure);
+    GasRig gas(pipe, GasSolverSettings{});
     for (int n = 0; n < 5; ++n) {
-      const GasStepReport r = gas_step(gas.grid, s, gas.cells, gas.work, gas.pressure);
+      const GasStepReport& r = gas.step();
       CHECK(std::abs(r.outlet_flux - r.inlet_flux) < 1e-3 * r.inlet_flux);
     }
   }
@@ -154,15 +143,15 @@ TEST_CASE("gas: laminar pipe flow at Re = 100 against Poiseuille (10 cells per d
   s.dt = 2e-3;                              // viscous time step limit is 4e-3 s here
   s.cell_size = kD / 10;
   const double G = 32 * s.viscosity * 1.0 / (kD * kD);
-  Periodic P = make_periodic(s, true, G);
+  auto P = make_periodic(s, true, G);
   double Ub_prev = 0;
   for (int n = 0; n < 1250; ++n) { // 2.5 s = 12 decay times of the slowest viscous mode
-    gas_step(P.grid, s, P.cells, P.work, P.pressure);
-    if (n == 1199) Ub_prev = bulk_velocity(P);
+    P->step();
+    if (n == 1199) Ub_prev = bulk_velocity(*P);
   }
-  const double Ub = bulk_velocity(P);
+  const double Ub = bulk_velocity(*P);
   CHECK(std::abs(Ub - Ub_prev) < 1e-3 * Ub); // steady
-  const double uc = gas_sample_velocity(P.grid, P.cells, Vec3(0.02, 0, 0)).x();
+  const double uc = gas_sample_velocity(P->grid(), P->velocity(), Vec3(0.02, 0, 0)).x();
   MESSAGE("laminar: U_b = " << Ub << ", u_c / U_b = " << uc / Ub << ", G / (32 mu U_b / D^2) = "
                             << G / (32 * s.viscosity * Ub / (kD * kD)));
   CHECK(uc / Ub == doctest::Approx(2.0).epsilon(0.03));
@@ -177,12 +166,11 @@ TEST_CASE("gas: turbulent pipe friction against Blasius on the default 5 mm grid
   s.inlet_velocity = 11.9;
   const double G = blasius_gradient(11.9, s);
   CHECK(G == doctest::Approx(38.6).epsilon(0.01));
-  Periodic P = make_periodic(s, false, G);
+  auto P = make_periodic(s, false, G);
   // 1.5 s: about 7 relaxation times of the bulk flow
-  const double Ub_prev = run_turbulent(P, s, 11.9, 2800);
-  for (int n = 0; n < 200; ++n)
-    gas_step(P.grid, s, P.cells, P.work, P.pressure);
-  const double Ub = bulk_velocity(P);
+  const double Ub_prev = run_turbulent(*P, 11.9, 2800);
+  P->steps(200);
+  const double Ub = bulk_velocity(*P);
   CHECK(std::abs(Ub - Ub_prev) < 2e-3 * Ub);
   const double ref = blasius_gradient(Ub, s);
   MESSAGE("turbulent: U_b = " << Ub << " m/s, dp/dx = " << G << " Pa/m, Blasius(U_b) = " << ref
@@ -190,7 +178,7 @@ TEST_CASE("gas: turbulent pipe friction against Blasius on the default 5 mm grid
   CHECK(G == doctest::Approx(ref).epsilon(0.15));
   CHECK(Ub == doctest::Approx(11.9).epsilon(0.1));
   // a turbulent (flat) profile: centreline / bulk ~ 1.2, not the laminar 2
-  const double uc = gas_sample_velocity(P.grid, P.cells, Vec3(0.02, 0, 0)).x();
+  const double uc = gas_sample_velocity(P->grid(), P->velocity(), Vec3(0.02, 0, 0)).x();
   CHECK(uc / Ub > 1.1);
   CHECK(uc / Ub < 1.35);
 }
@@ -203,8 +191,8 @@ TEST_CASE("gas: turbulent pipe friction stays within 15 % of Blasius on 2.5 and 
     s.inlet_velocity = 11.9;
     s.cell_size = h;
     const double G = blasius_gradient(11.9, s);
-    Periodic P = make_periodic(s, false, G, h == 0.0025 ? 0.01 : 0.048);
-    const double Ub = run_turbulent(P, s, 11.9, 3000);
+    auto P = make_periodic(s, false, G, h == 0.0025 ? 0.01 : 0.048);
+    const double Ub = run_turbulent(*P, 11.9, 3000);
     const double ref = blasius_gradient(Ub, s);
     MESSAGE("h = " << h << ": U_b = " << Ub << " m/s, dp/dx / Blasius(U_b) = " << G / ref);
     CHECK(G == doctest::Approx(ref).epsilon(0.15));
@@ -216,33 +204,29 @@ TEST_CASE("gas: mass conservation and a bounded flow at 16 m/s, dt 5e-4 (CFL 1.6
   // divergence below the solver tolerance) and stability over 1 s simulated time.
   GasSolverSettings s;
   s.inlet_velocity = 16.0;
-  FluidGridOptions o;
-  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
-  FluidCells c;
-  init_fluid_cells(g, s, c);
-  GasWorkspace w;
-  PressureSolverState ps;
-  init_pressure_solver(g, ps);
+  GasRig gas(short_hv_bend(), s);
+  const FluidGrid& g = gas.grid();
   double worst_mass = 0, worst_div = 0, worst_res = 0, max_cfl = 0, p_in_early = 0;
   int max_sub = 0;
   const int steps = 2000;
   for (int n = 0; n < steps; ++n) {
-    const GasStepReport r = gas_step(g, s, c, w, ps);
+    const GasStepReport& r = gas.step();
     worst_mass = std::max(worst_mass, std::abs(r.outlet_flux - r.inlet_flux) / r.inlet_flux);
     worst_div = std::max(worst_div, r.max_divergence);
     worst_res = std::max(worst_res, r.poisson_residual);
     max_cfl = std::max(max_cfl, r.max_cfl);
     max_sub = std::max(max_sub, r.convective_substeps);
-    if (n == steps / 2) p_in_early = gas_sample_pressure(g, c, Vec3(0.01, 0, 0));
+    if (n == steps / 2) p_in_early = gas_sample_pressure(g, gas.pressure(), Vec3(0.01, 0, 0));
     REQUIRE(std::isfinite(r.outlet_flux));
   }
-  const double p_in = gas_sample_pressure(g, c, Vec3(0.01, 0, 0));
-  const double dp = gas_inlet_pressure(g, c);
+  const double p_in = gas_sample_pressure(g, gas.pressure(), Vec3(0.01, 0, 0));
+  const double dp = gas_inlet_pressure(g, gas.pressure());
   CHECK(dp > p_in);       // the inlet plane is upstream of x = 0.01
   CHECK(dp < 1.1 * p_in); // ... by one cell
   double umax = 0;
+  const Vec3Array& u = gas.velocity().u;
   for (std::size_t q = 0; q < g.n_cells; ++q)
-    umax = std::max({umax, std::abs(c.u.x[q]), std::abs(c.u.y[q]), std::abs(c.u.z[q])});
+    umax = std::max({umax, std::abs(u.x[q]), std::abs(u.y[q]), std::abs(u.z[q])});
   MESSAGE("bend 16 m/s: worst |Qout-Qin|/Qin "
           << worst_mass << ", worst div " << worst_div << ", max CFL " << max_cfl << ", sub-steps "
           << max_sub << ", |u|max " << umax << ", p_in " << p_in);
@@ -259,28 +243,27 @@ TEST_CASE("gas: mass conservation and a bounded flow at 16 m/s, dt 5e-4 (CFL 1.6
 }
 
 TEST_CASE("gas: 1 and 2 threads give bitwise identical fields") {
+  // The short bend has ~6,700 cells, several blocks of 2048: the loops and the fixed-block
+  // reductions really run in parallel at 2 threads; the 2-thread run also uses the flow
+  // graph (independent systems side by side).
   GasSolverSettings s;
   s.inlet_velocity = 16.0;
-  FluidGridOptions o;
-  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
   auto run = [&](int threads) {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
-    FluidCells c;
-    init_fluid_cells(g, s, c);
-    GasWorkspace w;
-    PressureSolverState ps;
-    init_pressure_solver(g, ps);
+    auto gas = std::make_unique<GasRig>(short_hv_bend(), s);
+    REQUIRE(gas->grid().n_cells > 2 * 2048);
     for (int n = 0; n < 15; ++n)
-      gas_step(g, s, c, w, ps);
-    return c;
+      gas->step(threads > 1);
+    return gas;
   };
-  const FluidCells a = run(1), b = run(2);
-  const std::size_t bytes = a.p.size() * sizeof(double);
-  CHECK(std::memcmp(a.u.x.data(), b.u.x.data(), bytes) == 0);
-  CHECK(std::memcmp(a.u.y.data(), b.u.y.data(), bytes) == 0);
-  CHECK(std::memcmp(a.u.z.data(), b.u.z.data(), bytes) == 0);
-  CHECK(std::memcmp(a.p.data(), b.p.data(), bytes) == 0);
-  CHECK(std::memcmp(a.nu_t.data(), b.nu_t.data(), bytes) == 0);
+  const auto a = run(1), b = run(2);
+  const std::size_t bytes = a->pressure().p.size() * sizeof(double);
+  const Vec3Array &ua = a->velocity().u, &ub = b->velocity().u;
+  CHECK(std::memcmp(ua.x.data(), ub.x.data(), bytes) == 0);
+  CHECK(std::memcmp(ua.y.data(), ub.y.data(), bytes) == 0);
+  CHECK(std::memcmp(ua.z.data(), ub.z.data(), bytes) == 0);
+  CHECK(std::memcmp(a->pressure().p.data(), b->pressure().p.data(), bytes) == 0);
+  CHECK(std::memcmp(a->turbulence().nu_t.data(), b->turbulence().nu_t.data(), bytes) == 0);
 }
 
 TEST_CASE("gas: traditional model with uniform eps_g < 1 equals the simplified model") {
@@ -288,36 +271,31 @@ TEST_CASE("gas: traditional model with uniform eps_g < 1 equals the simplified m
   // (eps cancels); its gas volume flow is eps U A at the inlet and at the outlet.
   GasSolverSettings s;
   s.inlet_velocity = 11.9;
-  FluidGridOptions o;
-  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
   auto run = [&](GasModel m, double eps, double& worst_mass) {
     GasSolverSettings t = s;
     t.model = m;
-    FluidCells c;
-    init_fluid_cells(g, t, c);
-    std::fill(c.eps_g.begin(), c.eps_g.end(), eps);
-    std::fill(c.eps_g_prev.begin(), c.eps_g_prev.end(), eps);
-    GasWorkspace w;
-    PressureSolverState ps;
-    init_pressure_solver(g, ps);
+    auto gas = std::make_unique<GasRig>(short_hv_bend(), t);
+    std::fill(gas->volume_fraction().eps_g.begin(), gas->volume_fraction().eps_g.end(), eps);
+    gas->volume_fraction().eps_g_prev = gas->volume_fraction().eps_g;
     worst_mass = 0;
     for (int n = 0; n < 40; ++n) {
-      const GasStepReport r = gas_step(g, t, c, w, ps);
+      const GasStepReport& r = gas->step();
       worst_mass = std::max(worst_mass, std::abs(r.outlet_flux - r.inlet_flux) / r.inlet_flux);
-      CHECK(r.inlet_flux == doctest::Approx(eps * 11.9 * g.inlet_area).epsilon(1e-12));
+      CHECK(r.inlet_flux == doctest::Approx(eps * 11.9 * gas->grid().inlet_area).epsilon(1e-12));
       CHECK(r.max_divergence <= t.tolerance);
     }
-    return c;
+    return gas;
   };
   double m_simple = 0, m_trad = 0;
-  const FluidCells a = run(GasModel::simplified, 1.0, m_simple);
-  const FluidCells b = run(GasModel::traditional, 0.8, m_trad);
+  const auto a = run(GasModel::simplified, 1.0, m_simple);
+  const auto b = run(GasModel::traditional, 0.8, m_trad);
   CHECK(m_simple < 1e-3);
   CHECK(m_trad < 1e-3);
   double du = 0, umax = 0;
-  for (std::size_t q = 0; q < g.n_cells; ++q) {
-    du = std::max(du, std::abs(a.u.x[q] - b.u.x[q]) + std::abs(a.u.z[q] - b.u.z[q]));
-    umax = std::max(umax, std::abs(a.u.x[q]));
+  const Vec3Array &ua = a->velocity().u, &ub = b->velocity().u;
+  for (std::size_t q = 0; q < a->grid().n_cells; ++q) {
+    du = std::max(du, std::abs(ua.x[q] - ub.x[q]) + std::abs(ua.z[q] - ub.z[q]));
+    umax = std::max(umax, std::abs(ua.x[q]));
   }
   CHECK(du < 1e-3 * umax); // same flow (up to the solver tolerance)
 }
@@ -327,27 +305,23 @@ TEST_CASE("gas: traditional model mass balance with eps_g varying in space and t
   GasSolverSettings s;
   s.model = GasModel::traditional;
   s.inlet_velocity = 11.9;
-  FluidGridOptions o;
-  const FluidGrid g = build_fluid_grid(short_hv_bend(), o);
-  FluidCells c;
-  init_fluid_cells(g, s, c);
-  GasWorkspace w;
-  PressureSolverState ps;
-  init_pressure_solver(g, ps);
+  GasRig gas(short_hv_bend(), s);
+  const FluidGrid& g = gas.grid();
+  GasVolumeFraction& vf = gas.volume_fraction();
   for (int n = 0; n < 30; ++n) {
     // a particle cloud moving through the inlet leg and filling up (eps down to 0.7);
-    // gas_step keeps eps_g_prev (the previous step's eps_g) itself
-    const std::vector<double> before = c.eps_g;
-    CHECK(c.eps_g_prev == before);
+    // the stage keeps eps_g_prev (the previous step's eps_g) itself
+    const std::vector<double> before = vf.eps_g;
+    CHECK(vf.eps_g_prev == before);
     const double xc = 0.02 + 10.0 * (n + 1) * s.dt, amp = 0.3 * (n + 1) / 30.0;
     for (std::size_t q = 0; q < g.n_fluid; ++q) {
       const double x = g.origin[0] + (g.ci[q] + 0.5) * g.h;
-      c.eps_g[q] = 1.0 - amp * std::exp(-std::pow((x - xc) / 0.01, 2));
+      vf.eps_g[q] = 1.0 - amp * std::exp(-std::pow((x - xc) / 0.01, 2));
     }
-    const GasStepReport r = gas_step(g, s, c, w, ps);
+    const GasStepReport& r = gas.step();
     double dvol = 0;
     for (std::size_t q = 0; q < g.n_fluid; ++q)
-      dvol += g.volume_fraction[q] * g.h * g.h * g.h * (c.eps_g[q] - before[q]) / s.dt;
+      dvol += g.volume_fraction[q] * g.h * g.h * g.h * (vf.eps_g[q] - before[q]) / s.dt;
     CHECK(r.max_divergence <= s.tolerance);
     CHECK(std::abs(r.inlet_flux - r.outlet_flux - dvol) < 1e-3 * r.inlet_flux);
     if (n == 5) CHECK(std::abs(dvol) > 1e-3 * r.inlet_flux); // the test has teeth
@@ -378,20 +352,19 @@ TEST_CASE("gas: gravity only adds the hydrostatic pressure rho g dz") {
   auto run = [&](double g) {
     GasSolverSettings t = s;
     t.gravity = Vec3(0, 0, -g);
-    GasPhase gas = make_gas_phase(pipe, t);
-    for (int n = 0; n < 100; ++n)
-      gas_step(gas.grid, t, gas.cells, gas.work, gas.pressure);
+    auto gas = std::make_unique<GasRig>(pipe, t);
+    gas->steps(100);
     return gas;
   };
-  const GasPhase a = run(0.0), b = run(9.81);
-  const FluidGrid& g = a.grid;
+  const auto a = run(0.0), b = run(9.81);
+  const FluidGrid& g = a->grid();
   double du = 0, dp_err = 0;
   const double z_out = g.origin[2] + (g.ck[g.outlet_cell[0]] + 0.5) * g.h; // ghost centre
   for (std::size_t q = 0; q < g.n_fluid; ++q) {
-    du = std::max(du, std::abs(a.cells.u.z[q] - b.cells.u.z[q]));
+    du = std::max(du, std::abs(a->velocity().u.z[q] - b->velocity().u.z[q]));
     const double z = g.origin[2] + (g.ck[q] + 0.5) * g.h;
     const double hydro = s.density * 9.81 * (z_out - z);
-    dp_err = std::max(dp_err, std::abs(b.cells.p[q] - a.cells.p[q] - hydro));
+    dp_err = std::max(dp_err, std::abs(b->pressure().p[q] - a->pressure().p[q] - hydro));
   }
   CHECK(du < 1e-3 * s.inlet_velocity);
   CHECK(dp_err < 0.01 * s.density * 9.81 * 0.2); // within 1 % of the hydrostatic head

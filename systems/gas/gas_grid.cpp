@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // build_fluid_grid: the sparse cut-cell MAC grid of the pipe, from the shared analytic
 // geometry (pipe_signed_distance / pipe_wall_query). See docs/gas.md.
+#include "systems/gas/gas_grid.hpp"
 #include "systems/gas/gas_parallel.hpp"
-#include "systems/gas/gas_solver.hpp"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

@@ -47,7 +47,7 @@ std::string attribute(const std::string& name, const std::string& type, const st
 
 } // namespace
 
-void write_fluid_output(const FluidGrid& g, const FluidCells& c, double time,
+void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double time,
                         FluidOutputSeries& s) {
   const std::size_t n = g.n_fluid;
   const std::string grid_name = s.stem + "_grid.h5";
@@ -91,21 +91,17 @@ void write_fluid_output(const FluidGrid& g, const FluidCells& c, double time,
   {
     std::vector<double> vel(3 * n), S(3 * n);
     for (std::size_t q = 0; q < n; ++q) {
-      const double* u[3] = {c.u.x.data(), c.u.y.data(), c.u.z.data()};
       for (int a = 0; a < 3; ++a) {
-        const std::int32_t p = g.nb[dir_plus(a)][q];
-        vel[3 * q + a] = 0.5 * (u[a][q] + (p >= 0 ? u[a][p] : 0.0));
+        vel[3 * q + a] = c.centre.uc.component(a)[q];
+        S[3 * q + a] = c.source.S.component(a)[q];
       }
-      S[3 * q] = c.S.x[q];
-      S[3 * q + 1] = c.S.y[q];
-      S[3 * q + 2] = c.S.z[q];
     }
     H5File f(s.dir + "/" + file);
     write(f.id, "velocity", vel.data(), n, 3);
-    write(f.id, "pressure", c.p.data(), n, 1);
-    write(f.id, "nu_t", c.nu_t.data(), n, 1);
-    write(f.id, "u_tau", c.u_tau.data(), n, 1);
-    write(f.id, "eps_g", c.eps_g.data(), n, 1);
+    write(f.id, "pressure", c.pressure.p.data(), n, 1);
+    write(f.id, "nu_t", c.turbulence.nu_t.data(), n, 1);
+    write(f.id, "u_tau", c.turbulence.u_tau.data(), n, 1);
+    write(f.id, "eps_g", c.volume_fraction.eps_g.data(), n, 1);
     write(f.id, "S", S.data(), n, 3);
     write(f.id, "time", &time, 1, 1);
   }

@@ -4,7 +4,8 @@
 // nodes) is written once to DIR/STEM_grid.h5; each snapshot DIR/STEM_NNNNN.h5 holds the
 // cell fields; DIR/STEM.xdmf is rewritten after every snapshot so it is always complete.
 #pragma once
-#include "components/fluid_cells.hpp"
+#include "components/fluid_grid.hpp"
+#include "components/gas_fields.hpp"
 #include <string>
 #include <vector>
 
@@ -26,7 +27,14 @@ struct FluidOutputSeries {
 //   topology (N x 8, VTK hexahedron order), ijk (dense index), volume_fraction,
 //   wall_distance (m).
 // Throws std::runtime_error when a file cannot be written.
-void write_fluid_output(const FluidGrid& grid, const FluidCells& cells, double time,
+struct GasOutputFields {
+  const GasCellVelocity& centre;
+  const GasPressure& pressure;
+  const GasTurbulence& turbulence;
+  const GasVolumeFraction& volume_fraction;
+  const GasMomentumSource& source;
+};
+void write_fluid_output(const FluidGrid& grid, const GasOutputFields& fields, double time,
                         FluidOutputSeries& series);
 
 } // namespace elbow

@@ -4,8 +4,9 @@
 // (aggregation 2x2x2, damped Jacobi smoothing, dense Cholesky on the coarsest level),
 // warm-started from the previous pressure. All loops are fixed-range parallel loops and
 // all reductions are fixed-block, fixed-order sums: results do not depend on threads.
+#include "systems/gas/gas_kernels.hpp"
 #include "systems/gas/gas_parallel.hpp"
-#include "systems/gas/gas_solver.hpp"
+#include "systems/gas/gas_systems.hpp"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -330,10 +331,14 @@ void init_pressure_solver(const FluidGrid& grid, PressureSolverState& st) {
     v->assign(n, 0.0);
 }
 
-PressureReport gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings& settings,
-                                  const std::vector<double>& eps_g,
-                                  const std::vector<double>& eps_g_prev, const Vec3Array& u_star,
-                                  PressureSolverState& st, std::vector<double>& p) {
+void gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings& settings,
+                        const GasVolumeFraction& volume_fraction,
+                        const GasPredictedVelocity& predicted, PressureSolverState& st,
+                        GasPressure& pressure, GasPressureReport& rep) {
+  const std::vector<double>& eps_g = volume_fraction.eps_g;
+  const std::vector<double>& eps_g_prev = volume_fraction.eps_g_prev;
+  const Vec3Array& u_star = predicted.u_star;
+  std::vector<double>& p = pressure.p;
   const bool trad = settings.model == GasModel::traditional;
   if (trad) assemble(grid, true, eps_g, st);
   const std::size_t n = grid.n_fluid;
@@ -343,24 +348,10 @@ PressureReport gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings
   const double cell_volume = h * h * h;
   std::vector<double>& b = st.rhs;
   std::vector<double>& x = st.x;
-  const double* ux[3] = {u_star.x.data(), u_star.y.data(), u_star.z.data()};
   // rhs = -(eps-weighted net outflow of u*) - V d(eps)/dt ; x from the previous pressure
   gas::parallel_blocks(n, [&](std::size_t s, std::size_t e) {
     for (std::size_t i = s; i < e; ++i) {
-      double div = 0;
-      for (int a = 0; a < 3; ++a) {
-        const auto fk = FaceKind(grid.face[a][i]);
-        if (fk != FaceKind::closed) {
-          const std::int32_t m = grid.nb[dir_minus(a)][i];
-          const double ef = trad ? 0.5 * (eps_g[i] + eps_g[m]) : 1.0;
-          div -= grid.open[a][i] * ef * ux[a][i];
-        }
-        const std::int32_t pp = grid.nb[dir_plus(a)][i];
-        if (pp >= 0 && FaceKind(grid.face[a][pp]) != FaceKind::closed) {
-          const double ef = trad ? 0.5 * (eps_g[i] + eps_g[pp]) : 1.0;
-          div += grid.open[a][pp] * ef * ux[a][pp];
-        }
-      }
+      double div = gas::cell_net_outflow(grid, u_star, trad, eps_g, i);
       div *= h2;
       if (trad) div += grid.volume_fraction[i] * cell_volume * (eps_g[i] - eps_g_prev[i]) / dt;
       b[i] = -div;
@@ -386,7 +377,7 @@ PressureReport gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings
     for (std::size_t i = s; i < e; ++i)
       r[i] = b[i] - q[i];
   });
-  PressureReport rep;
+  rep = GasPressureReport{};
   double rmax = max_abs(r);
   if (rmax > rtol || settings.min_iterations > 0) {
     precondition(st, r, z);
@@ -423,7 +414,11 @@ PressureReport gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings
     for (std::size_t i = s; i < e; ++i)
       p[i] = x[i] / scale;
   });
-  return rep;
+  // inlet ghosts carry the pressure of the cell they face; outlet ghosts keep p = 0
+  for (std::size_t q = n; q < grid.n_cells; ++q) {
+    const std::int32_t src = grid.ghost_source[q - n];
+    if (src >= 0 && FluidCellKind(grid.kind[q]) == FluidCellKind::inlet_ghost) p[q] = p[src];
+  }
 }
 
 } // namespace elbow

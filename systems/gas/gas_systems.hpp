@@ -1,28 +1,102 @@
 // SPDX-License-Identifier: MIT
-// The gas step as scheduler systems: each wraps one solver function (gas_solver.hpp) and
-// names the components it reads (const) and writes, so the task graph is derived from
-// these signatures like every other stage's.
+// Gas phase: incompressible, turbulent (mixing-length RANS) flow on the sparse cut-cell
+// MAC grid (components/fluid_grid.hpp), by a projection method. Each function below is a
+// system of the gas stage (engine/gas_stage.cpp builds the stage, in this order): it takes
+// the components it reads as const& and those it writes as &, so the task graph is read
+// off the signatures. See docs/gas.md for the model and its validation.
 #pragma once
-#include "components/fluid_cells.hpp"
-#include "components/gas_monitor.hpp"
+#include "components/fluid_grid.hpp"
+#include "components/gas_fields.hpp"
+#include "components/gas_reports.hpp"
+#include "components/gas_settings.hpp"
+#include "components/pressure_solver.hpp"
 #include "components/settings.hpp"
-#include "systems/gas/gas_solver.hpp"
-#include <vector>
 
 namespace elbow {
 
-void gas_boundary(const FluidGrid& grid, const GasSolverSettings& settings, FluidCells& cells);
-void gas_turbulence_system(const FluidGrid& grid, const GasSolverSettings& settings,
-                           FluidCells& cells);
-void gas_predictor(const FluidGrid& grid, const GasSolverSettings& settings,
-                   const FluidCells& cells, GasWorkspace& work, GasMonitor& monitor);
-void gas_pressure(const FluidGrid& grid, const GasSolverSettings& settings,
-                  const GasWorkspace& work, PressureSolverState& pressure, FluidCells& cells,
-                  GasMonitor& monitor);
-void gas_correction(const FluidGrid& grid, const GasSolverSettings& settings,
-                    const GasWorkspace& work, FluidCells& cells);
-// Boundary values after the correction, the flux balance and the monitor history.
-void gas_finish_step(const FluidGrid& grid, const GasSolverSettings& settings,
-                     const SimClock& clock, FluidCells& cells, GasMonitor& monitor);
+// --- setup ----------------------------------------------------------------------------
+
+// Sizes the fields for the grid: u = 0, p = 0, eps_g = 1, S = 0.
+void init_gas_fields(const FluidGrid& grid, GasVelocity& velocity, GasCellVelocity& centre,
+                     GasPressure& pressure, GasTurbulence& turbulence,
+                     GasVolumeFraction& volume_fraction, GasMomentumSource& source,
+                     GasFaceViscosity& face_viscosity, GasAdvectingVelocity& advecting,
+                     GasPredictedVelocity& predicted);
+
+// Builds the multigrid hierarchy (structure and eps-independent weights).
+void init_pressure_solver(const FluidGrid& grid, PressureSolverState& state);
+
+// --- the gas step -----------------------------------------------------------------------
+
+// Traditional model: the ghost cells take eps_g (and its previous value) of the fluid
+// cell they copy or face.
+void gas_volume_fraction_ghosts(const FluidGrid& grid, GasVolumeFraction& volume_fraction);
+
+// Mixing-length turbulent viscosity (Nikuradse's l_m, van Driest damping) and the wall
+// cells' friction velocity from the law of the wall; laminar model: nu_t = 0.
+void gas_turbulence(const FluidGrid& grid, const GasSolverSettings& settings,
+                    const GasVelocity& velocity, const GasCellVelocity& centre,
+                    GasTurbulence& turbulence, GasTurbulenceReport& report);
+
+// The two tangential advecting velocities at each face, frozen at u^n.
+void gas_advecting_velocity(const FluidGrid& grid, const GasVelocity& velocity,
+                            GasAdvectingVelocity& advecting);
+
+// Effective face viscosity eps_f (nu + nu_t,f).
+void gas_face_viscosity(const FluidGrid& grid, const GasSolverSettings& settings,
+                        const GasTurbulence& turbulence, const GasVolumeFraction& volume_fraction,
+                        GasFaceViscosity& face_viscosity);
+
+// Convection of u over dt: dimensionally split x, y, z sweeps of the flux-limited
+// Lax-Wendroff update, each direction sub-stepped to max_substep_cfl. Writes u*.
+void gas_convection(const FluidGrid& grid, const GasSolverSettings& settings,
+                    const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
+                    GasPredictedVelocity& predicted, GasConvectionReport& report);
+
+// Diffusion (explicit, sub-stepped; wall terms point-implicit) and the sources (gravity,
+// -S/(eps rho)) on u*. Cut-cell walls: laminar model Shortley-Weller at the exact wall
+// crossing; mixing-length model the finite-volume wall stress of the law of the wall.
+void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& settings,
+                           const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
+                           const GasFaceViscosity& face_viscosity, const GasTurbulence& turbulence,
+                           const GasVolumeFraction& volume_fraction,
+                           const GasMomentumSource& source, GasPredictedVelocity& predicted,
+                           GasDiffusionReport& report);
+
+// The weighted Poisson equation for the pressure that makes u* divergence free through
+// the open face areas (traditional model: face weights times face eps_g, with the
+// d eps/dt term). MG-preconditioned CG, warm-started from the previous pressure.
+void gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings& settings,
+                        const GasVolumeFraction& volume_fraction,
+                        const GasPredictedVelocity& predicted, PressureSolverState& state,
+                        GasPressure& pressure, GasPressureReport& report);
+
+// u = u* - dt/rho grad p on every open interior and outlet face; closed faces 0.
+void gas_velocity_correction(const FluidGrid& grid, const GasSolverSettings& settings,
+                             const GasPressure& pressure, const GasPredictedVelocity& predicted,
+                             GasVelocity& velocity);
+
+// Inlet face velocities (uniform or developed profile) and ghost-cell velocities (inlet:
+// inflow; outlet: zero gradient).
+void gas_boundary_conditions(const FluidGrid& grid, const GasSolverSettings& settings,
+                             GasVelocity& velocity);
+
+// Cell-centre velocity (the mean of each cell's two faces per axis).
+void gas_cell_velocity(const FluidGrid& grid, const GasVelocity& velocity, GasCellVelocity& centre);
+
+// Inlet and outlet volume flow (eps-weighted) and the worst cell divergence.
+void gas_flux_diagnostics(const FluidGrid& grid, const GasSolverSettings& settings,
+                          const GasVelocity& velocity, const GasVolumeFraction& volume_fraction,
+                          GasFluxReport& report);
+
+// Traditional model: this step's eps_g becomes the reference of the next d eps/dt.
+void gas_volume_fraction_advance(GasVolumeFraction& volume_fraction);
+
+// Collects the step's reports into the run-long monitor (and the pressure-drop history).
+void gas_monitor_update(const FluidGrid& grid, const SimClock& clock, const GasPressure& pressure,
+                        const GasTurbulenceReport& turbulence,
+                        const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
+                        const GasPressureReport& solve, const GasFluxReport& fluxes,
+                        GasMonitor& monitor);
 
 } // namespace elbow

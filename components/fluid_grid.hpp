@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Gas-phase components (structure of arrays): the sparse staggered (MAC) grid built from
-// the analytic pipe geometry, the gas fields on it, and the solver's own scratch / warm
-// start data. No behaviour lives here; the systems in systems/gas/ act on these.
+// The static gas grid (structure of arrays): the sparse staggered (MAC) grid built once
+// from the analytic pipe geometry (systems/gas/gas_grid.cpp). The fields on it are in
+// components/gas_fields.hpp. No behaviour lives here.
 //
 // Storage convention. Only cells in or cut by the pipe are stored, plus one layer of
 // ghost cells beyond the inlet and outlet planes. Cell c owns the three faces on its
@@ -48,6 +48,16 @@ struct WallLinks {
   std::vector<double> normal_distance;     // m, > 0
   Vec3Array normal;                        // unit wall normal, into the fluid
   std::size_t size() const { return cell.size(); }
+};
+
+// Options of the grid builder beyond the cell size.
+struct FluidGridOptions {
+  double cell_size = 0.005;
+  // Straight single-leg pipe only: wrap along the leg's grid axis (no inlet / outlet).
+  bool periodic = false;
+  // Put the inlet axis through cell centres (default: through cell faces / corners,
+  // which also aligns the outlet plane of the standard bends with a grid plane).
+  bool axis_through_cell_centres = false;
 };
 
 // Static grid: geometry, topology, face fractions, wall data. Built once per scene by
@@ -98,54 +108,6 @@ struct FluidGrid {
   double fluid_volume = 0;
 
   std::size_t size() const { return n_cells; }
-};
-
-// Gas fields. Velocities live on the cells' minus faces (see above).
-struct FluidCells {
-  Vec3Array u;                    // face-normal velocities: u.x[c] on c's -x face, m/s
-  std::vector<double> p;          // pressure, Pa (outlet ghosts hold the fixed value 0)
-  std::vector<double> nu_t;       // turbulent kinematic viscosity, m^2/s
-  std::vector<double> u_tau;      // local friction velocity estimate, m/s
-  std::vector<double> eps_g;      // gas volume fraction (traditional model), set by coupling
-  std::vector<double> eps_g_prev; // eps_g at the previous gas step (for d eps/dt)
-  Vec3Array S;                    // momentum sink per unit volume, N/m^3 (equations carry -S)
-  Vec3Array uc;                   // cell-centre velocity (derived; output, coupling)
-  std::size_t size() const { return p.size(); }
-};
-
-// One multigrid level of the pressure Poisson operator A x = b (7-point, symmetric).
-struct PoissonLevel {
-  std::size_t n = 0;
-  std::array<std::vector<std::int32_t>, 6> nb; // -1: no coupling
-  std::array<std::vector<double>, 6> w;        // off-diagonal weights (A_ij = -w)
-  std::vector<double> diag;
-  std::vector<double> inv_diag;
-  // Coarsening: parent of each cell on the next coarser level; children of each coarse
-  // cell in CSR form (fixed order -> deterministic restriction).
-  std::vector<std::int32_t> parent;
-  std::vector<std::int32_t> child_start, child;
-  std::vector<double> x, b, r; // V-cycle work vectors
-  std::array<int, 3> dims{0, 0, 0};
-};
-
-// Pressure solver state: multigrid hierarchy, Krylov vectors and the warm start.
-struct PressureSolverState {
-  std::vector<PoissonLevel> levels;
-  std::vector<double> coarse_factor; // dense Cholesky factor of the coarsest level
-  bool singular = false;             // no Dirichlet face (periodic): zero-mean system
-  std::vector<double> x, r, z, d, q; // PCG vectors (scaled pressure x = p dt h / rho)
-  std::vector<double> rhs;
-  bool has_warm_start = false;
-  double warm_dt = 0;
-};
-
-// Scratch of the momentum predictor (kept to avoid reallocation each step).
-struct GasWorkspace {
-  Vec3Array u_star;             // predicted face velocities
-  Vec3Array u_tmp;              // sub-step buffer
-  std::array<Vec3Array, 2> adv; // advecting velocity: the two tangential components per face
-  Vec3Array nu_face;            // effective (eps * nu) at each face, m^2/s
-  std::vector<double> partial;  // blocked partial sums for deterministic reductions
 };
 
 } // namespace elbow

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// Gas fields on the sparse MAC grid of components/fluid_grid.hpp, one component per way
+// the systems use them, so the gas stage's task graph shows real dependencies. Velocities
+// live on the cells' minus faces (u.x[c] on the face between c and its -x neighbour);
+// everything else is cell-centred. Fluid cells [0, n_fluid) come first, ghosts after.
+#pragma once
+#include "components/vec3.hpp"
+#include <array>
+#include <vector>
+
+namespace elbow {
+
+// Face-normal velocities, m/s: the solution (boundary conditions, correction write it).
+struct GasVelocity {
+  Vec3Array u;
+};
+
+// Cell-centre velocity, m/s (mean of each cell's two faces): derived from GasVelocity for
+// the turbulence model, the coupling and the output.
+struct GasCellVelocity {
+  Vec3Array uc;
+};
+
+// Pressure, Pa (outlet ghosts hold the fixed value 0).
+struct GasPressure {
+  std::vector<double> p;
+};
+
+// Turbulence model state: turbulent kinematic viscosity (m^2/s) and the wall cells'
+// friction velocity from the law of the wall (m/s; 0 away from the wall).
+struct GasTurbulence {
+  std::vector<double> nu_t;
+  std::vector<double> u_tau;
+};
+
+// Gas volume fraction (traditional model), written by the coupling before a gas step;
+// eps_g_prev is the value at the previous gas step (for d eps/dt in continuity).
+struct GasVolumeFraction {
+  std::vector<double> eps_g;
+  std::vector<double> eps_g_prev;
+};
+
+// Particle reaction per unit volume, N/m^3 (the momentum equation carries -S), DESIGN §3.
+struct GasMomentumSource {
+  Vec3Array S;
+};
+
+// Effective viscosity at each face, eps_f (nu + nu_t), m^2/s (predictor input).
+struct GasFaceViscosity {
+  Vec3Array nu_face;
+};
+
+// Advecting velocity at each face frozen at u^n: the two tangential components (each the
+// mean of the four nearest faces of that axis); the normal one is GasVelocity itself.
+struct GasAdvectingVelocity {
+  std::array<Vec3Array, 2> tangential; // [0]: axis (a+1)%3, [1]: axis (a+2)%3 at an a-face
+};
+
+// The predicted velocity u* of the projection method and its sub-step buffer.
+struct GasPredictedVelocity {
+  Vec3Array u_star;
+  Vec3Array scratch;
+};
+
+} // namespace elbow

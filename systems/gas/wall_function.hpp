@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// The law of the wall (Launder & Spalding 1974): u+ = y+ below y+ = 11.225, u+ = ln(E y+)/kappa
+// above. Used by the wall cells' turbulence, the wall shear on cut faces and (coupling) the
+// gas speed at a particle inside the first cell off the wall.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+namespace elbow::wall_law {
+
+inline constexpr double kappa = 0.41;
+inline constexpr double E = 9.8;
+inline constexpr double yplus_lam = 11.225; // where the linear and log laws meet
+inline constexpr double log_floor = 1.01;   // E y+ floor inside the fixed-point iteration
+
+struct FrictionVelocity {
+  double u_tau = 0;
+  bool log_floor_bound = false; // E y+ was raised to log_floor
+};
+
+// Friction velocity for speed u at wall distance y (kinematic viscosity nu); `guess`
+// seeds the fixed-point iteration of the log law (4 iterations from a close guess).
+inline FrictionVelocity friction_velocity(double u, double y, double nu, double guess) {
+  FrictionVelocity r;
+  if (!(u > 0) || !(y > 0)) return r;
+  const double ut_lam = std::sqrt(nu * u / y);
+  if (y * ut_lam / nu < yplus_lam) {
+    r.u_tau = ut_lam;
+    return r;
+  }
+  double ut = guess > 0 ? guess : 0.05 * u;
+  for (int it = 0; it < 4; ++it) {
+    double arg = E * y * ut / nu;
+    if (arg < log_floor) {
+      arg = log_floor;
+      r.log_floor_bound = true;
+    }
+    ut = kappa * u / std::log(arg);
+  }
+  r.u_tau = ut;
+  return r;
+}
+
+// Mean-flow speed at wall distance y for friction velocity u_tau (the profile itself).
+inline double speed_at(double y, double u_tau, double nu) {
+  if (!(u_tau > 0) || !(y > 0)) return 0.0;
+  const double yp = y * u_tau / nu;
+  return u_tau * (yp < yplus_lam ? yp : std::log(E * yp) / kappa);
+}
+
+} // namespace elbow::wall_law
