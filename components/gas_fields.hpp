@@ -21,9 +21,18 @@ struct GasCellVelocity {
   Vec3Array uc;
 };
 
-// Pressure, Pa (outlet ghosts hold the fixed value 0).
+// Pressure, Pa (outlet ghosts hold the fixed value 0), and the last step's increment:
+// the projection is incremental, p^{n+1} = p^n + increment.
 struct GasPressure {
   std::vector<double> p;
+  std::vector<double> increment;
+};
+
+// Explicit acceleration of each interior/outlet face over the step, m/s^2: the previous
+// pressure gradient, gravity and the particle reaction, -(grad p^n)/rho + g - S/(eps rho).
+// The predictor applies half of it before convection and half after (Strang splitting).
+struct GasFaceForcing {
+  Vec3Array a;
 };
 
 // Turbulence model state: turbulent kinematic viscosity (m^2/s) and the wall cells'

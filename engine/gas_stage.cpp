@@ -11,6 +11,7 @@ void add_gas_systems(Stage& stage, const GasSolverSettings& settings) {
   if (traditional)
     stage.add(system_node<&gas_volume_fraction_ghosts>("gas_volume_fraction_ghosts"));
   stage.add(system_node<&gas_turbulence>("gas_turbulence"));
+  stage.add(system_node<&gas_face_forcing>("gas_face_forcing"));
   stage.add(system_node<&gas_advecting_velocity>("gas_advecting_velocity"));
   stage.add(system_node<&gas_face_viscosity>("gas_face_viscosity"));
   stage.add(system_node<&gas_convection>("gas_convection"));
@@ -34,7 +35,7 @@ void init_gas_world(World& w, const PipeSystem& pipe, const GasSolverSettings& s
   grid = build_fluid_grid(pipe, o);
   init_gas_fields(grid, w.get<GasVelocity>(), w.get<GasCellVelocity>(), w.get<GasPressure>(),
                   w.get<GasTurbulence>(), w.get<GasVolumeFraction>(), w.get<GasMomentumSource>(),
-                  w.get<GasFaceViscosity>(), w.get<GasAdvectingVelocity>(),
+                  w.get<GasFaceViscosity>(), w.get<GasFaceForcing>(), w.get<GasAdvectingVelocity>(),
                   w.get<GasPredictedVelocity>());
   init_pressure_solver(grid, w.get<PressureSolverState>());
   w.get<GasMonitor>() = GasMonitor{};

@@ -1,11 +1,50 @@
 // SPDX-License-Identifier: MIT
 #include "engine/summary.hpp"
 #include "engine/simulation.hpp"
+#include "systems/gas/gas_loss.hpp"
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
 
 namespace elbow {
+namespace {
+
+nlohmann::json vec_json(const Vec3& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+
+nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
+  nlohmann::json sections = nlohmann::json::array();
+  for (const GasSectionBalance& s : b.sections)
+    sections.push_back({{"name", s.name},
+                        {"s_begin_m", s.s_begin},
+                        {"s_end_m", s.s_end},
+                        {"p_in_Pa", s.p_in},
+                        {"p_out_Pa", s.p_out},
+                        {"pressure_drop_Pa", s.p_in - s.p_out},
+                        {"friction_blasius_Pa", s.friction_blasius},
+                        {"hydrostatic_Pa", s.hydrostatic},
+                        {"excess_loss_Pa", s.excess_loss},
+                        {"wall_shear_axial_N", s.wall_shear_axial},
+                        {"end_pressure_force_N", vec_json(s.end_pressure)},
+                        {"wall_pressure_force_N", vec_json(s.wall_pressure)},
+                        {"wall_shear_force_N", vec_json(s.wall_shear)},
+                        {"weight_N", vec_json(s.weight)},
+                        {"momentum_flux_change_N", vec_json(s.momentum_change)},
+                        {"residual_N", vec_json(s.residual)}});
+  return {{"sections", sections},
+          {"bulk_velocity_m_s", b.bulk_velocity},
+          {"dynamic_pressure_Pa", b.dynamic_pressure},
+          {"reynolds", b.reynolds},
+          {"blasius_gradient_Pa_m", b.blasius_gradient},
+          {"total_drop_Pa", b.total_drop},
+          {"station_drop_Pa", b.station_drop},
+          {"station_length_m", b.station_length},
+          {"bend_loss_coefficient", b.bend_loss_coefficient}};
+}
+
+} // namespace
+
 
 namespace {
 nlohmann::json particle_counts(const Simulation& sim) {
@@ -108,6 +147,10 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                  {"wall_distance_floor", m.limiters.wall_distance_floor},
                  {"log_law_floor", m.limiters.log_law_floor},
                  {"wall_law_clip", m.limiters.wall_law_clip}}}};
+    if (w.get<Walls>().pipe && grid.periodic_axis < 0)
+      gas["loss_breakdown"] = loss_breakdown_json(gas_loss_breakdown(
+          grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(), w.get<GasPressure>(),
+          w.get<GasTurbulence>()));
     if (m.max_cfl > 1.0)
       warnings.push_back(fmt::format("gas CFL reached {:.3g}: convection was sub-stepped ({} sub-steps "
                                      "at most); a smaller gas.dt avoids the extra passes",

@@ -26,9 +26,10 @@ using ComponentTypes =
                WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, SimClock,
                Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, FluidGrid,
                GasSolverSettings, GasVelocity, GasCellVelocity, GasPressure, GasTurbulence,
-               GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasAdvectingVelocity,
-               GasPredictedVelocity, PressureSolverState, GasTurbulenceReport, GasConvectionReport,
-               GasDiffusionReport, GasPressureReport, GasFluxReport, GasMonitor>;
+               GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasFaceForcing,
+               GasAdvectingVelocity, GasPredictedVelocity, PressureSolverState, GasTurbulenceReport,
+               GasConvectionReport, GasDiffusionReport, GasPressureReport, GasFluxReport,
+               GasMonitor>;
 
 inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
     "ParticleState",
@@ -56,6 +57,7 @@ inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>>
     "GasVolumeFraction",
     "GasMomentumSource",
     "GasFaceViscosity",
+    "GasFaceForcing",
     "GasAdvectingVelocity",
     "GasPredictedVelocity",
     "PressureSolverState",

@@ -1,50 +1,65 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""Pressure drop of gas-only bend runs beside a Blasius + bend-loss estimate.
+"""Prints the gas loss breakdown of a run: per pipe section the pressure drop against
+Blasius friction and the hydrostatic head, and the section's momentum balance (end and
+wall pressure, wall shear, weight, momentum-flux change and the residual), then the bend
+loss coefficient K beyond straight-pipe friction.
 
-usage: gas_report.py OUT_DIR... (each holding the summary.json of a *_bend_gas run)
-
-Estimate between the two pressure stations (one diameter inside each end, a centreline
-distance L apart): dp = f L/D q + K q + rho g dz, with Blasius f = 0.316 Re^-0.25,
-q = rho U^2 / 2, K = 0.21-0.30 for a 90 degree bend with R/D = 1 at Re ~ 5e4 (Ito 1960;
-Idelchik), and the hydrostatic rise dz of the outlet station above the inlet one.
+    scripts/gas_report.py OUT_DIR [--markdown]
 """
 import json
+import math
 import sys
-import tomllib
+
+
+def norm(v):
+    return math.sqrt(sum(x * x for x in v))
 
 
 def main():
-    print(f"{'run':<16}{'U [m/s]':>8}{'Re':>8}{'f':>8}{'L [m]':>7}{'dz [m]':>7}"
-          f"{'computed [Pa]':>15}{'estimate [Pa]':>17}")
-    for d in sys.argv[1:]:
-        s = json.load(open(f"{d}/summary.json"))
-        with open(s["scene_file"], "rb") as f:
-            scene = tomllib.load(f)
-        gas = scene["gas"]
-        rho, mu, u = gas.get("density", 1.225), gas.get("viscosity", 1.8e-5), gas["inlet_velocity"]
-        dia = scene["geometry"]["diameter"]
-        axis = scene["geometry"]["inlet_axis"]
-        re = rho * u * dia / mu
-        fr = 0.316 * re ** -0.25
-        q = 0.5 * rho * u * u
-        length = s["gas"]["pressure_drop_stations_m"]
-        # Rise of the downstream station above the upstream one: outlet leg vertical (H-V):
-        # bend rise R + outlet leg - D; inlet leg vertical (V-H): inlet leg - D + R.
-        seg = scene["geometry"]["segment"]
-        turn = seg[1]["turn"]
-        r_bend = seg[1]["bend_radius"]
-        dz = 0.0
-        if turn[2] != 0:  # outlet leg vertical
-            dz = r_bend + seg[2]["length"] - dia
-        elif axis[2] != 0:  # inlet leg vertical
-            dz = seg[0]["length"] - dia + r_bend
-        hydro = rho * 9.81 * dz
-        lo = fr * length / dia * q + 0.21 * q + hydro
-        hi = fr * length / dia * q + 0.30 * q + hydro
-        print(f"{s['scene']:<16}{u:>8.1f}{re:>8.0f}{fr:>8.4f}{length:>7.3f}{dz:>7.2f}"
-              f"{s['gas']['pressure_drop_Pa']:>15.1f}{f'{lo:.0f} - {hi:.0f}':>17}")
+    if len(sys.argv) < 2:
+        print(__doc__.strip())
+        return 2
+    path = sys.argv[1].rstrip("/") + "/summary.json"
+    try:
+        with open(path) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        print(f"gas_report: {path}: {e}", file=sys.stderr)
+        return 2
+    gas = summary.get("gas", {})
+    b = gas.get("loss_breakdown")
+    if not b:
+        print(f"gas_report: {path}: no gas loss breakdown (not a gas run in a pipe)", file=sys.stderr)
+        return 2
+    md = "--markdown" in sys.argv
+    q = b["dynamic_pressure_Pa"]
+    print(f"{summary.get('scene', '?')}: U_b = {b['bulk_velocity_m_s']:.3g} m/s, Re = {b['reynolds']:.3g}, "
+          f"q = {q:.4g} Pa, Blasius {b['blasius_gradient_Pa_m']:.4g} Pa/m")
+    head = ["section", "length m", "dp Pa", "Blasius Pa", "rho g dz Pa", "excess Pa", "excess/q",
+            "shear N", "|wall p| N", "|momentum| N", "|residual| N"]
+    rows = []
+    for s in b["sections"]:
+        rows.append([s["name"], f"{s['s_end_m'] - s['s_begin_m']:.3f}", f"{s['pressure_drop_Pa']:.1f}",
+                     f"{s['friction_blasius_Pa']:.1f}", f"{s['hydrostatic_Pa']:.1f}",
+                     f"{s['excess_loss_Pa']:.1f}", f"{s['excess_loss_Pa'] / q:.3f}",
+                     f"{norm(s['wall_shear_force_N']):.4f}", f"{norm(s['wall_pressure_force_N']):.4f}",
+                     f"{norm(s['momentum_flux_change_N']):.4f}", f"{norm(s['residual_N']):.4f}"])
+    if md:
+        print("| " + " | ".join(head) + " |")
+        print("|" + "---|" * len(head))
+        for r in rows:
+            print("| " + " | ".join(r) + " |")
+    else:
+        w = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
+        print("  ".join(h.rjust(w[i]) for i, h in enumerate(head)))
+        for r in rows:
+            print("  ".join(c.rjust(w[i]) for i, c in enumerate(r)))
+    print(f"whole pipe (inlet to outlet face): {b['total_drop_Pa']:.1f} Pa; stations 1 D inside the ends: "
+          f"{b['station_drop_Pa']:.1f} Pa over {b['station_length_m']:.3f} m; "
+          f"bend loss coefficient K = {b['bend_loss_coefficient']:.3f} (beyond Blasius friction and rho g dz)")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

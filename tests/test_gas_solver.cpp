@@ -175,7 +175,9 @@ TEST_CASE("gas: turbulent pipe friction against Blasius on the default 5 mm grid
   const double ref = blasius_gradient(Ub, s);
   MESSAGE("turbulent: U_b = " << Ub << " m/s, dp/dx = " << G << " Pa/m, Blasius(U_b) = " << ref
                               << " Pa/m, ratio " << G / ref);
-  CHECK(G == doctest::Approx(ref).epsilon(0.15));
+  // 10 %: the spread of smooth-pipe friction correlations at Re ~ 4e4 (Blasius, Prandtl-
+  // Karman, Colebrook agree within ~3 %) plus the wall function's known grid dependence
+  CHECK(G == doctest::Approx(ref).epsilon(0.10));
   CHECK(Ub == doctest::Approx(11.9).epsilon(0.1));
   // a turbulent (flat) profile: centreline / bulk ~ 1.2, not the laminar 2
   const double uc = gas_sample_velocity(P->grid(), P->velocity(), Vec3(0.02, 0, 0)).x();

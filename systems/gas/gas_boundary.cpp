@@ -30,18 +30,20 @@ Vec3 face_centre(const FluidGrid& g, std::size_t q, int a) {
 void init_gas_fields(const FluidGrid& grid, GasVelocity& velocity, GasCellVelocity& centre,
                      GasPressure& pressure, GasTurbulence& turbulence,
                      GasVolumeFraction& volume_fraction, GasMomentumSource& source,
-                     GasFaceViscosity& face_viscosity, GasAdvectingVelocity& advecting,
-                     GasPredictedVelocity& predicted) {
+                     GasFaceViscosity& face_viscosity, GasFaceForcing& forcing,
+                     GasAdvectingVelocity& advecting, GasPredictedVelocity& predicted) {
   const std::size_t n = grid.n_cells;
   velocity.u.assign(n, 0.0);
   centre.uc.assign(n, 0.0);
   pressure.p.assign(n, 0.0);
+  pressure.increment.assign(n, 0.0);
   turbulence.nu_t.assign(n, 0.0);
   turbulence.u_tau.assign(n, 0.0);
   volume_fraction.eps_g.assign(n, 1.0);
   volume_fraction.eps_g_prev.assign(n, 1.0);
   source.S.assign(n, 0.0);
   face_viscosity.nu_face.assign(n, 0.0);
+  forcing.a.assign(n, 0.0);
   for (Vec3Array& t : advecting.tangential)
     t.assign(n, 0.0);
   predicted.u_star.assign(n, 0.0);

@@ -14,7 +14,7 @@ void gas_velocity_correction(const FluidGrid& grid, const GasSolverSettings& s,
                              const GasPressure& pressure, const GasPredictedVelocity& predicted,
                              GasVelocity& velocity) {
   const double k = s.dt / (s.density * grid.h);
-  const std::vector<double>& p = pressure.p;
+  const std::vector<double>& p = pressure.increment;
   gas::parallel_blocks(grid.n_cells, [&](std::size_t b, std::size_t e) {
     for (int a = 0; a < 3; ++a) {
       const double* us = predicted.u_star.component(a);

@@ -113,13 +113,25 @@ FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) 
   }
   ExtendedPipe ep{pipe, h, opt.periodic, leg};
 
-  // Grid alignment: inlet plane on a face plane; inlet axis through faces or centres.
+  // Grid alignment: inlet and outlet planes on face planes; the inlet axis through faces
+  // or centres along the other axes (along the outlet axis wherever the outlet plane puts
+  // it). Outlet and inlet normal to the same axis: their distance must be a multiple of h.
   Aabb box = pipe_bounds(pipe);
-  const int ia = g.inlet_axis;
+  const int ia = g.inlet_axis, oa = g.outlet_axis;
+  if (!opt.periodic && oa == ia) {
+    const double n = (pipe.outlet_point[oa] - pipe.inlet_point[oa]) / h;
+    if (std::abs(n - std::round(n)) > 1e-6)
+      throw std::invalid_argument(
+          "gas grid: the inlet and outlet planes are " + std::to_string(std::abs(n * h)) +
+          " m apart, not a whole number of cells: choose gas.cell_size to divide it");
+  }
   for (int d = 0; d < 3; ++d) {
     const double lo = box.lo[d] - 2 * h, hi = box.hi[d] + 2 * h;
     double ref = pipe.inlet_point[d];
-    if (d != ia && opt.axis_through_cell_centres) ref -= 0.5 * h;
+    if (!opt.periodic && d == oa && d != ia)
+      ref = pipe.outlet_point[d];
+    else if (d != ia && opt.axis_through_cell_centres)
+      ref -= 0.5 * h;
     if (d == ia && opt.periodic) {
       const double n = leg / h;
       if (std::abs(n - std::round(n)) > 1e-6)

@@ -33,6 +33,44 @@ inline double cell_net_outflow(const FluidGrid& grid, const Vec3Array& u, bool t
   return div;
 }
 
+// Mean of the four ta-axis face velocities around the a-face of cell c (faces of c, c+ta,
+// c-a and c-a+ta): the tangential velocity component ta at that face.
+inline double tangential_average(const FluidGrid& grid, const Vec3Array& u, int a, int ta,
+                                 std::size_t c) {
+  const double* ut = u.component(ta);
+  const std::int32_t m = grid.nb[dir_minus(a)][c];
+  double sum = ut[c];
+  const std::int32_t cp = grid.nb[dir_plus(ta)][c];
+  if (cp >= 0) sum += ut[cp];
+  if (m >= 0) {
+    sum += ut[m];
+    const std::int32_t mp = grid.nb[dir_plus(ta)][m];
+    if (mp >= 0) sum += ut[mp];
+  }
+  return 0.25 * sum;
+}
+
+// Velocity of an open a-face whose centre lies in the wall (no momentum unknown of its own)
+// under the wall-function model: the mean of its momentum-carrying a-face neighbours, i.e.
+// the first cells' velocity continued with zero gradient into the sliver of fluid next to
+// the wall (the wall function's first-cell velocity is a slip velocity; the wall stress is
+// applied on the momentum faces). Returns false when no neighbour carries momentum.
+inline bool wall_extended_velocity(const FluidGrid& grid, const double* phi, int a, std::size_t c,
+                                   double& value) {
+  double sum = 0;
+  int count = 0;
+  for (int d = 0; d < 6; ++d) {
+    const std::int32_t q = grid.nb[d][c];
+    if (q >= 0 && grid.active[a][q]) {
+      sum += phi[q];
+      ++count;
+    }
+  }
+  if (count == 0) return false;
+  value = sum / count;
+  return true;
+}
+
 // van Leer limited slope from the two one-sided differences.
 inline double van_leer(double a, double b) {
   const double ab = a * b;

@@ -5,7 +5,7 @@
 #include "systems/gas/gas_kernels.hpp"
 #include "systems/gas/gas_parallel.hpp"
 #include "systems/gas/gas_systems.hpp"
-#include "systems/gas/wall_function.hpp"
+#include "systems/gas/wall_stress.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -29,34 +29,46 @@ void gas_face_viscosity(const FluidGrid& grid, const GasSolverSettings& s,
   });
 }
 
+void gas_face_forcing(const FluidGrid& grid, const GasSolverSettings& s,
+                      const GasPressure& pressure, const GasVolumeFraction& vf,
+                      const GasMomentumSource& source, GasFaceForcing& forcing) {
+  const bool trad = s.model == GasModel::traditional;
+  const double rho = s.density, k = 1.0 / (s.density * grid.h);
+  const std::vector<double>& p = pressure.p;
+  gas::parallel_blocks(grid.n_cells, [&](std::size_t b, std::size_t e) {
+    for (int a = 0; a < 3; ++a) {
+      double* fa = forcing.a.component(a);
+      const double* Sa = source.S.component(a);
+      const double ga = s.gravity[a];
+      for (std::size_t c = b; c < e; ++c) {
+        const auto fk = FaceKind(grid.face[a][c]);
+        if (fk != FaceKind::interior && fk != FaceKind::outlet) {
+          fa[c] = 0.0;
+          continue;
+        }
+        const std::int32_t m = grid.nb[dir_minus(a)][c];
+        const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
+        fa[c] = -k * (p[c] - p[m]) + ga - 0.5 * (Sa[c] + Sa[m]) / (ef * rho);
+      }
+    }
+  });
+}
+
 void gas_advecting_velocity(const FluidGrid& grid, const GasVelocity& velocity,
                             GasAdvectingVelocity& advecting) {
   const Vec3Array& u = velocity.u;
   gas::parallel_blocks(grid.n_cells, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c)
-      for (int a = 0; a < 3; ++a) {
-        const std::int32_t m = grid.nb[dir_minus(a)][c];
-        for (int t = 0; t < 2; ++t) {
-          const int ta = (a + 1 + t) % 3;
-          const double* ut = u.component(ta);
-          // the four ta-faces around this a-face: of cells c, c+ta, m, m+ta
-          double sum = ut[c];
-          const std::int32_t cp = grid.nb[dir_plus(ta)][c];
-          if (cp >= 0) sum += ut[cp];
-          if (m >= 0) {
-            sum += ut[m];
-            const std::int32_t mp = grid.nb[dir_plus(ta)][m];
-            if (mp >= 0) sum += ut[mp];
-          }
-          advecting.tangential[t].component(a)[c] = 0.25 * sum;
-        }
-      }
+      for (int a = 0; a < 3; ++a)
+        for (int t = 0; t < 2; ++t)
+          advecting.tangential[t].component(a)[c] =
+              gas::tangential_average(grid, u, a, (a + 1 + t) % 3, c);
   });
 }
 
 void gas_convection(const FluidGrid& grid, const GasSolverSettings& s, const GasVelocity& velocity,
-                    const GasAdvectingVelocity& advecting, GasPredictedVelocity& predicted,
-                    GasConvectionReport& report) {
+                    const GasAdvectingVelocity& advecting, const GasFaceForcing& forcing,
+                    GasPredictedVelocity& predicted, GasConvectionReport& report) {
   const std::size_t n = grid.n_cells;
   const double h = grid.h, dt = s.dt;
   const Vec3Array& u = velocity.u;
@@ -107,7 +119,18 @@ void gas_convection(const FluidGrid& grid, const GasSolverSettings& s, const Gas
   const int total = report.convective_passes;
   Vec3Array* cur = total % 2 == 0 ? &predicted.u_star : &predicted.scratch;
   Vec3Array* nxt = total % 2 == 0 ? &predicted.scratch : &predicted.u_star;
-  *cur = u;
+  // first half of the explicit forcing (Strang splitting around convection: the steady
+  // state does not depend on dt to first order)
+  gas::parallel_blocks(n, [&](std::size_t b, std::size_t e) {
+    for (int a = 0; a < 3; ++a) {
+      const double* ua = u.component(a);
+      const double* fa = forcing.a.component(a);
+      const std::uint8_t* act = grid.active[a].data();
+      double* out = cur->component(a);
+      for (std::size_t c = b; c < e; ++c)
+        out[c] = act[c] ? ua[c] + 0.5 * dt * fa[c] : ua[c];
+    }
+  });
   for (int d = 0; d < 3; ++d) {
     const double kd = dt / passes[d] / h;
     for (int sub = 0; sub < passes[d]; ++sub) {
@@ -133,45 +156,13 @@ void gas_convection(const FluidGrid& grid, const GasSolverSettings& s, const Gas
   }
 }
 
-namespace {
-
-// Wall stress of the law of the wall on one a-face next to the wall, in finite-volume form
-// (docs/gas.md): the tangential face velocity u_t, F_a = -c A (u_t)_a with c = u_tau^2 /
-// (|u_t| h) per unit projected wall area A (in h^2, summed over the stencil's wall
-// crossings). Returns c (m/s per m, i.e. 1/s per unit area); also in the viscous sublayer
-// (linear law tau = mu u / y).
-struct WallStress {
-  double coefficient = 0; // c: u_tau^2 / (|u_t| h)
-  Vec3 other{0, 0, 0};    // the face velocity's two tangential-axis components
-  bool log_floor_bound = false;
-};
-
-WallStress face_wall_stress(const FluidGrid& grid, const Vec3Array& u,
-                            const std::array<Vec3Array, 2>& adv, const std::vector<double>& u_tau,
-                            double nu, int a, std::size_t c, std::int32_t wl) {
-  WallStress ws;
-  ws.other[(a + 1) % 3] = adv[0].component(a)[c];
-  ws.other[(a + 2) % 3] = adv[1].component(a)[c];
-  Vec3 U = ws.other;
-  U[a] = u.component(a)[c];
-  const Vec3 nrm = grid.walls.normal.get(wl);
-  const double speed = (U - U.dot(nrm) * nrm).norm();
-  const double y = grid.walls.normal_distance[wl];
-  const wall_law::FrictionVelocity fv = wall_law::friction_velocity(speed, y, nu, u_tau[c]);
-  ws.log_floor_bound = fv.log_floor_bound;
-  ws.coefficient = speed > 0 ? fv.u_tau * fv.u_tau / (speed * grid.h) : nu / (y * grid.h);
-  return ws;
-}
-
-} // namespace
-
 void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
                            const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
                            const GasFaceViscosity& face_viscosity, const GasTurbulence& turbulence,
-                           const GasVolumeFraction& vf, const GasMomentumSource& source,
+                           const GasVolumeFraction& vf, const GasFaceForcing& forcing,
                            GasPredictedVelocity& predicted, GasDiffusionReport& report) {
   const std::size_t n = grid.n_cells;
-  const double h = grid.h, dt = s.dt, rho = s.density;
+  const double h = grid.h, dt = s.dt;
   const double nu_mol = s.viscosity / s.density;
   const bool trad = s.model == GasModel::traditional;
   const bool wall_fn = s.turbulence == TurbulenceModel::mixing_length;
@@ -200,19 +191,25 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
             const double* phi = cur->component(a);
             double* out = nxt->component(a);
             const double* nf = nu_face.component(a);
-            const double* Sa = source.S.component(a);
-            const double ga = s.gravity[a];
+            const double* fa = forcing.a.component(a);
             for (std::size_t c = b; c < e; ++c) {
               const auto fk = FaceKind(grid.face[a][c]);
               const std::int32_t m = grid.nb[dir_minus(a)][c];
               if (!grid.active[a][c]) {
-                // open faces whose centre is in the wall carry no momentum of their own:
-                // they start from rest and feel only the body forces (so that a hydrostatic
-                // balance stays exact); the projection gives them their velocity
+                // open faces whose centre is in the wall carry no momentum of their own.
+                // Wall-function model: they take their neighbours' momentum (zero-gradient
+                // continuation; resetting them to rest made them a momentum sink: +0.4 q in
+                // the bend). Laminar model: the fluid there is beyond the no-slip point of
+                // the Shortley-Weller walls, so they start from rest. Both then feel the
+                // forcing (a hydrostatic balance stays exact) and the projection.
                 if (fk == FaceKind::interior || fk == FaceKind::outlet) {
-                  const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
-                  const double Sf = 0.5 * (Sa[c] + Sa[m]);
-                  out[c] = sub == 0 ? dt * (ga - Sf / (ef * rho)) : phi[c];
+                  double extended = 0;
+                  if (sub != 0)
+                    out[c] = phi[c];
+                  else if (wall_fn && gas::wall_extended_velocity(grid, phi, a, c, extended))
+                    out[c] = extended + 0.5 * dt * fa[c];
+                  else
+                    out[c] = dt * fa[c];
                 } else {
                   out[c] = phi[c];
                 }
@@ -230,10 +227,13 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
                 }
                 expl *= ih2;
               } else {
-                WallStress ws;
+                gas::WallStress ws;
                 if (wall_fn) {
-                  ws = face_wall_stress(grid, velocity.u, advecting.tangential, turbulence.u_tau,
-                                        nu_mol, a, c, wl);
+                  Vec3 other = Vec3::Zero();
+                  other[(a + 1) % 3] = advecting.tangential[0].component(a)[c];
+                  other[(a + 2) % 3] = advecting.tangential[1].component(a)[c];
+                  ws = gas::face_wall_stress(grid, velocity.u, other, turbulence.u_tau, nu_mol, a,
+                                             c, wl);
                   if (ws.log_floor_bound) ++lc.log_law_floor;
                 }
                 const Vec3 nrm = grid.walls.normal.get(wl);
@@ -269,10 +269,10 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
                   expl += cA * nrm[a] * (ws.other.dot(nrm));
                 }
               }
-              const double Sf = m >= 0 ? 0.5 * (Sa[c] + Sa[m]) : Sa[c];
-              const double src = ga - Sf / (ef * rho);
+              // second half of the forcing, with the diffusion's first sub-step
               const double inv_e = 1.0 / ef;
-              out[c] = (pc + dtd * expl * inv_e + first * dt * src) / (1.0 + dtd * impl * inv_e);
+              out[c] =
+                  (pc + dtd * expl * inv_e + first * 0.5 * dt * fa[c]) / (1.0 + dtd * impl * inv_e);
             }
           }
           return lc;

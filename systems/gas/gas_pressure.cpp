@@ -355,7 +355,7 @@ void gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings& settings
       div *= h2;
       if (trad) div += grid.volume_fraction[i] * cell_volume * (eps_g[i] - eps_g_prev[i]) / dt;
       b[i] = -div;
-      x[i] = p[i] * scale;
+      x[i] = 0.0; // the increment starts from zero
     }
   });
   if (st.singular) {
@@ -411,13 +411,18 @@ void gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings& settings
   }
   rep.residual = rmax / (settings.reference_velocity() * h2);
   gas::parallel_blocks(n, [&](std::size_t s, std::size_t e) {
-    for (std::size_t i = s; i < e; ++i)
-      p[i] = x[i] / scale;
+    for (std::size_t i = s; i < e; ++i) {
+      pressure.increment[i] = x[i] / scale;
+      p[i] += pressure.increment[i];
+    }
   });
   // inlet ghosts carry the pressure of the cell they face; outlet ghosts keep p = 0
   for (std::size_t q = n; q < grid.n_cells; ++q) {
     const std::int32_t src = grid.ghost_source[q - n];
-    if (src >= 0 && FluidCellKind(grid.kind[q]) == FluidCellKind::inlet_ghost) p[q] = p[src];
+    if (src >= 0 && FluidCellKind(grid.kind[q]) == FluidCellKind::inlet_ghost) {
+      p[q] = p[src];
+      pressure.increment[q] = pressure.increment[src];
+    }
   }
 }
 

@@ -20,8 +20,8 @@ namespace elbow {
 void init_gas_fields(const FluidGrid& grid, GasVelocity& velocity, GasCellVelocity& centre,
                      GasPressure& pressure, GasTurbulence& turbulence,
                      GasVolumeFraction& volume_fraction, GasMomentumSource& source,
-                     GasFaceViscosity& face_viscosity, GasAdvectingVelocity& advecting,
-                     GasPredictedVelocity& predicted);
+                     GasFaceViscosity& face_viscosity, GasFaceForcing& forcing,
+                     GasAdvectingVelocity& advecting, GasPredictedVelocity& predicted);
 
 // Builds the multigrid hierarchy (structure and eps-independent weights).
 void init_pressure_solver(const FluidGrid& grid, PressureSolverState& state);
@@ -38,6 +38,11 @@ void gas_turbulence(const FluidGrid& grid, const GasSolverSettings& settings,
                     const GasVelocity& velocity, const GasCellVelocity& centre,
                     GasTurbulence& turbulence, GasTurbulenceReport& report);
 
+// The explicit acceleration of each face over the step: -(grad p^n)/rho + g - S/(eps rho).
+void gas_face_forcing(const FluidGrid& grid, const GasSolverSettings& settings,
+                      const GasPressure& pressure, const GasVolumeFraction& volume_fraction,
+                      const GasMomentumSource& source, GasFaceForcing& forcing);
+
 // The two tangential advecting velocities at each face, frozen at u^n.
 void gas_advecting_velocity(const FluidGrid& grid, const GasVelocity& velocity,
                             GasAdvectingVelocity& advecting);
@@ -47,31 +52,32 @@ void gas_face_viscosity(const FluidGrid& grid, const GasSolverSettings& settings
                         const GasTurbulence& turbulence, const GasVolumeFraction& volume_fraction,
                         GasFaceViscosity& face_viscosity);
 
-// Convection of u over dt: dimensionally split x, y, z sweeps of the flux-limited
-// Lax-Wendroff update, each direction sub-stepped to max_substep_cfl. Writes u*.
+// Half the forcing, then convection of u over dt: dimensionally split x, y, z sweeps of
+// the flux-limited Lax-Wendroff update, each direction sub-stepped to max_substep_cfl.
+// Writes u*.
 void gas_convection(const FluidGrid& grid, const GasSolverSettings& settings,
                     const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
-                    GasPredictedVelocity& predicted, GasConvectionReport& report);
+                    const GasFaceForcing& forcing, GasPredictedVelocity& predicted,
+                    GasConvectionReport& report);
 
-// Diffusion (explicit, sub-stepped; wall terms point-implicit) and the sources (gravity,
-// -S/(eps rho)) on u*. Cut-cell walls: laminar model Shortley-Weller at the exact wall
+// Diffusion (explicit, sub-stepped; wall terms point-implicit) and the second half of the
+// forcing on u*. Cut-cell walls: laminar model Shortley-Weller at the exact wall
 // crossing; mixing-length model the finite-volume wall stress of the law of the wall.
 void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& settings,
                            const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
                            const GasFaceViscosity& face_viscosity, const GasTurbulence& turbulence,
-                           const GasVolumeFraction& volume_fraction,
-                           const GasMomentumSource& source, GasPredictedVelocity& predicted,
-                           GasDiffusionReport& report);
+                           const GasVolumeFraction& volume_fraction, const GasFaceForcing& forcing,
+                           GasPredictedVelocity& predicted, GasDiffusionReport& report);
 
-// The weighted Poisson equation for the pressure that makes u* divergence free through
-// the open face areas (traditional model: face weights times face eps_g, with the
-// d eps/dt term). MG-preconditioned CG, warm-started from the previous pressure.
+// The weighted Poisson equation for the pressure increment that makes u* divergence free
+// through the open face areas (traditional model: face weights times face eps_g, with the
+// d eps/dt term); p += increment. MG-preconditioned CG from a zero increment.
 void gas_pressure_solve(const FluidGrid& grid, const GasSolverSettings& settings,
                         const GasVolumeFraction& volume_fraction,
                         const GasPredictedVelocity& predicted, PressureSolverState& state,
                         GasPressure& pressure, GasPressureReport& report);
 
-// u = u* - dt/rho grad p on every open interior and outlet face; closed faces 0.
+// u = u* - dt/rho grad(increment) on every open interior and outlet face; closed faces 0.
 void gas_velocity_correction(const FluidGrid& grid, const GasSolverSettings& settings,
                              const GasPressure& pressure, const GasPredictedVelocity& predicted,
                              GasVelocity& velocity);

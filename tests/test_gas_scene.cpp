@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// Gas scenes run through Simulation (the stage `elbow run` runs): the bend's loss against
+// an independent correlation, the loss breakdown's momentum balance, and gas/DEM
+// sub-cycling with particles in the pipe.
+#include "engine/simulation.hpp"
+#include "support.hpp"
+#include <cmath>
+#include <doctest/doctest.h>
+
+using namespace elbow;
+
+namespace {
+
+double norm(const nlohmann::json& v) {
+  return std::sqrt(double(v[0]) * double(v[0]) + double(v[1]) * double(v[1]) +
+                   double(v[2]) * double(v[2]));
+}
+
+} // namespace
+
+TEST_CASE("gas scene: the H-V bend's loss coefficient and the pipe's pressure drop") {
+  // Reference: Idelchik (Handbook of Hydraulic Resistance, diagram 6-1), 90 degree bend of
+  // R/D = 1 at Re = 4.05e4: K = A1 B1 k_Re = 1.0 x 0.21 x 11.5 Re^-0.19 = 0.32 beyond the
+  // friction of a straight pipe of the same length (downstream recovery included). The
+  // window 0.2-0.45 is the spread of the usual correlations at this Re (Ito 1960, Miller
+  // 1990 and Idelchik differ by up to ~40 % for R/D = 1). With Blasius friction over the
+  // 1.48 m between the stations (57.1 Pa) and the 12 Pa hydrostatic rise it brackets the
+  // pressure drop: 86-108 Pa. 0.4 s from the developed inlet profile is ~3 flow-throughs of
+  // the pipe: steady to 0.1 Pa (the spread below).
+  Simulation sim(test::scene("scenes/hv_bend_gas.toml", {"scene.duration=0.4"}));
+  RunOptions options;
+  options.progress = false;
+  const RunResult result = sim.run(options);
+  REQUIRE(result.completed);
+  const auto& gas = result.summary["gas"];
+  const auto& b = gas["loss_breakdown"];
+  const double K = b["bend_loss_coefficient"], dp = gas["pressure_drop_Pa"];
+  MESSAGE("H-V gas: pressure drop " << dp << " Pa, K = " << K);
+  CHECK(double(gas["pressure_drop_spread_Pa"]) < 0.5);
+  CHECK(K > 0.2);
+  CHECK(K < 0.45);
+  CHECK(dp > 85.0);
+  CHECK(dp < 110.0);
+  CHECK(double(b["station_drop_Pa"]) == doctest::Approx(dp).epsilon(1e-3));
+  // The breakdown balances: in the inlet leg (straight, nearly developed) the axial forces
+  // (end pressure, wall shear) and the momentum-flux change close to 2 % of the end force,
+  // since the interior viscous flux across the end planes is negligible there.
+  const auto& leg = b["sections"][0];
+  CHECK(leg["name"] == "inlet leg");
+  CHECK(std::abs(double(leg["residual_N"][0])) < 0.02 * double(leg["end_pressure_force_N"][0]));
+  CHECK(double(leg["wall_shear_axial_N"]) < 0); // friction opposes the flow (+x)
+  // ... and its wall shear is Blasius' tau_w pi D L within 10 % (as the periodic pipe of
+  // test_gas_solver.cpp; the leg starts from the developed 1/7-law profile)
+  const double tau_blasius = double(b["blasius_gradient_Pa_m"]) * 0.05 / 4;
+  CHECK(-double(leg["wall_shear_axial_N"]) ==
+        doctest::Approx(tau_blasius * M_PI * 0.05 * 0.5).epsilon(0.10));
+  // the bend turns the flow: the wall pushes it up (+z) and back (-x)
+  const auto& bend = b["sections"][1];
+  CHECK(bend["name"] == "bend 1");
+  CHECK(double(bend["wall_pressure_force_N"][2]) > 0);
+  CHECK(double(bend["wall_pressure_force_N"][0]) < 0);
+  CHECK(norm(bend["residual_N"]) < 0.1 * norm(bend["wall_pressure_force_N"]));
+}
+
+TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share one clock") {
+  // The short H-V pipe with its particle inlet and a gas phase: gas.dt / dem.dt = 100 DEM
+  // sub-steps per gas step; 10 ms = 20 gas steps and 2000 DEM steps, clock at 0.01 s.
+  Simulation sim(test::scene(
+      "tests/scenes/pipe_inlet.toml",
+      {"gas.model=simplified", "gas.inlet_velocity=11.9", "gas.dt=5e-4", "scene.duration=0.01"}));
+  CHECK(sim.info().gas);
+  CHECK(sim.info().dem);
+  CHECK(sim.info().dem_steps_per_gas_step == 100);
+  RunOptions options;
+  options.progress = false;
+  const RunResult result = sim.run(options);
+  REQUIRE(result.completed);
+  const auto& gas = result.summary["gas"];
+  CHECK(gas["steps"] == 20);
+  CHECK(gas["dem_steps_per_gas_step"] == 100);
+  CHECK(sim.world().get<SimClock>().step == 2000);
+  CHECK(sim.world().get<SimClock>().gas_step == 20);
+  CHECK(result.simulated_time == doctest::Approx(0.01).epsilon(1e-9));
+  CHECK(double(gas["mass_imbalance_max"]) < 1e-3);
+  CHECK(int(result.summary["particles"]["inserted"]) > 0);
+  CHECK(gas.contains("limiters"));
+  CHECK(gas.contains("loss_breakdown"));
+}
