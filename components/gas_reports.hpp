@@ -14,12 +14,10 @@ struct GasLimiterCounts {
   std::uint64_t nu_t_cap = 0;            // nu_t clipped at 0.1 U_ref R (cells)
   std::uint64_t wall_distance_floor = 0; // wall-cell distance raised to 0.05 h (cells)
   std::uint64_t log_law_floor = 0;       // E y+ raised to 1.01 in the log law (faces, cells)
-  std::uint64_t wall_law_clip = 0;       // face y+ raised to the log-law intercept (faces)
   GasLimiterCounts& operator+=(const GasLimiterCounts& o) {
     nu_t_cap += o.nu_t_cap;
     wall_distance_floor += o.wall_distance_floor;
     log_law_floor += o.log_law_floor;
-    wall_law_clip += o.wall_law_clip;
     return *this;
   }
 };

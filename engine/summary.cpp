@@ -40,6 +40,8 @@ nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
           {"total_drop_Pa", b.total_drop},
           {"station_drop_Pa", b.station_drop},
           {"station_length_m", b.station_length},
+          {"station_friction_blasius_Pa", b.station_friction},
+          {"station_hydrostatic_Pa", b.station_hydrostatic},
           {"bend_loss_coefficient", b.bend_loss_coefficient}};
 }
 
@@ -145,8 +147,7 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                {"limiters",
                 {{"nu_t_cap", m.limiters.nu_t_cap},
                  {"wall_distance_floor", m.limiters.wall_distance_floor},
-                 {"log_law_floor", m.limiters.log_law_floor},
-                 {"wall_law_clip", m.limiters.wall_law_clip}}}};
+                 {"log_law_floor", m.limiters.log_law_floor}}}};
     if (w.get<Walls>().pipe && grid.periodic_axis < 0)
       gas["loss_breakdown"] = loss_breakdown_json(gas_loss_breakdown(
           grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(), w.get<GasPressure>(),

@@ -161,9 +161,10 @@ GasLossBreakdown gas_loss_breakdown(const FluidGrid& grid, const GasSolverSettin
   out.station_drop =
       gas_sample_pressure(grid, pressure, up) - gas_sample_pressure(grid, pressure, down);
   out.station_length = pipe.total_length - 2.0 * D;
-  const double hydro = -rho * s.gravity.dot(down - up);
+  out.station_hydrostatic = -rho * s.gravity.dot(down - up);
+  out.station_friction = out.blasius_gradient * out.station_length;
   out.bend_loss_coefficient =
-      (out.station_drop - out.blasius_gradient * out.station_length - hydro) / out.dynamic_pressure;
+      (out.station_drop - out.station_friction - out.station_hydrostatic) / out.dynamic_pressure;
   return out;
 }
 

@@ -43,6 +43,8 @@ struct GasLossBreakdown {
   // diameter inside each end (summary's pressure_drop_Pa):
   double total_drop = 0, station_drop = 0;
   double station_length = 0;
+  double station_friction = 0;    // Blasius friction over station_length, Pa
+  double station_hydrostatic = 0; // rho g dz between the stations, Pa
   // Loss coefficient of the bends beyond straight-pipe friction and the hydrostatic head,
   // from the station drop: K = (dp - f L/D q - rho g dz) / q.
   double bend_loss_coefficient = 0;
