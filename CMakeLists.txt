@@ -41,8 +41,18 @@ target_compile_definitions(elbow_core PUBLIC ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DI
 target_link_libraries(elbow_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
   tomlplusplus::tomlplusplus CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
+# `elbow --version`: the git revision, taken when CMake configures ("unknown" outside git).
+execute_process(COMMAND git describe --always --dirty --abbrev=10
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ELBOW_GIT_REVISION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE ELBOW_GIT_RESULT)
+if(NOT ELBOW_GIT_RESULT EQUAL 0 OR ELBOW_GIT_REVISION STREQUAL "")
+  set(ELBOW_GIT_REVISION "unknown")
+endif()
+set(ELBOW_VERSION_DEFINITIONS ELBOW_VERSION="${PROJECT_VERSION}" ELBOW_GIT_REVISION="${ELBOW_GIT_REVISION}")
+
 add_executable(elbow engine/main.cpp)
 target_link_libraries(elbow PRIVATE elbow_core)
+target_compile_definitions(elbow PRIVATE ${ELBOW_VERSION_DEFINITIONS})
 
 file(GLOB ELBOW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${ELBOW_BENCH_SOURCES})
@@ -55,7 +65,7 @@ enable_testing()
 file(GLOB ELBOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(elbow_tests ${ELBOW_TEST_SOURCES})
 target_link_libraries(elbow_tests PRIVATE elbow_core doctest::doctest)
-target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>")
+target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>" ${ELBOW_VERSION_DEFINITIONS})
 add_dependencies(elbow_tests elbow)
 # One ctest entry per test file (doctest filters by source file), so ctest -j runs
 # files concurrently and test-case names may contain any character.

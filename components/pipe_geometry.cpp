@@ -17,7 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kHalfPi = kPi / 2; // exact halving: the double nearest pi/2
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPerpendicularTolerance = 1e-9; // |cos| between turn and axis we repair
 
 // cos and sin, exact for the quarter and half turns (so a 90 degree bend from +x towards +z
 // gives an outlet axis of exactly +z).

@@ -9,6 +9,10 @@
 
 namespace elbow {
 
+// Largest |cos| between a bend's turn and the axis it turns that counts as perpendicular
+// (build_pipe removes such a small parallel part; a larger one is an error).
+inline constexpr double kPerpendicularTolerance = 1e-9;
+
 // One piece of the centreline, as the scene describes it.
 struct PipeSegmentSpec {
   enum class Kind { straight, bend };

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Cross-section probes on the outlet leg: particles crossing a plane at x/D from the
-// bend exit, binned across the pipe from the bend's inner wall (0) to its outer wall (1).
+// Cross-section probes on the outlet leg: particles crossing a plane s/D pipe diameters
+// downstream of the bend exit (the paper's x/D or y/D, whichever axis the leg runs along), binned across the pipe from the bend's inner wall (0) to its outer wall (1).
 #pragma once
 #include "components/vec3.hpp"
 #include <string>
@@ -10,7 +10,7 @@ namespace elbow {
 
 struct Probe {
   std::string name;
-  double station = 0;     // x/D (or y/D) downstream of the bend exit
+  double station = 0;     // s/D: diameters downstream of the bend exit
   Vec3 point{0, 0, 0};    // plane centre on the centreline
   Vec3 axis{1, 0, 0};     // plane normal = outlet-leg direction
   Vec3 radial{0, 0, 1};   // inner -> outer wall, in the bend plane

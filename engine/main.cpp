@@ -1,12 +1,19 @@
 // SPDX-License-Identifier: MIT
-// The `elbow` command line: run, check, graph, keys, study.
+// The `elbow` command line: run, check, graph, keys, study, new.
+#include "engine/exit_codes.hpp"
+#include "engine/new_pipe.hpp"
 #include "engine/params.hpp"
+#include "engine/run_report.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
 #include "engine/studies.hpp"
+#include "engine/suggest.hpp"
 #include "engine/timestep_check.hpp"
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <tbb/global_control.h>
 #include <thread>
 
@@ -18,9 +25,47 @@ std::string default_scene(const char* name) {
   return fmt::format("{}/scenes/{}", ELBOW_SOURCE_DIR, name);
 }
 
+#ifndef ELBOW_GIT_REVISION
+#define ELBOW_GIT_REVISION "unknown"
+#endif
+
+// The command as typed, each argument quoted for a shell where it needs it.
+std::string command_line(int argc, char** argv) {
+  std::string out;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = i == 0 ? std::string("elbow") : std::string(argv[i]);
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                         "0123456789-_./:=+,@%") == std::string::npos;
+    if (!plain) {
+      std::string q = "'";
+      for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      a = q + "'";
+    }
+    out += (i ? " " : "") + a;
+  }
+  return out;
+}
+
+// A CLI11 check for study values: a finite number above zero, reported with the flag.
+const CLI::Validator positive_finite(
+    [](std::string& text) -> std::string {
+      double v = 0;
+      try {
+        std::size_t used = 0;
+        v = std::stod(text, &used);
+        if (used != text.size()) return fmt::format("'{}' is not a number", text);
+      } catch (const std::exception&) {
+        return fmt::format("'{}' is not a number", text);
+      }
+      if (!std::isfinite(v) || v <= 0) return fmt::format("{} must be a finite number above 0", text);
+      return "";
+    },
+    "POSITIVE");
+
 int run_main(int argc, char** argv) {
   CLI::App app{"Elbow: CFD-DEM for dilute pneumatic conveying through pipe bends"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", fmt::format("elbow {} (git {})", ELBOW_VERSION, ELBOW_GIT_REVISION));
   std::string scene;
   std::vector<std::string> overrides;
   int threads = 0;
@@ -47,25 +92,85 @@ int run_main(int argc, char** argv) {
   graph->add_option("scene", scene, "Scene file (TOML)")->required();
   graph->add_option("--set", overrides, "Override a scene key: key=value");
 
-  auto* keys = app.add_subcommand("keys", "Print the reference of all scene keys (markdown)");
+  auto* keys = app.add_subcommand("keys", "Print the reference of all scene keys (markdown), or of one key or section");
+  std::string key_prefix;
+  keys->add_option("prefix", key_prefix, "A key (inlet.mass_flux) or a section (inlet, probe)");
 
   auto* study = app.add_subcommand("study", "Run a Section 3 study of the paper");
   study->require_subcommand(1);
   std::vector<double> shear_moduli, speeds, fractions;
   auto* overlap = study->add_subcommand("overlap", "Max overlap against shear modulus (Fig. 1)");
   overlap->add_option("--scene", scene, "Scene")->default_str("scenes/wall_impact.toml");
-  overlap->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)");
-  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)");
+  overlap->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)")
+      ->check(positive_finite);
+  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)")->check(positive_finite);
   overlap->add_option("--out", out_dir, "Output directory (default out/study_overlap)");
   overlap->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   auto* timestep = study->add_subcommand("timestep", "Energy-conservation test (Fig. 3)");
   int collisions = 500;
   timestep->add_option("--scene", scene, "Scene")->default_str("scenes/energy_test.toml");
-  timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)");
-  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)");
+  timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)")
+      ->check(positive_finite);
+  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")->check(positive_finite);
   timestep->add_option("--collisions", collisions, "Collisions per case")->check(CLI::Range(1, 100000));
   timestep->add_option("--out", out_dir, "Output directory (default out/study_timestep)");
   timestep->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
+
+  auto* new_cmd = app.add_subcommand("new", "Write a new scene file");
+  new_cmd->require_subcommand(1);
+  auto* new_pipe = new_cmd->add_subcommand("pipe", "A scene for your own pipe: diameter, then legs and bends in order");
+  NewPipeOptions np;
+  std::string np_out;
+  bool np_force = false;
+  std::vector<std::string> np_legs, np_bends;
+  new_pipe->add_option("--diameter", np.diameter, "Pipe diameter D [m]")->required()->check(positive_finite);
+  new_pipe->add_option("--inlet-axis", np.inlet_axis, "Flow direction at the inlet: +x (default), -x, +y, -y, up, down");
+  new_pipe->add_option("--leg", np_legs, "A straight leg of this length [m]")->take_all();
+  new_pipe->add_option("--bend", np_bends,
+                       "A bend: DIRECTION[:RADIUS[:ANGLE]], DIRECTION up, down, left, right (seen from above, "
+                       "looking downstream), +x .. -z; RADIUS of the centreline [m] (default D), ANGLE [deg] "
+                       "(default 90)")
+      ->take_all();
+  new_pipe->add_option("--mass-flux", np.mass_flux, "Solids mass flux G_s [kg/(m^2 s)] (default 30)");
+  new_pipe->add_option("--particle-radius", np.particle_radius, "Particle radius [m] (default 0.0015)")
+      ->check(positive_finite);
+  new_pipe->add_option("--gas", np.gas, "Gas model: none (default), simplified, traditional")
+      ->check(CLI::IsMember({"none", "simplified", "traditional"}));
+  new_pipe->add_option("--gas-velocity", np.gas_velocity, "Bulk gas velocity at the inlet [m/s] (default 15)");
+  new_pipe->add_option("--probe", np.probes, "A probe this many diameters after the last bend's exit")->take_all();
+  new_pipe->add_option("--probe-start", np.probe_start, "Start of the probes' averaging window [s] (default 0)");
+  new_pipe->add_option("--duration", np.duration, "Simulated time [s] (default 1)")->check(positive_finite);
+  new_pipe->add_option("--name", np.name, "scene.name (default: the file's stem)");
+  new_pipe->add_option("--out", np_out, "Scene file to write")->required();
+  new_pipe->add_flag("--force", np_force, "Replace an existing file");
+
+  // `elbow`, `elbow help` and `elbow bogus`: the list of commands (and the nearest name).
+  const std::vector<std::string> commands = {"run", "check", "graph", "keys", "study", "new", "help"};
+  auto command_list = [&] {
+    std::string text = "usage: elbow COMMAND [options]   (elbow COMMAND --help for its options)\ncommands:\n";
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      text += fmt::format("  {:<7} {}\n", sub->get_name(), sub->get_description());
+    text += "  help    This list; `elbow help COMMAND` is `elbow COMMAND --help`\n";
+    text += "  --version  The version and git revision\n";
+    return text;
+  };
+  if (argc < 2 || std::string(argv[1]) == "help") {
+    if (argc >= 3) {
+      std::vector<std::string> args = {argv[0], argv[2], "--help"};
+      std::vector<char*> ptrs;
+      for (auto& a : args) ptrs.push_back(a.data());
+      return run_main(int(ptrs.size()), ptrs.data());
+    }
+    fmt::print("{}", command_list());
+    return argc < 2 ? exit_bad_input : exit_ok;
+  }
+  if (const std::string first = argv[1]; first[0] != '-' &&
+                                         std::find(commands.begin(), commands.end(), first) == commands.end()) {
+    const std::string near = nearest_name(first, commands, 3);
+    fmt::print(stderr, "elbow: '{}' is not a command{}\n{}", first,
+               near.empty() ? "" : fmt::format(" (did you mean {}?)", near), command_list());
+    return exit_bad_input;
+  }
 
   try {
     app.parse(argc, argv);
@@ -73,16 +178,59 @@ int run_main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "elbow: command line: {}\n", e.what());
-    return 2;
+    return exit_bad_input;
   }
   const int n_threads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(n_threads));
 
   if (*keys) {
-    fmt::print("{}", scene_keys_markdown());
-    return 0;
+    if (key_prefix.empty()) {
+      fmt::print("{}", scene_keys_markdown());
+      return exit_ok;
+    }
+    const std::string text = scene_keys_text(key_prefix);
+    if (text.empty()) {
+      std::vector<std::string> names;
+      for (const auto& k : scene_keys()) names.emplace_back(k.name);
+      const std::string near = nearest_name(key_prefix, names);
+      throw InputError(fmt::format("keys {}: no such key or section{}", key_prefix,
+                                   near.empty() ? "" : fmt::format(" (did you mean {}?)", near)));
+    }
+    fmt::print("{}", text);
+    return exit_ok;
+  }
+  if (*new_pipe) {
+    // The pieces in the order typed: CLI11 keeps the order of options as parsed.
+    std::size_t leg = 0, bend = 0;
+    for (const CLI::Option* o : new_pipe->parse_order()) {
+      if (o->get_name() == "--leg") np.pieces.push_back({"--leg", np_legs.at(leg++)});
+      if (o->get_name() == "--bend") np.pieces.push_back({"--bend", np_bends.at(bend++)});
+    }
+    np.command_line = command_line(argc, argv);
+    if (np.name.empty()) np.name = std::filesystem::path(np_out).stem().string();
+    const std::string text = new_pipe_scene(np);
+    if (std::filesystem::exists(np_out) && !np_force)
+      throw InputError(fmt::format("--out {}: the file exists; choose another name or add --force", np_out));
+    const std::string part = np_out + ".part";
+    {
+      std::ofstream f(part);
+      f << text;
+      if (!f.good()) throw InputError(fmt::format("--out {}: cannot write {}", np_out, part));
+    }
+    try { // the scene written must load: checked before it takes its name
+      Simulation check(Params::load(part, {"dem.allow_unstable=true"}));
+    } catch (...) {
+      std::filesystem::remove(part);
+      throw;
+    }
+    std::filesystem::rename(part, np_out);
+    fmt::print("wrote {}: {} pieces; next: elbow check {} && elbow run {}\n", np_out, np.pieces.size(),
+               np_out, np_out);
+    return exit_ok;
   }
   if (*study) {
     if (*overlap) {
@@ -143,22 +291,22 @@ int run_main(int argc, char** argv) {
   options.threads = n_threads;
   options.progress = !quiet;
   options.sequential = schedule == "ordered";
+  options.command_line = command_line(argc, argv);
+  options.overrides = overrides;
   const RunResult result = sim.run(options);
-  if (!quiet) {
-    fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",
-               sim.info().name, result.steps, result.simulated_time, result.wall_seconds, n_threads);
-    fmt::print("{}", sim.profiler().table(result.wall_seconds));
-    for (const auto& w : result.summary["stability"]["warnings"])
-      fmt::print(stderr, "warning: {}\n", w.get<std::string>());
-    fmt::print("wrote {}/summary.json{}{}\n", out_dir,
-               sim.info().dem ? ", particles.h5, particles.xdmf" : "",
-               sim.info().gas ? ", gas.xdmf + gas_*.h5" : "");
-  }
+  // --quiet hides the progress lines only: the results, warnings and errors still show.
+  fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n", sim.info().name,
+             result.steps, result.simulated_time, result.wall_seconds, n_threads);
+  fmt::print("{}", run_report(result.summary));
+  fmt::print("time per system:\n{}", sim.profiler().table(result.wall_seconds));
+  std::fflush(stdout);
+  for (const auto& w : result.summary["stability"]["warnings"])
+    fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
-    return 3;
+    return exit_unstable;
   }
-  return 0;
+  return exit_ok;
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/params.hpp"
 #include "engine/scene_keys.hpp"
+#include "engine/suggest.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -8,6 +9,14 @@
 #include <toml++/toml.h>
 
 namespace elbow {
+
+namespace {
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+} // namespace
 
 struct ParamsBuilder {
   Params& out;
@@ -35,26 +44,30 @@ struct ParamsBuilder {
     return s;
   }
 
-  static std::size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      cur[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-      std::swap(prev, cur);
-    }
-    return prev[b.size()];
+  static std::string suggestion(const std::string& name) {
+    std::vector<std::string_view> names;
+    for (const auto& k : scene_keys()) names.push_back(k.name);
+    const std::string best = nearest_name(name, names);
+    return best.empty() ? "" : fmt::format(" (did you mean {}?)", best);
   }
 
-  static std::string suggestion(const std::string& name) {
-    std::string best;
-    std::size_t best_d = 4;
+  // Sections ("inlet", "geometry.segment") that scene keys live in, for a misspelt [table].
+  static std::string section_suggestion(const std::string& name) {
+    std::vector<std::string> sections;
     for (const auto& k : scene_keys()) {
-      const std::size_t d = edit_distance(name, k.name);
-      if (d < best_d) best_d = d, best = std::string(k.name);
+      std::string n(k.name);
+      if (k.type == KeyType::table_array) sections.push_back(n);
+      for (auto dot = n.find('.'); dot != std::string::npos; dot = n.find('.', dot + 1)) {
+        std::string s = n.substr(0, dot);
+        if (s.size() > 2 && s.substr(s.size() - 2) == "[]") s.resize(s.size() - 2);
+        if (std::find(sections.begin(), sections.end(), s) == sections.end()) sections.push_back(s);
+      }
     }
-    return best.empty() ? "" : fmt::format(" (did you mean {}?)", best);
+    const std::string best = nearest_name(name, sections);
+    if (best.empty()) return "";
+    const KeySpec* spec = find_key(best);
+    const bool array = spec && spec->type == KeyType::table_array;
+    return fmt::format(" (did you mean [{}{}{}]?)", array ? "[" : "", best, array ? "]" : "");
   }
 
   static bool is_prefix_of_some_key(const std::string& prefix) {
@@ -169,6 +182,11 @@ struct ParamsBuilder {
         walk(*node.as_table(), key);
         continue;
       }
+      if (node.is_table() || (node.is_array() && node.as_array()->is_array_of_tables())) {
+        const bool array = node.is_array();
+        fail(loc, key, fmt::format("unknown section {}{}{}{}", array ? "[[" : "[", key,
+                                   array ? "]]" : "]", section_suggestion(name)));
+      }
       fail(loc, key, "unknown key" + suggestion(name));
     }
   }
@@ -206,8 +224,12 @@ struct ParamsBuilder {
     const std::string origin = fmt::format("--set {}", text);
     if (eq == std::string::npos || eq == 0)
       throw InputError(fmt::format("{}: expected key=value", origin));
-    const std::string key = text.substr(0, eq);
-    const std::string raw = text.substr(eq + 1);
+    // "key = value" (spaces around '=', as in a scene file) means the same as "key=value".
+    const std::string key = trim(text.substr(0, eq));
+    const std::string raw = trim(text.substr(eq + 1));
+    if (key.empty()) throw InputError(fmt::format("{}: expected key=value", origin));
+    if (key.find_first_of(" \t") != std::string::npos)
+      throw InputError(fmt::format("{}: '{}' is not a key: a key has no spaces inside", origin, key));
     toml::table parsed;
     try {
       parsed = toml::parse(fmt::format("v = {}", raw));

@@ -13,8 +13,8 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
   const std::string path = dir + "/probes.csv";
   {
     std::ofstream f(path + ".part");
-    f << "probe,station_xD,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
-         "crossings_total\n";
+    f << "probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
+         "crossings_total,window_start_s,window_end_s\n";
     for (const Probe& p : probes.probes) {
       double total = 0;
       for (double m : p.mass) total += m;
@@ -23,14 +23,25 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
         const double m = p.mass[std::size_t(b)];
         const double pct = total > 0 ? 100.0 * m / total : 0.0;
         percent.push_back(pct);
-        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{}\n", p.name, p.station, b,
+        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{:g},{}\n", p.name, p.station, b,
                          double(b) / p.bins, double(b + 1) / p.bins, pct,
                          m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
                          m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
-                         p.crossings);
+                         p.crossings, p.t_start, p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
       }
-      digest.push_back({{"probe", p.name}, {"station", p.station}, {"crossings", p.crossings},
-                        {"mass_percent", percent}});
+      // Where the rope is: the bin with the most mass (the first of equals).
+      int peak = 0;
+      for (int b = 1; b < p.bins; ++b)
+        if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
+      nlohmann::json entry{{"probe", p.name}, {"station_D", p.station}, {"crossings", p.crossings},
+                           {"window", {p.t_start, p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json()}},
+                           {"mass_percent", percent}};
+      if (total > 0)
+        entry["peak"] = {{"bin", peak},
+                         {"from", double(peak) / p.bins},
+                         {"to", double(peak + 1) / p.bins},
+                         {"mass_percent", percent[std::size_t(peak)]}};
+      digest.push_back(entry);
       if (p.map_bins > 0) {
         const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
         std::ofstream g(map_path + ".part");

@@ -1,43 +1,83 @@
 // SPDX-License-Identifier: MIT
 #include "engine/progress.hpp"
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <unistd.h>
 
 namespace elbow {
 
+void RateEstimator::add(double wall, double sim) {
+  if (started_ && wall > last_wall_) {
+    const double recent = (sim - last_sim_) / (wall - last_wall_);
+    // Weight of the newest interval: 1 - exp(-dt/tau), so an interval longer than tau
+    // (a log line per tenth of a long run) all but replaces the estimate.
+    const double w = has_rate_ ? 1.0 - std::exp(-(wall - last_wall_) / tau_) : 1.0;
+    rate_ += w * (recent - rate_);
+    has_rate_ = true;
+  }
+  if (!started_ || wall > last_wall_) last_wall_ = wall, last_sim_ = sim;
+  started_ = true;
+}
+
+double RateEstimator::eta(double end_time) const {
+  return rate_ > 0 ? std::max(0.0, end_time - last_sim_) / rate_ : -1.0;
+}
+
+namespace {
+std::string duration_text(double s) {
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+} // namespace
+
+std::string progress_line(double time, double end_time, std::uint64_t step, double steps_per_second,
+                          const ProgressStatus& status, double eta_seconds) {
+  std::string line = fmt::format("t = {:.4g} / {:.4g} s  step {}  {:.0f} steps/s", time, end_time,
+                                 step, steps_per_second);
+  if (status.particles) line += fmt::format("  {} in pipe", *status.particles);
+  if (status.pressure_drop) line += fmt::format("  dp {:.4g} Pa", *status.pressure_drop);
+  line += "  ETA " + (eta_seconds >= 0 ? duration_text(eta_seconds) : std::string("?"));
+  return line;
+}
+
 Progress::Progress(bool enabled, double end_time)
     : enabled_(enabled), tty_(enabled && isatty(fileno(stderr))), end_time_(end_time),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+      start_(std::chrono::steady_clock::now()), last_(start_) {
+  rate_.add(0.0, 0.0);
+}
 
-void Progress::print(double time, std::uint64_t step, bool final) {
+void Progress::print(double time, std::uint64_t step, const ProgressStatus& status) {
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? double(step) / elapsed : 0.0;
-  const double eta = time > 0 ? elapsed * (end_time_ - time) / time : 0.0;
-  const std::string line = fmt::format("t = {:.4g} / {:.4g} s  step {}  {:.0f} steps/s  ETA {:.0f} s",
-                                       time, end_time_, step, rate, final ? 0.0 : eta);
+  rate_.add(elapsed, time);
+  const double steps_per_second = elapsed > 0 ? double(step) / elapsed : 0.0;
+  const double eta = time >= end_time_ ? 0.0 : rate_.eta(end_time_);
+  const std::string line = progress_line(time, end_time_, step, steps_per_second, status, eta);
   if (tty_)
-    fmt::print(stderr, "\r{:<79}{}", line, final ? "\n" : "");
+    fmt::print(stderr, "\r{:<99}", line);
   else
     fmt::print(stderr, "{}\n", line);
 }
 
-void Progress::update(double time, std::uint64_t step) {
+void Progress::update(double time, std::uint64_t step,
+                      const std::function<ProgressStatus()>& status) {
   if (!enabled_) return;
   if (tty_) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(250)) return;
     last_ = now;
-    print(time, step, false);
+    print(time, step, status());
   } else if (time >= end_time_ * next_decile_ / 10.0) {
-    while (time >= end_time_ * next_decile_ / 10.0) ++next_decile_;
-    if (next_decile_ <= 10) print(time, step, false);
+    while (time >= end_time_ * next_decile_ / 10.0)
+      ++next_decile_;
+    if (next_decile_ <= 11) print(time, step, status());
   }
 }
 
 void Progress::finish() {
-  if (tty_) fmt::print(stderr, "\r{:<79}\r", "");
+  if (tty_) fmt::print(stderr, "\r{:<99}\r", "");
 }
 
 } // namespace elbow

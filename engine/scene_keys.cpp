@@ -127,7 +127,7 @@ const std::array keys{
     optional(positive("inlet.end", "s", "", "Time the inlet closes (default: never).")),
     typed("probe", KeyType::table_array, "-", "",
           "Cross-section probes on the outlet leg, one [[probe]] table each."),
-    typed("probe[].name", KeyType::text, "-", "\"\"", "Label (default: x/D value)."),
+    typed("probe[].name", KeyType::text, "-", "\"\"", "Label (default: sD and the station, e.g. sD3)."),
     non_negative("probe[].station", "-", "", "Distance downstream of the bend exit in pipe diameters."),
     non_negative("probe[].t_start", "s", "0", "Start of the averaging window."),
     optional(positive("probe[].t_end", "s", "", "End of the averaging window (default: end of run).")),
@@ -221,6 +221,27 @@ std::string scene_keys_markdown() {
     if (def.empty()) def = k.optional ? "(optional)" : (k.type == KeyType::table_array ? "" : "(required)");
     out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name, key_type_name(k.type),
                        k.unit, def, describe_range(k), k.description);
+  }
+  return out;
+}
+
+std::string scene_keys_text(std::string_view prefix) {
+  std::string p(prefix);
+  if (p.size() > 2 && p.substr(p.size() - 2) == "[]") p.resize(p.size() - 2);
+  std::string out;
+  for (const auto& k : keys) {
+    const std::string_view n = k.name;
+    const bool match = n == p || n.substr(0, p.size() + 1) == p + "." ||
+                       n.substr(0, p.size() + 3) == p + "[].";
+    if (!match) continue;
+    std::string def(k.default_value);
+    if (def.empty()) def = k.optional ? "optional" : (k.type == KeyType::table_array ? "" : "required");
+    else def = "default " + def;
+    std::string facts(key_type_name(k.type));
+    if (k.unit != "-") facts += fmt::format(", {}", k.unit);
+    if (!def.empty()) facts += ", " + def;
+    if (const std::string range = describe_range(k); !range.empty()) facts += ", " + range;
+    out += fmt::format("{}  ({})\n    {}\n", n, facts, k.description);
   }
   return out;
 }

@@ -32,5 +32,8 @@ std::string_view key_type_name(KeyType t);
 std::string describe_range(const KeySpec& k);
 // The markdown reference of all keys (docs/scene_keys.md is this text; a test keeps it so).
 std::string scene_keys_markdown();
+// `elbow keys PREFIX`: the key PREFIX, or every key of the section PREFIX ("inlet",
+// "geometry.segment", "probe[]"), as plain text; empty when nothing matches.
+std::string scene_keys_text(std::string_view prefix);
 
 } // namespace elbow

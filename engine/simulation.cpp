@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 #include "engine/particle_file.hpp"
+#include "engine/pipe_surface.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
 #include "systems/gas/gas_io.hpp"
@@ -36,6 +37,50 @@ Material material_from(const Params& p, const std::string& prefix, const std::st
   m.friction = p.real(prefix + ".friction");
   m.rolling_friction = p.real(prefix + ".rolling_friction");
   return m;
+}
+
+std::string vec_text(const Vec3& v) {
+  auto c = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; }; // no "-0", no 1e-17 noise
+  return fmt::format("[{:.6g}, {:.6g}, {:.6g}]", c(v.x()), c(v.y()), c(v.z()));
+}
+
+// A bend's turn must be perpendicular to the axis arriving at the bend: reported at the
+// turn's own line, with the perpendicular vector nearest to what was typed (its projection
+// onto the plane normal to the axis).
+void check_bend_turns(const Params& p, const std::vector<PipeSegmentSpec>& pieces) {
+  const Vec3 inlet_axis = p.vec3("geometry.inlet_axis");
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (pieces[k].kind != PipeSegmentSpec::Kind::bend) continue;
+    Vec3 axis = inlet_axis.normalized();
+    if (k > 0) {
+      try {
+        const std::vector<PipeSegmentSpec> before(pieces.begin(), pieces.begin() + std::ptrdiff_t(k));
+        axis = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"), inlet_axis,
+                          before, 0).outlet_axis;
+      } catch (const std::invalid_argument&) {
+        return; // an earlier piece is wrong: build_pipe reports it
+      }
+    }
+    const Vec3 turn = pieces[k].turn;
+    const double cosine = turn.normalized().dot(axis);
+    if (std::abs(cosine) <= kPerpendicularTolerance) continue;
+    const std::string key = Params::element("geometry.segment", k, "turn");
+    const Vec3 nearest = turn - turn.dot(axis) * axis;
+    if (nearest.norm() <= 1e-9 * turn.norm()) {
+      int least = 0; // the coordinate axis least aligned with the pipe axis, made perpendicular
+      for (int c = 1; c < 3; ++c)
+        if (std::abs(axis[c]) < std::abs(axis[least])) least = c;
+      Vec3 any = Vec3::Zero();
+      any[least] = 1.0;
+      any = (any - axis[least] * axis).normalized();
+      p.fail(key, fmt::format("{} is parallel to the axis {} arriving at the bend; a turn must be "
+                              "perpendicular to it, e.g. {}",
+                              vec_text(turn), vec_text(axis), vec_text(any)));
+    }
+    p.fail(key, fmt::format("{} is not perpendicular to the axis {} arriving at the bend (cosine "
+                            "{:.3g}); the nearest perpendicular turn is {}",
+                            vec_text(turn), vec_text(axis), cosine, vec_text(nearest)));
+  }
 }
 
 } // namespace
@@ -189,6 +234,7 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     }
     pieces.push_back(spec);
   }
+  check_bend_turns(p, pieces);
   try {
     walls.pipe = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"),
                             p.vec3("geometry.inlet_axis"), pieces, wall_material);
@@ -229,7 +275,7 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     probe.station = p.real(key("station"));
     const double s = bend.s_end + probe.station * probes.diameter;
     if (s > pipe.total_length)
-      p.fail(key("station"), fmt::format("x/D = {:g} lies past the outlet ({:g} diameters after the bend)",
+      p.fail(key("station"), fmt::format("{:g} D lies past the outlet ({:g} diameters after the bend)",
                                          probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
     const CentrelineFrame frame = centreline_at(pipe, s);
     probe.point = frame.point;
@@ -237,7 +283,7 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     probe.radial = bend.radial_out;
     probe.binormal = probe.axis.cross(probe.radial);
     probe.name = p.text(key("name"));
-    if (probe.name.empty()) probe.name = fmt::format("xD{:g}", probe.station);
+    if (probe.name.empty()) probe.name = fmt::format("sD{:g}", probe.station); // s/D after the bend
     probe.t_start = p.real(key("t_start"));
     probe.t_end = p.has(key("t_end")) ? p.real(key("t_end")) : 1e300;
     probe.bins = int(p.integer(key("bins")));
@@ -392,6 +438,14 @@ bool Simulation::advance_tick(bool sequential) {
   return info_.dem ? advance(info_.dem_steps_per_gas_step, sequential) : true;
 }
 
+ProgressStatus Simulation::progress_status() const {
+  ProgressStatus st;
+  st.particles = info_.dem ? std::optional<std::size_t>(world_.get<ParticleState>().size()) : std::nullopt;
+  if (info_.gas && !world_.get<GasMonitor>().pressure_drop.empty())
+    st.pressure_drop = world_.get<GasMonitor>().pressure_drop.back();
+  return st;
+}
+
 double Simulation::tick_seconds() const {
   return info_.gas ? world_.get<GasSolverSettings>().dt : world_.get<DemSettings>().dt;
 }
@@ -421,6 +475,7 @@ RunResult Simulation::run(const RunOptions& options) {
       snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
     }
     write_gas();
+    if (world_.get<Walls>().pipe) write_pipe_surface(pipe_surface(*world_.get<Walls>().pipe), options.out_dir);
   }
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
@@ -447,17 +502,52 @@ RunResult Simulation::run(const RunOptions& options) {
         snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
       write_gas();
     }
-    progress.update(clock.time, k);
+    progress.update(clock.time, k, [&] { return progress_status(); });
   }
   progress.finish();
   result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
   result.simulated_time = clock.time;
   result.completed = result.failure.empty();
   result.summary = make_summary(*this, result, options);
+  const ProbeSet& probes = world_.get<ProbeSet>();
+  bool any_window_open = false;
+  for (const Probe& probe : probes.probes) {
+    if (probe.t_start < result.simulated_time) {
+      any_window_open = true;
+      continue;
+    }
+    result.summary["stability"]["warnings"].push_back(fmt::format(
+        "probe {}: its averaging window never opened (t_start = {:g} s, the run ended at {:g} s); "
+        "lower probe[].t_start or lengthen scene.duration",
+        probe.name, probe.t_start, result.simulated_time));
+  }
   if (!options.out_dir.empty()) {
-    result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
-    if (options.plots && !world_.get<ProbeSet>().probes.empty())
-      plot_probes(options.out_dir, info_.name);
+    std::vector<std::string> files;
+    auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
+    wrote("summary.json");
+    if (snapshots && result.completed) wrote("particles.h5"), wrote("particles.xdmf");
+    if (info_.gas) {
+      wrote("gas.xdmf"), wrote("gas_grid.h5");
+      for (const auto& f : gas_series.files) wrote(f);
+    }
+    if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
+    result.summary["probes"] = write_probe_csv(probes, options.out_dir);
+    if (!probes.probes.empty()) {
+      wrote("probes.csv");
+      std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
+      if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
+      for (const Probe& probe : probes.probes)
+        if (probe.map_bins > 0) {
+          wrote("probe_map_" + probe.name + ".csv");
+          plots.push_back("probe_map_" + probe.name + ".png");
+        }
+      // No plot of windows that never opened; no stale plot of an earlier run either.
+      for (const auto& png : plots) std::filesystem::remove(options.out_dir + "/" + png);
+      if (options.plots && any_window_open) plot_probes(options.out_dir, info_.name);
+      for (const auto& png : plots)
+        if (std::filesystem::exists(options.out_dir + "/" + png)) wrote(png);
+    }
+    result.summary["files"] = files;
     if (result.completed && snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed
     write_json_atomically(options.out_dir + "/summary.json", result.summary);

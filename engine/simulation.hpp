@@ -4,6 +4,7 @@
 #pragma once
 #include "engine/params.hpp"
 #include "engine/profiler.hpp"
+#include "engine/progress.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/timestep_check.hpp"
 #include "engine/world.hpp"
@@ -36,6 +37,8 @@ struct RunOptions {
   // in the flow graph. Measured faster on 2 cores (README, Benchmarks); same results.
   bool sequential = true;
   bool plots = true;         // PNG plots of probes (needs python3-matplotlib)
+  std::string command_line;           // as typed, recorded in summary.json
+  std::vector<std::string> overrides; // every --set, as typed
 };
 
 struct RunResult {
@@ -58,6 +61,8 @@ public:
   // One tick of the run loop: a DEM step, or (with gas) a gas step and its DEM sub-steps.
   bool advance_tick(bool sequential = true);
   double tick_seconds() const;
+  // What each progress line shows besides the time: particles in the pipe, pressure drop.
+  ProgressStatus progress_status() const;
   const Stage& gas_stage() const { return gas_; }
   const SceneInfo& info() const { return info_; }
   World& world() { return world_; }

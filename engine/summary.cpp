@@ -112,13 +112,14 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                                      "some step; tighten gas.tolerance",
                                      100.0 * m.max_mass_imbalance));
   }
-  return json{{"scene", info.name},
+  json summary{{"scene", info.name},
               {"scene_file", info.file},
+              {"command", options.command_line},
+              {"overrides", options.overrides},
               {"model", info.model},
               {"status", result.completed ? "completed" : "failed"},
               {"threads", options.threads},
               {"steps", result.steps},
-              {"dt", w.get<DemSettings>().dt},
               {"simulated_time", result.simulated_time},
               {"wall_time", result.wall_seconds},
               {"profile", profile},
@@ -142,6 +143,8 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                           {"fraction_C", ts.fraction},
                           {"steps_per_collision", ts.steps_per_collision},
                           {"recommended_dt", ts.recommended_dt}}}};
+  if (info.dem) summary["dt"] = w.get<DemSettings>().dt; // the DEM step; a gas-only run has none
+  return summary;
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {

@@ -5,8 +5,9 @@
 usage: plot_probes.py DIR TITLE
 
 Reads what engine/probe_output.cpp writes:
-  DIR/probes.csv            probe,station_xD,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,
-                            mean_axial_velocity_m_s,crossings_total (blank speed: empty bin)
+  DIR/probes.csv            probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,
+                            mean_axial_velocity_m_s,crossings_total,window_start_s,window_end_s
+                            (blank speed: empty bin; blank window end: end of the run)
   DIR/probe_map_NAME.csv    '#' comment, then rows inner (0) -> outer (1) wall, columns
                             binormal -0.5 -> 0.5 D, mass percent per cell
 and writes
@@ -19,11 +20,12 @@ Stations without crossings are listed as such and left out of the lines; the scr
 exits 0 and writes every plot it has data for. Run it with a Python that has matplotlib
 (Debian: /usr/bin/python3 with python3-matplotlib).
 
-Axis names follow the paper: if the scene file scenes/TITLE.toml (next to this script's
-directory) is found and describes the pipe, stations along a vertical outlet leg are y/D and
-others x/D, and the across-pipe coordinate is y/D when the bend plane's radial direction is
-vertical; maps are turned so that "up" (against gravity) is up. Without the scene file the
-plots use neutral names.
+Stations are s/D, the distance downstream of the bend exit in pipe diameters (the paper's
+x/D or y/D, whichever axis the outlet leg runs along). The coordinate across the pipe is
+xi, from the bend's inner wall (0) to its outer wall (1). If the scene file
+scenes/TITLE.toml (next to this script's directory) is found, maps are turned so that "up"
+(against gravity) is up and the plots say whether xi runs vertically. Every plot states the
+probes' averaging window.
 """
 import csv
 import glob
@@ -56,8 +58,11 @@ def read_stations(path):
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             name = row["probe"]
-            s = stations.setdefault(name, {"name": name, "station": _float(row["station_xD"]),
-                                           "crossings": 0, "bins": []})
+            station = row.get("station_D", row.get("station_xD"))  # older files: station_xD
+            s = stations.setdefault(name, {"name": name, "station": _float(station),
+                                           "crossings": 0, "bins": [],
+                                           "window": (_float(row.get("window_start_s")),
+                                                      _float(row.get("window_end_s")))})
             crossings = _float(row.get("crossings_total"))
             s["crossings"] = 0 if math.isnan(crossings) else int(crossings)
             s["bins"].append((int(row["bin"]), _float(row["xi_lo"]), _float(row["xi_hi"]),
@@ -135,20 +140,15 @@ def scene_frame(title):
 class Labels:
     def __init__(self, title):
         frame = scene_frame(title)
-        self.station = "x/D"
-        self.across = "position across the pipe"
+        self.station = "s/D"
         self.binormal_sign = 1.0
         self.binormal_name = "binormal (axis x radial) / D"
         self.radial_vertical = False
         if frame is None:
-            if "hv" in title.lower().replace("-", ""):
-                self.station = "y/D"
             return
         axis, radial, binormal, up = frame
         vertical = lambda v: abs(_dot(v, up)) > 0.9  # noqa: E731
-        self.station = "y/D" if vertical(axis) else "x/D"
         self.radial_vertical = vertical(radial)
-        self.across = "y/D" if self.radial_vertical else "x/D"
         if vertical(binormal):
             self.binormal_sign = 1.0 if _dot(binormal, up) > 0 else -1.0
             self.binormal_name = "height / D (up)"
@@ -159,9 +159,19 @@ class Labels:
         return f"{self.station} = {s['station']:g}"
 
     def across_label(self):
-        if self.across in ("x/D", "y/D"):
-            return f"{self.across} across the pipe  (0 = inner wall, 1 = outer wall)"
-        return "position across the pipe / D  (0 = inner wall, 1 = outer wall)"
+        runs = ", vertical" if self.radial_vertical else ""
+        return f"xi across the pipe{runs}  (0 = inner wall of the bend, 1 = outer wall)"
+
+
+def window_text(stations):
+    """The averaging window(s) of the probes, for plot titles."""
+    windows = sorted({s.get("window", (math.nan, math.nan)) for s in stations})
+    parts = []
+    for lo, hi in windows:
+        if math.isnan(lo):
+            continue
+        parts.append(f"t = {lo:g} s to {'end' if math.isnan(hi) else f'{hi:g} s'}")
+    return "averaged over " + "; ".join(parts) if parts else "averaging window not recorded"
 
 
 # --- plots ---------------------------------------------------------------------------
@@ -215,7 +225,7 @@ def _plot_profiles(stations, labels, png, key, line_label, ylabel, y_floor, titl
     ax.set_ylim(0, max(y_floor, 1.12 * top))
     ax.set_xlabel(labels.across_label())
     ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=10)
+    ax.set_title(f"{title}\n{window_text(stations)}", fontsize=10)
     ax.grid(True, alpha=0.3)
     if note:
         ax.text(0.01, 0.01, note, transform=ax.transAxes, fontsize=7, color="0.4", va="bottom")
@@ -264,9 +274,10 @@ def plot_mean_velocity(stations, labels, title, png):
         ax.annotate(f"min {low[1]:.3g} m/s\nat {labels.station} = {low[0]:g}", low,
                     textcoords="offset points", xytext=(0, -28), ha="center", fontsize=8)
         ax.set_ylim(0, 1.15 * max(p[1] for p in pts))
-    ax.set_xlabel(f"station {labels.station} downstream of the bend exit")
+    ax.set_xlabel(f"station {labels.station}: pipe diameters downstream of the bend exit")
     ax.set_ylabel("mass-weighted mean particle speed [m/s]")
-    ax.set_title(f"{title}: mean particle velocity along the outlet leg (cf. Fig. 9)", fontsize=10)
+    ax.set_title(f"{title}: mean particle velocity along the outlet leg (cf. Fig. 9)\n"
+                 f"{window_text(stations)}", fontsize=10)
     ax.grid(True, alpha=0.3)
     _no_data_note(ax, empty, labels)
     fig.savefig(png, dpi=DPI)
@@ -309,7 +320,8 @@ def plot_map(grid, station, labels, title, png):
     ax.set_ylabel(labels.binormal_name)
     where = f"{labels.station} = {station['station']:g}" if station else "probe"
     crossings = f", {station['crossings']} crossings" if station else ""
-    ax.set_title(f"{title}: cross-section at {where}{crossings}\n(cf. Du et al. 2015, Fig. 8)",
+    window = f", {window_text([station])}" if station else ""
+    ax.set_title(f"{title}: cross-section at {where}{crossings}\n(cf. Du et al. 2015, Fig. 8){window}",
                  fontsize=10)
     if station is not None and station["crossings"] == 0:
         ax.text(0, 0, "no crossings", ha="center", va="center", fontsize=11, color="w")

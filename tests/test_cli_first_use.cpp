@@ -1,0 +1,299 @@
+// SPDX-License-Identifier: MIT
+// What a first user meets (issue 12): commands listed and typos caught, errors that match
+// what was typed, --version, `elbow keys PREFIX`, honest progress, the end-of-run report,
+// summary.json's command line, and `elbow new pipe`. Each test runs the command and checks
+// its exit code and the line it prints.
+#include "components/pipe_geometry.hpp"
+#include "engine/pipe_surface.hpp"
+#include "engine/progress.hpp"
+#include "tests/support.hpp"
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+using namespace elbow;
+
+namespace {
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// tests/scenes/pipe_bend.toml with its bend's turn replaced (line 41).
+std::string bend_scene_with_turn(const std::string& turn) {
+  std::string text = test::read_file(test::source_path("tests/scenes/pipe_bend.toml"));
+  const std::string old = "turn = [0.0, 0.0, 1.0]";
+  text.replace(text.find(old), old.size(), "turn = " + turn);
+  return test::write_temp_file("turn.toml", text);
+}
+} // namespace
+
+TEST_CASE("--set accepts spaces around '=' and names a key with a space inside") {
+  const std::string scene = test::source_path("scenes/energy_test.toml");
+  auto r = test::run_elbow(fmt::format("graph '{}' --set 'scene.duration = 0.1'", scene));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(test::scene("scenes/energy_test.toml", {"scene.duration = 0.1"}).real("scene.duration") ==
+        0.1);
+  r = test::run_elbow(fmt::format("graph '{}' --set 'scene. duration=0.1'", scene));
+  CHECK(r.exit_code == 2);
+  CHECK(
+      has(r.output,
+          "--set scene. duration=0.1: 'scene. duration' is not a key: a key has no spaces inside"));
+}
+
+TEST_CASE("study flags report errors with the flag and the value given") {
+  // --speed 0 would give an infinite run; the old message blamed a synthetic --set.
+  const auto r =
+      test::run_elbow(fmt::format("study overlap --speed 0 --out '{}'", test::temp_dir("study")));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "--speed: 0 must be a finite number above 0"));
+  CHECK_FALSE(has(r.output, "--set"));
+  const auto f = test::run_elbow("study timestep --fraction abc");
+  CHECK(f.exit_code == 2);
+  CHECK(has(f.output, "--fraction: 'abc' is not a number"));
+}
+
+TEST_CASE("elbow, elbow help and elbow bogus list the commands; a typo gets the nearest") {
+  auto r = test::run_elbow("");
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "usage: elbow COMMAND"));
+  CHECK(has(r.output, "  run     Run a scene"));
+  CHECK(has(r.output, "  new     Write a new scene file"));
+  r = test::run_elbow("help");
+  CHECK(r.exit_code == 0);
+  CHECK(has(r.output, "  check   Assess the scene's DEM time step"));
+  r = test::run_elbow("bogus");
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "elbow: 'bogus' is not a command\n"));
+  CHECK(has(r.output, "  study   Run a Section 3 study of the paper"));
+  r = test::run_elbow("rnu");
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "elbow: 'rnu' is not a command (did you mean run?)"));
+  r = test::run_elbow("help run");
+  CHECK(r.exit_code == 0);
+  CHECK(has(r.output, "--set"));
+}
+
+TEST_CASE("a misspelt section gets a suggestion, at its line") {
+  const std::string file = test::write_temp_file(
+      "section.toml",
+      "[scene]\nduration = 1e-4\n\n[inlett]\nmass_flux = 31.1\n\n[[probes]]\nstation = 3.0\n");
+  auto r = test::run_elbow(fmt::format("check '{}'", file));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output,
+            fmt::format("{}:4: inlett: unknown section [inlett] (did you mean [inlet]?)\n", file)));
+  const std::string arrays = test::write_temp_file(
+      "arrays.toml", "[scene]\nduration = 1e-4\n\n[[probes]]\nstation = 3.0\n");
+  r = test::run_elbow(fmt::format("check '{}'", arrays));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "probes: unknown section [[probes]] (did you mean [[probe]]?)"));
+}
+
+TEST_CASE("a bend turn that is not perpendicular is reported at its line with the nearest one") {
+  // The bend follows a leg along +x: the nearest perpendicular to (0.5, 0, 1) is its
+  // projection (0, 0, 1); the cosine is 0.5 / sqrt(1.25) = 0.447.
+  std::string file = bend_scene_with_turn("[0.5, 0.0, 1.0]");
+  auto r = test::run_elbow(fmt::format("check '{}'", file));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output,
+            fmt::format("{}:41: geometry.segment[1].turn: [0.5, 0, 1] is not perpendicular to the "
+                        "axis [1, 0, 0] arriving at the bend (cosine 0.447); the nearest "
+                        "perpendicular turn is [0, 0, 1]\n",
+                        file)));
+  file = bend_scene_with_turn("[-2.0, 0.0, 0.0]");
+  r = test::run_elbow(fmt::format("check '{}'", file));
+  CHECK(r.exit_code == 2);
+  CHECK(
+      has(r.output, ":41: geometry.segment[1].turn: [-2, 0, 0] is parallel to the axis [1, 0, 0]"));
+}
+
+TEST_CASE("--version prints the version and the git revision baked in at configure time") {
+  const auto r = test::run_elbow("--version");
+  CHECK(r.exit_code == 0);
+  CHECK(r.output == fmt::format("elbow {} (git {})\n", ELBOW_VERSION, ELBOW_GIT_REVISION));
+  CHECK(std::string(ELBOW_GIT_REVISION).size() >= 4); // a revision, or "unknown" outside git
+}
+
+TEST_CASE("elbow keys PREFIX prints one key or one section") {
+  auto r = test::run_elbow("keys inlet.mass_flux");
+  CHECK(r.exit_code == 0);
+  CHECK(r.output == "inlet.mass_flux  (number, kg/(m^2 s), default 0, >= 0)\n"
+                    "    Solids mass flux G_s inserted over the inlet face (0: no inlet).\n");
+  r = test::run_elbow("keys probe");
+  CHECK(r.exit_code == 0);
+  CHECK(has(r.output, "probe[].station  (number, required, >= 0)"));
+  CHECK(has(r.output, "probe[].t_start"));
+  CHECK_FALSE(has(r.output, "inlet."));
+  r = test::run_elbow("keys inlet.mass_flx");
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output,
+            "elbow: keys inlet.mass_flx: no such key or section (did you mean inlet.mass_flux?)"));
+}
+
+TEST_CASE("the ETA follows the recent rate, not the average since the start") {
+  // 10 s of wall time at 1 simulated s per wall s, then 40 s at 0.1: the average since the
+  // start is 14 / 50 = 0.28, the recent rate 0.1. With a 10 s time constant, 40 s after the
+  // change the estimate is within exp(-4) of the new rate.
+  RateEstimator rate(10.0);
+  double wall = 0, sim = 0;
+  rate.add(wall, sim);
+  for (int k = 0; k < 10; ++k)
+    rate.add(wall += 1.0, sim += 1.0);
+  CHECK(rate.rate() == doctest::Approx(1.0));
+  for (int k = 0; k < 40; ++k)
+    rate.add(wall += 1.0, sim += 0.1);
+  CHECK(rate.rate() == doctest::Approx(0.1).epsilon(0.9 * std::exp(-4.0) * 10));
+  // 36 simulated seconds left of a 50 s run: 360 s at the recent rate (129 s at the average).
+  CHECK(rate.eta(50.0) == doctest::Approx(36.0 / rate.rate()));
+  CHECK(rate.eta(50.0) > 300.0);
+  CHECK(RateEstimator().eta(1.0) < 0); // no rate yet: "ETA ?"
+  ProgressStatus status;
+  status.particles = 812;
+  status.pressure_drop = 41.23;
+  CHECK(progress_line(0.3, 35, 60000, 9000, status, 4320) ==
+        "t = 0.3 / 35 s  step 60000  9000 steps/s  812 in pipe  dp 41.23 Pa  ETA 72 min");
+}
+
+TEST_CASE("pipe surface: every point lies on the analytic wall, legs and bends covered") {
+  // The H-V pipe: 0.5 m leg, 90 degree bend (R = 0.05 m), 1.0 m leg. A ring of 32 points
+  // per section; the bend is split into ceil((pi/2) / 0.0873) = 18 bands.
+  const std::vector<PipeSegmentSpec> pieces = {
+      {PipeSegmentSpec::Kind::straight, 0.5, 0, 0, {0, 0, 0}},
+      {PipeSegmentSpec::Kind::bend, 0, 0.05, 0.5 * 3.141592653589793, {0, 0, 1}},
+      {PipeSegmentSpec::Kind::straight, 1.0, 0, 0, {0, 0, 0}}};
+  const PipeSystem pipe = build_pipe(0.05, {0, 0, 0}, {1, 0, 0}, pieces, 0);
+  const PipeSurface s = pipe_surface(pipe);
+  CHECK(s.quads.size() == std::size_t(32 * (1 + 18 + 1)));
+  CHECK(s.points.size() == std::size_t(32 * (2 + 19 + 2)));
+  double worst = 0;
+  for (const Vec3& p : s.points)
+    worst = std::max(worst, std::abs(pipe_signed_distance(pipe, p)));
+  CHECK(worst < 1e-12); // round-off only: the points are on the cylinder / torus
+  for (const auto& q : s.quads)
+    for (auto i : q)
+      REQUIRE(i < std::int64_t(s.points.size()));
+}
+
+TEST_CASE("run: progress lines, the results before the profiler, every file written") {
+  // The dry H-V pipe for 0.02 s: the inlet has run 4000 steps at 31.1 kg/(m^2 s), no particle
+  // reaches the outlet yet, and the probe at s/D = 3 sees none (its window opens at 0.2 s).
+  const std::string out = test::temp_dir("report") + "/hv";
+  const auto r = test::run_elbow(fmt::format("run '{}' --out '{}' --set scene.duration=0.02",
+                                             test::source_path("scenes/hv_bend_dry.toml"), out));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(has(r.output, "t = 0.01 / 0.02 s  step 2000  "));
+  CHECK(has(r.output, " in pipe  ETA "));
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  const auto& p = s["particles"];
+  CHECK(has(r.output,
+            fmt::format("particles: {} inserted, 0 removed (0 at the outlet, 0 back out of the "
+                        "inlet), {} in the pipe, 0 escaped\n",
+                        p["inserted"].get<int>(), p["final"].get<int>())));
+  CHECK(has(r.output, "mass flux: requested 31.1 kg/(m^2 s), achieved "));
+  CHECK(has(r.output, "probe sD3 (3 D after the bend, window 0.2 s to end): 0 crossings\n"));
+  CHECK(has(r.output, "files written:\n  " + out + "/summary.json\n  " + out + "/particles.h5\n"));
+  CHECK(has(r.output, "  " + out + "/pipe.xdmf\n"));
+  CHECK(r.output.find("files written:") < r.output.find("time per system:"));
+  // The windows never opened: a warning for each probe, and no empty plot.
+  CHECK(has(r.output,
+            "warning: probe sD10: its averaging window never opened (t_start = 0.2 s, the run "
+            "ended at 0.02 s); lower probe[].t_start or lengthen scene.duration"));
+  CHECK_FALSE(std::filesystem::exists(out + "/probes_distribution.png"));
+  // summary.json: the command as typed and the overrides; probes named by s/D.
+  CHECK(s["command"].get<std::string>().find("run ") != std::string::npos);
+  CHECK(s["command"].get<std::string>().find("--set scene.duration=0.02") != std::string::npos);
+  CHECK(s["overrides"] == nlohmann::json::array({"scene.duration=0.02"}));
+  CHECK(s["probes"][0]["probe"] == "sD3");
+  CHECK(s["probes"][0]["station_D"] == 3.0);
+  CHECK(s["dt"] == 5e-6);
+  CHECK(has(test::read_file(out + "/probes.csv"), "probe,station_D,bin,"));
+  for (const auto& f : s["files"])
+    CHECK_MESSAGE(std::filesystem::exists(f.get<std::string>()), f);
+  const std::string xdmf = test::read_file(out + "/pipe.xdmf");
+  CHECK(has(xdmf, "TopologyType=\"Quadrilateral\""));
+  CHECK(has(xdmf, "pipe.h5:/points"));
+}
+
+TEST_CASE("--quiet hides progress only: results and warnings still show") {
+  // C = 1.17 at the paper's dt gives the time-step warning on this scene.
+  const std::string out = test::temp_dir("quiet") + "/hv";
+  const auto r =
+      test::run_elbow(fmt::format("run '{}' --quiet --out '{}' --set scene.duration=0.01 "
+                                  "--set probe[0].t_start=0",
+                                  test::source_path("scenes/hv_bend_dry.toml"), out));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_FALSE(has(r.output, "ETA"));
+  CHECK(has(r.output, "particles: "));
+  CHECK(has(r.output, "warning: probe sD5: its averaging window never opened"));
+  CHECK_FALSE(has(r.output, "warning: probe sD3"));
+}
+
+TEST_CASE("a gas-only summary reports no DEM time step, and the pressure drop") {
+  // Two gas steps of the H-V gas scene (5e-4 s each): the gas block carries its own dt.
+  const std::string out = test::temp_dir("gasonly") + "/g";
+  const auto r = test::run_elbow(fmt::format("run '{}' --out '{}' --set scene.duration=1e-3",
+                                             test::source_path("scenes/hv_bend_gas.toml"), out));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  CHECK_FALSE(s.contains("dt"));
+  CHECK(s["gas"]["dt"] == 5e-4);
+  CHECK(has(r.output, "dp "));
+  CHECK(has(r.output, fmt::format("gas: pressure drop {:.4g} Pa over",
+                                  s["gas"]["pressure_drop_Pa"].get<double>())));
+  CHECK_FALSE(has(r.output, "particles: "));
+  CHECK(has(r.output, "  " + out + "/gas_grid.h5\n"));
+  CHECK(has(r.output, "  " + out + "/gas_00000.h5\n"));
+}
+
+TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads and runs") {
+  // Inlet along +x; "up" turns it to +z; +y then turns the vertical leg towards +y, and
+  // "left" of a +y heading (seen from above) is -x.
+  const std::string dir = test::temp_dir("newpipe");
+  const std::string file = dir + "/my_pipe.toml";
+  auto r = test::run_elbow(
+      fmt::format("new pipe --diameter 0.05 --leg 0.5 --bend up:0.05 --leg 0.3 "
+                  "--bend +y --leg 0.2 --bend left:0.1:45 --leg 0.4 --probe 3 --out '{}'",
+                  file));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output ==
+        fmt::format("wrote {0}: 7 pieces; next: elbow check {0} && elbow run {0}\n", file));
+  const Params p = Params::load(file, {});
+  CHECK(p.text("scene.name") == "my_pipe");
+  CHECK(p.vec3("geometry.segment[1].turn") == Vec3(0, 0, 1));
+  CHECK(p.vec3("geometry.segment[3].turn") == Vec3(0, 1, 0));
+  CHECK(p.vec3("geometry.segment[5].turn") == Vec3(-1, 0, 0));
+  CHECK(p.real("geometry.segment[5].angle") == 45.0);
+  CHECK(p.real("geometry.segment[5].bend_radius") == 0.1);
+  CHECK(p.real("probe[0].station") == 3.0);
+  // The file exists: refused unless --force.
+  r = test::run_elbow(fmt::format("new pipe --diameter 0.05 --leg 0.5 --out '{}'", file));
+  CHECK(r.exit_code == 2);
+  CHECK(has(
+      r.output,
+      fmt::format("elbow: --out {}: the file exists; choose another name or add --force", file)));
+  // A direction that cannot be a turn names the flag and the value.
+  r = test::run_elbow(
+      fmt::format("new pipe --diameter 0.05 --leg 0.5 --bend up --bend up --out '{}/x.toml'", dir));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output,
+            "elbow: --bend up: the pipe already runs that way there (axis [0.0, 0.0, 1.0])"));
+  r = test::run_elbow(
+      fmt::format("new pipe --diameter 0.05 --bend up:0.02 --out '{}/x.toml'", dir));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output,
+            "elbow: --bend up:0.02: bend radius 0.02 m must exceed the pipe radius 0.025 m"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/x.toml"));
+  // And it runs.
+  r = test::run_elbow(
+      fmt::format("run '{}' --quiet --out '{}/run' --set scene.duration=0.005", file, dir));
+  CHECK(r.exit_code == 0);
+  CHECK(has(r.output, "particles: "));
+}
