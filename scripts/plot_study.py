@@ -45,25 +45,54 @@ def plot_overlap(rows, png):
     fig.savefig(png, dpi=120)
 
 
+def shown_fractions(sel, tolerance=0.05, most=6):
+    """At most `most` fractions C: the smallest and largest, the last accepted and the first
+    rejected (error above the tolerance), the rest spread evenly. Twelve overlapping curves
+    per panel could not be told apart; every fraction stays in the CSV."""
+    fractions = sorted({float(r["C"]) for r in sel})
+    if len(fractions) <= most:
+        return fractions, fractions
+    worst = {c: max(float(r["error_percent"]) for r in sel if float(r["C"]) == c) for c in fractions}
+    keep = {fractions[0], fractions[-1]}
+    ok = [c for c in fractions if worst[c] < tolerance]
+    bad = [c for c in fractions if worst[c] >= tolerance]
+    if ok:
+        keep.add(max(ok))
+    if bad:
+        keep.add(min(bad))
+    rest = [c for c in fractions if c not in keep]
+    while len(keep) < most and rest:
+        step = len(rest) / (most - len(keep) + 1)
+        pick = rest[min(len(rest) - 1, int(step))]
+        keep.add(pick)
+        rest.remove(pick)
+    return sorted(keep), fractions
+
+
 def plot_timestep(rows, png):
     moduli = sorted({float(r["shear_modulus_Pa"]) for r in rows}, reverse=True)
     fig, axes = plt.subplots(1, len(moduli), figsize=(5.2 * len(moduli), 4.2), squeeze=False)
     for ax, g in zip(axes[0], moduli):
         sel = [r for r in rows if float(r["shear_modulus_Pa"]) == g]
-        fractions = sorted({float(r["C"]) for r in sel})
+        fractions, every = shown_fractions(sel)
         colours = plt.cm.viridis([i / max(1, len(fractions) - 1) for i in range(len(fractions))])
         for c, colour in zip(fractions, colours):
             pts = [r for r in sel if float(r["C"]) == c]
-            ax.plot([int(r["collision"]) for r in pts], [float(r["error_percent"]) for r in pts],
-                    lw=0.7, color=colour, label=f"C = {c:g}")
-        ax.axhline(0.05, color="k", ls="--", lw=0.8)
+            x = [int(r["collision"]) for r in pts]
+            y = [float(r["error_percent"]) for r in pts]
+            ax.plot(x, y, lw=0.9, color=colour, label=f"C = {c:g}")
+            if x:  # label at the line's end, so a curve is named where it is
+                ax.annotate(f"{c:g}", (x[-1], max(y[-1], 1e-12)), fontsize=7, color=colour,
+                            xytext=(3, 0), textcoords="offset points", va="center")
+        ax.axhline(0.05, color="k", ls="--", lw=0.8, label="0.05 % limit")
         ax.set_yscale("log")
         ax.set_xlabel("collision count")
         ax.set_ylabel("energy error |v - v0| / v0 [%]")
-        ax.set_title(f"G = {g:.0e} Pa")
+        shown = "" if len(fractions) == len(every) else f" ({len(fractions)} of {len(every)} C shown)"
+        ax.set_title(f"G = {g:.0e} Pa{shown}")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, ncol=2)
-    fig.suptitle("Energy-conservation test (cf. Du et al. 2015, Fig. 3)")
+    fig.suptitle("Energy-conservation test (cf. Du et al. 2015, Fig. 3); all C in timestep.csv")
     fig.tight_layout()
     fig.savefig(png, dpi=120)
 

@@ -7,6 +7,7 @@
 #include "engine/pipe_surface.hpp"
 #include "engine/progress.hpp"
 #include "tests/support.hpp"
+#include <cstdlib>
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fmt/format.h>
@@ -250,6 +251,15 @@ TEST_CASE("a gas-only summary reports no DEM time step, and the pressure drop") 
   CHECK_FALSE(has(r.output, "particles: "));
   CHECK(has(r.output, "  " + out + "/gas_grid.h5\n"));
   CHECK(has(r.output, "  " + out + "/gas_00000.h5\n"));
+  // The gas pictures: plane and section with cells outside the pipe blank, and the pressure
+  // along the pipe (scripts/render_gas.py finds the scene through summary.json).
+  const auto py =
+      std::system(fmt::format("/usr/bin/python3 '{}' '{}' '{}/hv' --plane y=0 --section z=0.1",
+                              test::source_path("scripts/render_gas.py"), out, out)
+                      .c_str());
+  CHECK(py == 0);
+  for (const char* png : {"hv_plane.png", "hv_section.png", "hv_pressure.png"})
+    CHECK_MESSAGE(std::filesystem::exists(out + "/" + png), png);
 }
 
 TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads and runs") {
@@ -296,4 +306,26 @@ TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads 
       fmt::format("run '{}' --quiet --out '{}/run' --set scene.duration=0.005", file, dir));
   CHECK(r.exit_code == 0);
   CHECK(has(r.output, "particles: "));
+}
+
+TEST_CASE("the time-step study plot shows at most 6 labelled curves per panel") {
+  // 12 fractions, 3 collisions each (a short run): the plot keeps 6 of them per panel.
+  const std::string out = test::temp_dir("tsplot");
+  const auto r = test::run_elbow(fmt::format("study timestep --collisions 3 --out '{}'", out));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(std::filesystem::exists(out + "/timestep.png"));
+  const std::string script = test::source_path("scripts");
+  const std::string check = fmt::format(
+      "/usr/bin/python3 -c \"import sys, csv; sys.path.insert(0, '{}'); import plot_study as p; "
+      "rows = [r for r in csv.DictReader(open('{}/timestep.csv')) if float(r['shear_modulus_Pa']) "
+      "== 1e7]; "
+      "shown, every = p.shown_fractions(rows); print(len(shown), len(every))\"",
+      script, out);
+  FILE* pipe = popen(check.c_str(), "r");
+  REQUIRE(pipe);
+  char line[64] = {};
+  CHECK(fgets(line, sizeof line, pipe) != nullptr);
+  pclose(pipe);
+  CHECK(std::string(line) == "6 12\n");
 }
