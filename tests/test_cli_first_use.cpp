@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 using namespace elbow;
 
@@ -328,4 +329,58 @@ TEST_CASE("the time-step study plot shows at most 6 labelled curves per panel") 
   CHECK(fgets(line, sizeof line, pipe) != nullptr);
   pclose(pipe);
   CHECK(std::string(line) == "6 12\n");
+}
+
+namespace {
+// The `elbow` lines of the sh blocks in the README's walkthrough section, in order.
+std::vector<std::string> walkthrough_commands() {
+  const std::string readme = test::read_file(test::source_path("README.md"));
+  const auto begin = readme.find("## Your own pipe, step by step");
+  const auto end = readme.find("\n## ", begin + 1);
+  std::vector<std::string> commands;
+  bool in_sh = false;
+  std::size_t pos = begin;
+  while (pos < end) {
+    const auto eol = readme.find('\n', pos);
+    const std::string line = readme.substr(pos, eol - pos);
+    if (line.rfind("```", 0) == 0)
+      in_sh = !in_sh && line == "```sh";
+    else if (in_sh && line.rfind("elbow ", 0) == 0)
+      commands.push_back(line.substr(6));
+    pos = eol + 1;
+  }
+  return commands;
+}
+} // namespace
+
+TEST_CASE("README walkthrough: every command it shows runs, in an empty folder") {
+  const auto commands = walkthrough_commands();
+  REQUIRE(commands.size() == 3); // new pipe, check, run
+  const std::string dir = test::temp_dir("walkthrough");
+  std::vector<test::CliResult> results;
+  for (const auto& c : commands) {
+    test::CliResult r;
+    FILE* pipe = popen(fmt::format("cd '{}' && '{}' {} 2>&1", dir, ELBOW_BINARY, c).c_str(), "r");
+    REQUIRE(pipe);
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, pipe)) > 0)
+      r.output.append(buf, n);
+    const int status = pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    INFO("elbow ", c, "\n", r.output);
+    CHECK(r.exit_code == 0);
+    results.push_back(r);
+  }
+  CHECK(has(results[0].output, "wrote my_pipe.toml: 3 pieces"));
+  CHECK(has(results[1].output, "verdict: "));
+  // The run prints the lines the README quotes (their figures are of one run on one machine;
+  // the form is what is checked), and writes what step 5 opens in ParaView.
+  CHECK(has(results[2].output, "particles: "));
+  CHECK(has(results[2].output, "mass flux: requested 30 kg/(m^2 s), achieved "));
+  CHECK(has(results[2].output, "probe sD3 (3 D after the bend, window 0 s to end): "));
+  CHECK(has(results[2].output, "files written:\n  out/my_pipe/summary.json\n"));
+  for (const char* f :
+       {"particles.xdmf", "pipe.xdmf", "summary.json", "probes.csv", "probes_distribution.png"})
+    CHECK_MESSAGE(std::filesystem::exists(dir + "/out/my_pipe/" + f), f);
 }
