@@ -172,6 +172,27 @@ int run_main(int argc, char** argv) {
     return exit_bad_input;
   }
 
+  // `elbow study`, `elbow new bogus`: the list of what may follow (and the nearest name).
+  for (const char* group : {"study", "new"}) {
+    if (argv[1] != std::string(group)) continue;
+    const CLI::App* parent = app.get_subcommand(group);
+    std::vector<std::string> names;
+    std::string list;
+    for (const auto* sub : parent->get_subcommands([](const CLI::App*) { return true; })) {
+      names.push_back(sub->get_name());
+      list += fmt::format("  elbow {} {:<9} {}\n", group, sub->get_name(), sub->get_description());
+    }
+    const std::string next = argc > 2 ? argv[2] : "";
+    if (std::find(names.begin(), names.end(), next) != names.end() || next.rfind("-", 0) == 0) break;
+    const std::string near = nearest_name(next, names, 3);
+    if (next.empty())
+      fmt::print(stderr, "elbow {}: say which:\n{}", group, list);
+    else
+      fmt::print(stderr, "elbow {}: '{}' is not one of these{}:\n{}", group, next,
+                 near.empty() ? "" : fmt::format(" (did you mean {}?)", near), list);
+    return exit_bad_input;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

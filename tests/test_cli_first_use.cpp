@@ -73,6 +73,13 @@ TEST_CASE("elbow, elbow help and elbow bogus list the commands; a typo gets the 
   r = test::run_elbow("rnu");
   CHECK(r.exit_code == 2);
   CHECK(has(r.output, "elbow: 'rnu' is not a command (did you mean run?)"));
+  r = test::run_elbow("study overlpa");
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "elbow study: 'overlpa' is not one of these (did you mean overlap?):\n"));
+  CHECK(has(r.output, "  elbow study timestep  Energy-conservation test (Fig. 3)\n"));
+  r = test::run_elbow("new");
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "elbow new: say which:\n  elbow new pipe "));
   r = test::run_elbow("help run");
   CHECK(r.exit_code == 0);
   CHECK(has(r.output, "--set"));
@@ -302,6 +309,24 @@ TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads 
   CHECK(has(r.output,
             "elbow: --bend up:0.02: bend radius 0.02 m must exceed the pipe radius 0.025 m"));
   CHECK_FALSE(std::filesystem::exists(dir + "/x.toml"));
+  // The V-H case with gas: a vertical inlet; "left" is not defined on a vertical pipe.
+  r = test::run_elbow(fmt::format(
+      "new pipe --diameter 0.05 --inlet-axis up --leg 0.5 --bend left --out '{}/x.toml'", dir));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output,
+            "elbow: --bend left: left and right are not defined where the pipe runs vertically "
+            "(axis [0.0, 0.0, 1.0]); name the direction: +x, -x, +y or -y\n"));
+  r = test::run_elbow(
+      fmt::format("new pipe --diameter 0.05 --inlet-axis up --leg 0.5 --bend +x --leg 1.0 "
+                  "--gas simplified --gas-velocity 16 --out '{}/vh.toml'",
+                  dir));
+  REQUIRE(r.exit_code == 0);
+  const Params vh = Params::load(dir + "/vh.toml", {});
+  CHECK(vh.vec3("geometry.inlet_axis") == Vec3(0, 0, 1));
+  CHECK(vh.vec3("geometry.segment[1].turn") == Vec3(1, 0, 0));
+  CHECK(vh.text("gas.model") == "simplified");
+  CHECK(vh.real("gas.inlet_velocity") == 16.0);
+  CHECK(vh.real("gas.cell_size") == 0.005); // D/10, the paper's 5 mm
   // And it runs.
   r = test::run_elbow(
       fmt::format("run '{}' --quiet --out '{}/run' --set scene.duration=0.005", file, dir));
