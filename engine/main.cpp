@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The `elbow` command line: run, check, graph, keys, study, new.
 #include "engine/exit_codes.hpp"
-#include "engine/new_pipe.hpp"
+#include "engine/cli_support.hpp"
+#include "engine/new_pipe_command.hpp"
 #include "engine/params.hpp"
 #include "engine/run_report.hpp"
 #include "engine/scene_keys.hpp"
@@ -10,10 +11,7 @@
 #include "engine/suggest.hpp"
 #include "engine/timestep_check.hpp"
 #include <CLI/CLI.hpp>
-#include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <tbb/global_control.h>
 #include <thread>
 
@@ -28,39 +26,6 @@ std::string default_scene(const char* name) {
 #ifndef ELBOW_GIT_REVISION
 #define ELBOW_GIT_REVISION "unknown"
 #endif
-
-// The command as typed, each argument quoted for a shell where it needs it.
-std::string command_line(int argc, char** argv) {
-  std::string out;
-  for (int i = 0; i < argc; ++i) {
-    std::string a = i == 0 ? std::string("elbow") : std::string(argv[i]);
-    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                         "0123456789-_./:=+,@%") == std::string::npos;
-    if (!plain) {
-      std::string q = "'";
-      for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      a = q + "'";
-    }
-    out += (i ? " " : "") + a;
-  }
-  return out;
-}
-
-// A CLI11 check for study values: a finite number above zero, reported with the flag.
-const CLI::Validator positive_finite(
-    [](std::string& text) -> std::string {
-      double v = 0;
-      try {
-        std::size_t used = 0;
-        v = std::stod(text, &used);
-        if (used != text.size()) return fmt::format("'{}' is not a number", text);
-      } catch (const std::exception&) {
-        return fmt::format("'{}' is not a number", text);
-      }
-      if (!std::isfinite(v) || v <= 0) return fmt::format("{} must be a finite number above 0", text);
-      return "";
-    },
-    "POSITIVE");
 
 int run_main(int argc, char** argv) {
   CLI::App app{"Elbow: CFD-DEM for dilute pneumatic conveying through pipe bends"};
@@ -102,96 +67,34 @@ int run_main(int argc, char** argv) {
   auto* overlap = study->add_subcommand("overlap", "Max overlap against shear modulus (Fig. 1)");
   overlap->add_option("--scene", scene, "Scene")->default_str("scenes/wall_impact.toml");
   overlap->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)")
-      ->check(positive_finite);
-  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)")->check(positive_finite);
+      ->check(positive_finite());
+  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)")->check(positive_finite());
   overlap->add_option("--out", out_dir, "Output directory (default out/study_overlap)");
   overlap->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   auto* timestep = study->add_subcommand("timestep", "Energy-conservation test (Fig. 3)");
   int collisions = 500;
   timestep->add_option("--scene", scene, "Scene")->default_str("scenes/energy_test.toml");
   timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)")
-      ->check(positive_finite);
-  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")->check(positive_finite);
+      ->check(positive_finite());
+  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")->check(positive_finite());
   timestep->add_option("--collisions", collisions, "Collisions per case")->check(CLI::Range(1, 100000));
   timestep->add_option("--out", out_dir, "Output directory (default out/study_timestep)");
   timestep->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
 
   auto* new_cmd = app.add_subcommand("new", "Write a new scene file");
   new_cmd->require_subcommand(1);
-  auto* new_pipe = new_cmd->add_subcommand("pipe", "A scene for your own pipe: diameter, then legs and bends in order");
-  NewPipeOptions np;
-  std::string np_out;
-  bool np_force = false;
-  std::vector<std::string> np_legs, np_bends;
-  new_pipe->add_option("--diameter", np.diameter, "Pipe diameter D [m]")->required()->check(positive_finite);
-  new_pipe->add_option("--inlet-axis", np.inlet_axis, "Flow direction at the inlet: +x (default), -x, +y, -y, up, down");
-  new_pipe->add_option("--leg", np_legs, "A straight leg of this length [m]")->take_all();
-  new_pipe->add_option("--bend", np_bends,
-                       "A bend: DIRECTION[:RADIUS[:ANGLE]], DIRECTION up, down, left, right (seen from above, "
-                       "looking downstream), +x .. -z; RADIUS of the centreline [m] (default D), ANGLE [deg] "
-                       "(default 90)")
-      ->take_all();
-  new_pipe->add_option("--mass-flux", np.mass_flux, "Solids mass flux G_s [kg/(m^2 s)] (default 30)");
-  new_pipe->add_option("--particle-radius", np.particle_radius, "Particle radius [m] (default 0.0015)")
-      ->check(positive_finite);
-  new_pipe->add_option("--gas", np.gas, "Gas model: none (default), simplified, traditional")
-      ->check(CLI::IsMember({"none", "simplified", "traditional"}));
-  new_pipe->add_option("--gas-velocity", np.gas_velocity, "Bulk gas velocity at the inlet [m/s] (default 15)");
-  new_pipe->add_option("--probe", np.probes, "A probe this many diameters after the last bend's exit")->take_all();
-  new_pipe->add_option("--probe-start", np.probe_start, "Start of the probes' averaging window [s] (default 0)");
-  new_pipe->add_option("--duration", np.duration, "Simulated time [s] (default 1)")->check(positive_finite);
-  new_pipe->add_option("--name", np.name, "scene.name (default: the file's stem)");
-  new_pipe->add_option("--out", np_out, "Scene file to write")->required();
-  new_pipe->add_flag("--force", np_force, "Replace an existing file");
+  NewPipeCommand new_pipe;
+  add_new_pipe_command(*new_cmd, new_pipe);
 
-  // `elbow`, `elbow help` and `elbow bogus`: the list of commands (and the nearest name).
-  const std::vector<std::string> commands = {"run", "check", "graph", "keys", "study", "new", "help"};
-  auto command_list = [&] {
-    std::string text = "usage: elbow COMMAND [options]   (elbow COMMAND --help for its options)\ncommands:\n";
-    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
-      text += fmt::format("  {:<7} {}\n", sub->get_name(), sub->get_description());
-    text += "  help    This list; `elbow help COMMAND` is `elbow COMMAND --help`\n";
-    text += "  --version  The version and git revision\n";
-    return text;
-  };
-  if (argc < 2 || std::string(argv[1]) == "help") {
-    if (argc >= 3) {
-      std::vector<std::string> args = {argv[0], argv[2], "--help"};
-      std::vector<char*> ptrs;
-      for (auto& a : args) ptrs.push_back(a.data());
-      return run_main(int(ptrs.size()), ptrs.data());
-    }
-    fmt::print("{}", command_list());
-    return argc < 2 ? exit_bad_input : exit_ok;
+  // `elbow help COMMAND` is `elbow COMMAND --help`.
+  if (argc == 3 && std::string(argv[1]) == "help") {
+    std::vector<std::string> args = {argv[0], argv[2], "--help"};
+    std::vector<char*> ptrs;
+    for (auto& a : args) ptrs.push_back(a.data());
+    return run_main(int(ptrs.size()), ptrs.data());
   }
-  if (const std::string first = argv[1]; first[0] != '-' &&
-                                         std::find(commands.begin(), commands.end(), first) == commands.end()) {
-    const std::string near = nearest_name(first, commands, 3);
-    fmt::print(stderr, "elbow: '{}' is not a command{}\n{}", first,
-               near.empty() ? "" : fmt::format(" (did you mean {}?)", near), command_list());
-    return exit_bad_input;
-  }
-
-  // `elbow study`, `elbow new bogus`: the list of what may follow (and the nearest name).
-  for (const char* group : {"study", "new"}) {
-    if (argv[1] != std::string(group)) continue;
-    const CLI::App* parent = app.get_subcommand(group);
-    std::vector<std::string> names;
-    std::string list;
-    for (const auto* sub : parent->get_subcommands([](const CLI::App*) { return true; })) {
-      names.push_back(sub->get_name());
-      list += fmt::format("  elbow {} {:<9} {}\n", group, sub->get_name(), sub->get_description());
-    }
-    const std::string next = argc > 2 ? argv[2] : "";
-    if (std::find(names.begin(), names.end(), next) != names.end() || next.rfind("-", 0) == 0) break;
-    const std::string near = nearest_name(next, names, 3);
-    if (next.empty())
-      fmt::print(stderr, "elbow {}: say which:\n{}", group, list);
-    else
-      fmt::print(stderr, "elbow {}: '{}' is not one of these{}:\n{}", group, next,
-                 near.empty() ? "" : fmt::format(" (did you mean {}?)", near), list);
-    return exit_bad_input;
-  }
+  // `elbow`, `elbow help`, `elbow bogus`, `elbow study`: what may be typed, and the nearest.
+  if (const auto code = check_command_names(app, argc, argv)) return *code;
 
   try {
     app.parse(argc, argv);
@@ -224,35 +127,7 @@ int run_main(int argc, char** argv) {
     fmt::print("{}", text);
     return exit_ok;
   }
-  if (*new_pipe) {
-    // The pieces in the order typed: CLI11 keeps the order of options as parsed.
-    std::size_t leg = 0, bend = 0;
-    for (const CLI::Option* o : new_pipe->parse_order()) {
-      if (o->get_name() == "--leg") np.pieces.push_back({"--leg", np_legs.at(leg++)});
-      if (o->get_name() == "--bend") np.pieces.push_back({"--bend", np_bends.at(bend++)});
-    }
-    np.command_line = command_line(argc, argv);
-    if (np.name.empty()) np.name = std::filesystem::path(np_out).stem().string();
-    const std::string text = new_pipe_scene(np);
-    if (std::filesystem::exists(np_out) && !np_force)
-      throw InputError(fmt::format("--out {}: the file exists; choose another name or add --force", np_out));
-    const std::string part = np_out + ".part";
-    {
-      std::ofstream f(part);
-      f << text;
-      if (!f.good()) throw InputError(fmt::format("--out {}: cannot write {}", np_out, part));
-    }
-    try { // the scene written must load: checked before it takes its name
-      Simulation check(Params::load(part, {"dem.allow_unstable=true"}));
-    } catch (...) {
-      std::filesystem::remove(part);
-      throw;
-    }
-    std::filesystem::rename(part, np_out);
-    fmt::print("wrote {}: {} pieces; next: elbow check {} && elbow run {}\n", np_out, np.pieces.size(),
-               np_out, np_out);
-    return exit_ok;
-  }
+  if (*new_pipe.app) return run_new_pipe_command(new_pipe, command_line(argc, argv));
   if (*study) {
     if (*overlap) {
       OverlapStudyOptions o;

@@ -79,7 +79,12 @@ def plot_timestep(rows, png):
         for c, colour in zip(fractions, colours):
             pts = [r for r in sel if float(r["C"]) == c]
             x = [int(r["collision"]) for r in pts]
-            y = [float(r["error_percent"]) for r in pts]
+            # The running maximum: what the acceptance (max error < 0.05 %) is judged on; the
+            # raw error swings from one collision to the next and hides the other curves.
+            y, worst = [], 0.0
+            for r in pts:
+                worst = max(worst, float(r["error_percent"]))
+                y.append(worst)
             ax.plot(x, y, lw=0.9, color=colour, label=f"C = {c:g}")
             if x:  # label at the line's end, so a curve is named where it is
                 ax.annotate(f"{c:g}", (x[-1], max(y[-1], 1e-12)), fontsize=7, color=colour,
@@ -87,7 +92,7 @@ def plot_timestep(rows, png):
         ax.axhline(0.05, color="k", ls="--", lw=0.8, label="0.05 % limit")
         ax.set_yscale("log")
         ax.set_xlabel("collision count")
-        ax.set_ylabel("energy error |v - v0| / v0 [%]")
+        ax.set_ylabel("max energy error so far, |v - v0| / v0 [%]")
         shown = "" if len(fractions) == len(every) else f" ({len(fractions)} of {len(every)} C shown)"
         ax.set_title(f"G = {g:.0e} Pa{shown}")
         ax.grid(True, alpha=0.3)
