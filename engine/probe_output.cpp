@@ -2,6 +2,7 @@
 #include "engine/probe_output.hpp"
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -59,6 +60,38 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
     }
   }
   std::rename((path + ".part").c_str(), path.c_str());
+  return digest;
+}
+
+std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double end_time) {
+  std::vector<std::string> out;
+  for (const Probe& probe : probes.probes)
+    if (probe.t_start >= end_time)
+      out.push_back(fmt::format("probe {}: its averaging window never opened (t_start = {:g} s, the run "
+                                "ended at {:g} s); lower probe[].t_start or lengthen scene.duration",
+                                probe.name, probe.t_start, end_time));
+  return out;
+}
+
+nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir, const std::string& title,
+                                   bool plot, double end_time, std::vector<std::string>& files) {
+  nlohmann::json digest = write_probe_csv(probes, dir);
+  if (probes.probes.empty()) return digest;
+  files.push_back(dir + "/probes.csv");
+  std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
+  if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
+  bool any_window_open = false;
+  for (const Probe& probe : probes.probes) {
+    any_window_open = any_window_open || probe.t_start < end_time;
+    if (probe.map_bins > 0) {
+      files.push_back(dir + "/probe_map_" + probe.name + ".csv");
+      plots.push_back("probe_map_" + probe.name + ".png");
+    }
+  }
+  for (const auto& png : plots) std::filesystem::remove(dir + "/" + png);
+  if (plot && any_window_open) plot_probes(dir, title); // no plot of windows that never opened
+  for (const auto& png : plots)
+    if (std::filesystem::exists(dir + "/" + png)) files.push_back(dir + "/" + png);
   return digest;
 }
 

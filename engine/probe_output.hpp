@@ -4,12 +4,20 @@
 #include "components/probes.hpp"
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace elbow {
 
 // Writes the CSVs; returns a JSON digest for summary.json (per probe: station in diameters
 // from the bend exit, crossings, averaging window, percentages per bin and the peak bin).
 nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir);
+// One warning per probe whose averaging window never opened (t_start >= end_time).
+std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double end_time);
+// The CSVs and, when `plot` and some window opened, the PNGs (an earlier run's PNGs are
+// removed first, so none is stale); returns write_probe_csv's digest and appends every file
+// written to `files`.
+nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir, const std::string& title,
+                                   bool plot, double end_time, std::vector<std::string>& files);
 // Runs scripts/plot_probes.py on DIR; false (with a note on stderr) if it fails.
 bool plot_probes(const std::string& dir, const std::string& title);
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 #include "engine/particle_file.hpp"
+#include "engine/bend_turn_check.hpp"
 #include "engine/pipe_surface.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
@@ -37,50 +38,6 @@ Material material_from(const Params& p, const std::string& prefix, const std::st
   m.friction = p.real(prefix + ".friction");
   m.rolling_friction = p.real(prefix + ".rolling_friction");
   return m;
-}
-
-std::string vec_text(const Vec3& v) {
-  auto c = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; }; // no "-0", no 1e-17 noise
-  return fmt::format("[{:.6g}, {:.6g}, {:.6g}]", c(v.x()), c(v.y()), c(v.z()));
-}
-
-// A bend's turn must be perpendicular to the axis arriving at the bend: reported at the
-// turn's own line, with the perpendicular vector nearest to what was typed (its projection
-// onto the plane normal to the axis).
-void check_bend_turns(const Params& p, const std::vector<PipeSegmentSpec>& pieces) {
-  const Vec3 inlet_axis = p.vec3("geometry.inlet_axis");
-  for (std::size_t k = 0; k < pieces.size(); ++k) {
-    if (pieces[k].kind != PipeSegmentSpec::Kind::bend) continue;
-    Vec3 axis = inlet_axis.normalized();
-    if (k > 0) {
-      try {
-        const std::vector<PipeSegmentSpec> before(pieces.begin(), pieces.begin() + std::ptrdiff_t(k));
-        axis = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"), inlet_axis,
-                          before, 0).outlet_axis;
-      } catch (const std::invalid_argument&) {
-        return; // an earlier piece is wrong: build_pipe reports it
-      }
-    }
-    const Vec3 turn = pieces[k].turn;
-    const double cosine = turn.normalized().dot(axis);
-    if (std::abs(cosine) <= kPerpendicularTolerance) continue;
-    const std::string key = Params::element("geometry.segment", k, "turn");
-    const Vec3 nearest = turn - turn.dot(axis) * axis;
-    if (nearest.norm() <= 1e-9 * turn.norm()) {
-      int least = 0; // the coordinate axis least aligned with the pipe axis, made perpendicular
-      for (int c = 1; c < 3; ++c)
-        if (std::abs(axis[c]) < std::abs(axis[least])) least = c;
-      Vec3 any = Vec3::Zero();
-      any[least] = 1.0;
-      any = (any - axis[least] * axis).normalized();
-      p.fail(key, fmt::format("{} is parallel to the axis {} arriving at the bend; a turn must be "
-                              "perpendicular to it, e.g. {}",
-                              vec_text(turn), vec_text(axis), vec_text(any)));
-    }
-    p.fail(key, fmt::format("{} is not perpendicular to the axis {} arriving at the bend (cosine "
-                            "{:.3g}); the nearest perpendicular turn is {}",
-                            vec_text(turn), vec_text(axis), cosine, vec_text(nearest)));
-  }
 }
 
 } // namespace
@@ -510,17 +467,8 @@ RunResult Simulation::run(const RunOptions& options) {
   result.completed = result.failure.empty();
   result.summary = make_summary(*this, result, options);
   const ProbeSet& probes = world_.get<ProbeSet>();
-  bool any_window_open = false;
-  for (const Probe& probe : probes.probes) {
-    if (probe.t_start < result.simulated_time) {
-      any_window_open = true;
-      continue;
-    }
-    result.summary["stability"]["warnings"].push_back(fmt::format(
-        "probe {}: its averaging window never opened (t_start = {:g} s, the run ended at {:g} s); "
-        "lower probe[].t_start or lengthen scene.duration",
-        probe.name, probe.t_start, result.simulated_time));
-  }
+  for (const auto& w : probe_window_warnings(probes, result.simulated_time))
+    result.summary["stability"]["warnings"].push_back(w);
   if (!options.out_dir.empty()) {
     std::vector<std::string> files;
     auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
@@ -531,22 +479,8 @@ RunResult Simulation::run(const RunOptions& options) {
       for (const auto& f : gas_series.files) wrote(f);
     }
     if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
-    result.summary["probes"] = write_probe_csv(probes, options.out_dir);
-    if (!probes.probes.empty()) {
-      wrote("probes.csv");
-      std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
-      if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
-      for (const Probe& probe : probes.probes)
-        if (probe.map_bins > 0) {
-          wrote("probe_map_" + probe.name + ".csv");
-          plots.push_back("probe_map_" + probe.name + ".png");
-        }
-      // No plot of windows that never opened; no stale plot of an earlier run either.
-      for (const auto& png : plots) std::filesystem::remove(options.out_dir + "/" + png);
-      if (options.plots && any_window_open) plot_probes(options.out_dir, info_.name);
-      for (const auto& png : plots)
-        if (std::filesystem::exists(options.out_dir + "/" + png)) wrote(png);
-    }
+    result.summary["probes"] =
+        write_probe_outputs(probes, options.out_dir, info_.name, options.plots, result.simulated_time, files);
     result.summary["files"] = files;
     if (result.completed && snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed

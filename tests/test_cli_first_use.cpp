@@ -99,6 +99,12 @@ TEST_CASE("a misspelt section gets a suggestion, at its line") {
   r = test::run_elbow(fmt::format("check '{}'", arrays));
   CHECK(r.exit_code == 2);
   CHECK(has(r.output, "probes: unknown section [[probes]] (did you mean [[probe]]?)"));
+  const std::string nested = test::write_temp_file(
+      "nested.toml", "[scene]\nduration = 1e-4\n[material.particel]\ndensity = 1000.0\n");
+  r = test::run_elbow(fmt::format("check '{}'", nested));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, ":3: material.particel: unknown section [material.particel] (did you mean "
+                      "[material.particle]?)"));
 }
 
 TEST_CASE("a bend turn that is not perpendicular is reported at its line with the nearest one") {
