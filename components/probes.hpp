@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Cross-section probes on the outlet leg: particles crossing a plane s/D pipe diameters
-// downstream of the bend exit (the paper's x/D or y/D, whichever axis the leg runs along), binned across the pipe from the bend's inner wall (0) to its outer wall (1).
+// downstream of the bend exit (the paper's x/D or y/D, whichever axis the leg runs along),
+// binned across the pipe from the bend's inner wall (0) to its outer wall (1).
 #pragma once
 #include "components/vec3.hpp"
 #include <string>

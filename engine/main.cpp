@@ -30,7 +30,8 @@ std::string default_scene(const char* name) {
 int run_main(int argc, char** argv) {
   CLI::App app{"Elbow: CFD-DEM for dilute pneumatic conveying through pipe bends"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", fmt::format("elbow {} (git {})", ELBOW_VERSION, ELBOW_GIT_REVISION));
+  app.set_version_flag("--version",
+                       fmt::format("elbow {} (git {})", ELBOW_VERSION, ELBOW_GIT_REVISION));
   std::string scene;
   std::vector<std::string> overrides;
   int threads = 0;
@@ -57,7 +58,8 @@ int run_main(int argc, char** argv) {
   graph->add_option("scene", scene, "Scene file (TOML)")->required();
   graph->add_option("--set", overrides, "Override a scene key: key=value");
 
-  auto* keys = app.add_subcommand("keys", "Print the reference of all scene keys (markdown), or of one key or section");
+  auto* keys = app.add_subcommand(
+      "keys", "Print the reference of all scene keys (markdown), or of one key or section");
   std::string key_prefix;
   keys->add_option("prefix", key_prefix, "A key (inlet.mass_flux) or a section (inlet, probe)");
 
@@ -66,9 +68,11 @@ int run_main(int argc, char** argv) {
   std::vector<double> shear_moduli, speeds, fractions;
   auto* overlap = study->add_subcommand("overlap", "Max overlap against shear modulus (Fig. 1)");
   overlap->add_option("--scene", scene, "Scene")->default_str("scenes/wall_impact.toml");
-  overlap->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)")
+  overlap->add_option("--shear-modulus", shear_moduli,
+                      "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)")
       ->check(positive_finite());
-  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)")->check(positive_finite());
+  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)")
+      ->check(positive_finite());
   overlap->add_option("--out", out_dir, "Output directory (default out/study_overlap)");
   overlap->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   auto* timestep = study->add_subcommand("timestep", "Energy-conservation test (Fig. 3)");
@@ -76,7 +80,8 @@ int run_main(int argc, char** argv) {
   timestep->add_option("--scene", scene, "Scene")->default_str("scenes/energy_test.toml");
   timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)")
       ->check(positive_finite());
-  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")->check(positive_finite());
+  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")
+      ->check(positive_finite());
   timestep->add_option("--collisions", collisions, "Collisions per case")->check(CLI::Range(1, 100000));
   timestep->add_option("--out", out_dir, "Output directory (default out/study_timestep)");
   timestep->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));

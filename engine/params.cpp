@@ -229,7 +229,8 @@ struct ParamsBuilder {
     const std::string raw = trim(text.substr(eq + 1));
     if (key.empty()) throw InputError(fmt::format("{}: expected key=value", origin));
     if (key.find_first_of(" \t") != std::string::npos)
-      throw InputError(fmt::format("{}: '{}' is not a key: a key has no spaces inside", origin, key));
+      throw InputError(
+          fmt::format("{}: '{}' is not a key: a key has no spaces inside", origin, key));
     toml::table parsed;
     try {
       parsed = toml::parse(fmt::format("v = {}", raw));

@@ -28,14 +28,17 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
                          double(b) / p.bins, double(b + 1) / p.bins, pct,
                          m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
                          m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
-                         p.crossings, p.t_start, p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
+                         p.crossings, p.t_start,
+                         p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
       }
       // Where the rope is: the bin with the most mass (the first of equals).
       int peak = 0;
       for (int b = 1; b < p.bins; ++b)
         if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
-      nlohmann::json entry{{"probe", p.name}, {"station_D", p.station}, {"crossings", p.crossings},
-                           {"window", {p.t_start, p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json()}},
+      const nlohmann::json window_end =
+          p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json(); // null: end of the run
+      nlohmann::json entry{{"probe", p.name},       {"station_D", p.station},
+                           {"crossings", p.crossings}, {"window", {p.t_start, window_end}},
                            {"mass_percent", percent}};
       if (total > 0)
         entry["peak"] = {{"bin", peak},
@@ -67,14 +70,16 @@ std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double en
   std::vector<std::string> out;
   for (const Probe& probe : probes.probes)
     if (probe.t_start >= end_time)
-      out.push_back(fmt::format("probe {}: its averaging window never opened (t_start = {:g} s, the run "
-                                "ended at {:g} s); lower probe[].t_start or lengthen scene.duration",
+      out.push_back(fmt::format("probe {}: its averaging window never opened (t_start = {:g} s, "
+                                "the run ended at {:g} s); lower probe[].t_start or lengthen "
+                                "scene.duration",
                                 probe.name, probe.t_start, end_time));
   return out;
 }
 
-nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir, const std::string& title,
-                                   bool plot, double end_time, std::vector<std::string>& files) {
+nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir,
+                                   const std::string& title, bool plot, double end_time,
+                                   std::vector<std::string>& files) {
   nlohmann::json digest = write_probe_csv(probes, dir);
   if (probes.probes.empty()) return digest;
   files.push_back(dir + "/probes.csv");

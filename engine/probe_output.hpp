@@ -16,8 +16,9 @@ std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double en
 // The CSVs and, when `plot` and some window opened, the PNGs (an earlier run's PNGs are
 // removed first, so none is stale); returns write_probe_csv's digest and appends every file
 // written to `files`.
-nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir, const std::string& title,
-                                   bool plot, double end_time, std::vector<std::string>& files);
+nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir,
+                                   const std::string& title, bool plot, double end_time,
+                                   std::vector<std::string>& files);
 // Runs scripts/plot_probes.py on DIR; false (with a note on stderr) if it fails.
 bool plot_probes(const std::string& dir, const std::string& title);
 

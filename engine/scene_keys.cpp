@@ -127,7 +127,8 @@ const std::array keys{
     optional(positive("inlet.end", "s", "", "Time the inlet closes (default: never).")),
     typed("probe", KeyType::table_array, "-", "",
           "Cross-section probes on the outlet leg, one [[probe]] table each."),
-    typed("probe[].name", KeyType::text, "-", "\"\"", "Label (default: sD and the station, e.g. sD3)."),
+    typed("probe[].name", KeyType::text, "-", "\"\"",
+          "Label (default: sD and the station, e.g. sD3)."),
     non_negative("probe[].station", "-", "", "Distance downstream of the bend exit in pipe diameters."),
     non_negative("probe[].t_start", "s", "0", "Start of the averaging window."),
     optional(positive("probe[].t_end", "s", "", "End of the averaging window (default: end of run).")),
@@ -235,8 +236,10 @@ std::string scene_keys_text(std::string_view prefix) {
                        n.substr(0, p.size() + 3) == p + "[].";
     if (!match) continue;
     std::string def(k.default_value);
-    if (def.empty()) def = k.optional ? "optional" : (k.type == KeyType::table_array ? "" : "required");
-    else def = "default " + def;
+    if (def.empty())
+      def = k.optional ? "optional" : (k.type == KeyType::table_array ? "" : "required");
+    else
+      def = "default " + def;
     std::string facts(key_type_name(k.type));
     if (k.unit != "-") facts += fmt::format(", {}", k.unit);
     if (!def.empty()) facts += ", " + def;

@@ -232,7 +232,8 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     probe.station = p.real(key("station"));
     const double s = bend.s_end + probe.station * probes.diameter;
     if (s > pipe.total_length)
-      p.fail(key("station"), fmt::format("{:g} D lies past the outlet ({:g} diameters after the bend)",
+      p.fail(key("station"), fmt::format("{:g} D lies past the outlet ({:g} diameters after the "
+                                         "bend)",
                                          probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
     const CentrelineFrame frame = centreline_at(pipe, s);
     probe.point = frame.point;
@@ -397,7 +398,7 @@ bool Simulation::advance_tick(bool sequential) {
 
 ProgressStatus Simulation::progress_status() const {
   ProgressStatus st;
-  st.particles = info_.dem ? std::optional<std::size_t>(world_.get<ParticleState>().size()) : std::nullopt;
+  if (info_.dem) st.particles = world_.get<ParticleState>().size();
   if (info_.gas && !world_.get<GasMonitor>().pressure_drop.empty())
     st.pressure_drop = world_.get<GasMonitor>().pressure_drop.back();
   return st;
@@ -432,7 +433,8 @@ RunResult Simulation::run(const RunOptions& options) {
       snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
     }
     write_gas();
-    if (world_.get<Walls>().pipe) write_pipe_surface(pipe_surface(*world_.get<Walls>().pipe), options.out_dir);
+    if (const auto& pipe = world_.get<Walls>().pipe)
+      write_pipe_surface(pipe_surface(*pipe), options.out_dir);
   }
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
@@ -480,7 +482,8 @@ RunResult Simulation::run(const RunOptions& options) {
     }
     if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
     result.summary["probes"] =
-        write_probe_outputs(probes, options.out_dir, info_.name, options.plots, result.simulated_time, files);
+        write_probe_outputs(probes, options.out_dir, info_.name, options.plots,
+                            result.simulated_time, files);
     result.summary["files"] = files;
     if (result.completed && snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed

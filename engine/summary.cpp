@@ -29,10 +29,9 @@ nlohmann::json particle_counts(const Simulation& sim) {
   }
   return j;
 }
-} // namespace
 
-nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
-                            const RunOptions& options) {
+nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
+                              const RunOptions& options) {
   using nlohmann::json;
   const World& w = sim.world();
   const auto& d = w.get<Diagnostics>();
@@ -112,7 +111,7 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                                      "some step; tighten gas.tolerance",
                                      100.0 * m.max_mass_imbalance));
   }
-  json summary{{"scene", info.name},
+  return json{{"scene", info.name},
               {"scene_file", info.file},
               {"command", options.command_line},
               {"overrides", options.overrides},
@@ -120,6 +119,7 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
               {"status", result.completed ? "completed" : "failed"},
               {"threads", options.threads},
               {"steps", result.steps},
+              {"dt", w.get<DemSettings>().dt},
               {"simulated_time", result.simulated_time},
               {"wall_time", result.wall_seconds},
               {"profile", profile},
@@ -143,8 +143,15 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                           {"fraction_C", ts.fraction},
                           {"steps_per_collision", ts.steps_per_collision},
                           {"recommended_dt", ts.recommended_dt}}}};
-  if (info.dem) summary["dt"] = w.get<DemSettings>().dt; // the DEM step; a gas-only run has none
-  return summary;
+}
+
+} // namespace
+
+nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
+                            const RunOptions& options) {
+  nlohmann::json s = summary_fields(sim, result, options);
+  if (!sim.info().dem) s.erase("dt"); // "dt" is the DEM step: a gas-only run has none
+  return s;
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {
