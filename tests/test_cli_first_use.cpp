@@ -28,6 +28,19 @@ std::string bend_scene_with_turn(const std::string& turn) {
   text.replace(text.find(old), old.size(), "turn = " + turn);
   return test::write_temp_file("turn.toml", text);
 }
+
+// docs/outputs.md names every file a run writes, as `DIR/NAME` (gas_00003.h5 as gas_NNNNN.h5,
+// probe_map_sD3.csv as probe_map_NAME.csv).
+void check_files_documented(const nlohmann::json& files) {
+  const std::string doc = test::read_file(test::source_path("docs/outputs.md"));
+  for (const auto& f : files) {
+    std::string name = std::filesystem::path(f.get<std::string>()).filename().string();
+    if (name.rfind("probe_map_", 0) == 0) name = "probe_map_NAME" + name.substr(name.rfind('.'));
+    for (std::size_t i = 0; i < name.rfind('.'); ++i) // digits of the stem, not of ".h5"
+      if (name[i] >= '0' && name[i] <= '9') name[i] = 'N';
+    CHECK_MESSAGE(has(doc, "`DIR/" + name + "`"), name);
+  }
+}
 } // namespace
 
 TEST_CASE("--set accepts spaces around '=' and names a key with a space inside") {
@@ -35,6 +48,7 @@ TEST_CASE("--set accepts spaces around '=' and names a key with a space inside")
   auto r = test::run_elbow(fmt::format("graph '{}' --set 'scene.duration = 0.1'", scene));
   CAPTURE(r.output);
   CHECK(r.exit_code == 0);
+  CHECK(has(r.output, fmt::format("scene energy_test ({}), model dem\n", scene)));
   CHECK(test::scene("scenes/energy_test.toml", {"scene.duration = 0.1"}).real("scene.duration") ==
         0.1);
   r = test::run_elbow(fmt::format("graph '{}' --set 'scene. duration=0.1'", scene));
@@ -229,6 +243,7 @@ TEST_CASE("run: progress lines, the results before the profiler, every file writ
   CHECK(has(test::read_file(out + "/probes.csv"), "probe,station_D,bin,"));
   for (const auto& f : s["files"])
     CHECK_MESSAGE(std::filesystem::exists(f.get<std::string>()), f);
+  check_files_documented(s["files"]);
   const std::string xdmf = test::read_file(out + "/pipe.xdmf");
   CHECK(has(xdmf, "TopologyType=\"Quadrilateral\""));
   CHECK(has(xdmf, "pipe.h5:/points"));
@@ -265,6 +280,7 @@ TEST_CASE("a gas-only summary reports no DEM time step, and the pressure drop") 
   CHECK_FALSE(has(r.output, "particles: "));
   CHECK(has(r.output, "  " + out + "/gas_grid.h5\n"));
   CHECK(has(r.output, "  " + out + "/gas_00000.h5\n"));
+  check_files_documented(s["files"]);
   // The gas pictures: plane and section with cells outside the pipe blank, and the pressure
   // along the pipe (scripts/render_gas.py finds the scene through summary.json).
   const auto py =
@@ -414,4 +430,24 @@ TEST_CASE("README walkthrough: every command it shows runs, in an empty folder")
   for (const char* f :
        {"particles.xdmf", "pipe.xdmf", "summary.json", "probes.csv", "probes_distribution.png"})
     CHECK_MESSAGE(std::filesystem::exists(dir + "/out/my_pipe/" + f), f);
+}
+
+TEST_CASE("probe plots: the cross-pipe coordinate is xi, the station s/D, the window stated") {
+  // scripts/plot_probes.py's labels, asked directly (a PNG cannot be read back for text).
+  const std::string py = fmt::format(
+      "/usr/bin/python3 -c \"import sys, math; sys.path.insert(0, '{}'); import plot_probes as p; "
+      "l = p.Labels('hv_bend_dry'); print(l.across_label()); print(l.station_label({{'station': "
+      "3.0}})); "
+      "print(p.window_text([{{'window': (0.2, math.nan)}}, {{'window': (1.0, 3.0)}}]))\"",
+      test::source_path("scripts"));
+  FILE* pipe = popen(py.c_str(), "r");
+  REQUIRE(pipe);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe))
+    out += buf;
+  CHECK(pclose(pipe) == 0);
+  CHECK(out == "xi across the pipe  (0 = inner wall of the bend, 1 = outer wall)\n"
+               "s/D = 3\n"
+               "averaged over t = 0.2 s to end; t = 1 s to 3 s\n");
 }
