@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
-// The `elbow` command line: run, check, graph, keys, study.
+// The `elbow` command line: run, check, graph, keys, study, new.
+#include "engine/exit_codes.hpp"
+#include "engine/cli_support.hpp"
+#include "engine/new_pipe_command.hpp"
 #include "engine/params.hpp"
+#include "engine/run_report.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
 #include "engine/studies.hpp"
+#include "engine/suggest.hpp"
 #include "engine/timestep_check.hpp"
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -18,9 +23,15 @@ std::string default_scene(const char* name) {
   return fmt::format("{}/scenes/{}", ELBOW_SOURCE_DIR, name);
 }
 
+#ifndef ELBOW_GIT_REVISION
+#define ELBOW_GIT_REVISION "unknown"
+#endif
+
 int run_main(int argc, char** argv) {
   CLI::App app{"Elbow: CFD-DEM for dilute pneumatic conveying through pipe bends"};
   app.require_subcommand(1);
+  app.set_version_flag("--version",
+                       fmt::format("elbow {} (git {})", ELBOW_VERSION, ELBOW_GIT_REVISION));
   std::string scene;
   std::vector<std::string> overrides;
   int threads = 0;
@@ -47,25 +58,48 @@ int run_main(int argc, char** argv) {
   graph->add_option("scene", scene, "Scene file (TOML)")->required();
   graph->add_option("--set", overrides, "Override a scene key: key=value");
 
-  auto* keys = app.add_subcommand("keys", "Print the reference of all scene keys (markdown)");
+  auto* keys = app.add_subcommand(
+      "keys", "Print the reference of all scene keys (markdown), or of one key or section");
+  std::string key_prefix;
+  keys->add_option("prefix", key_prefix, "A key (inlet.mass_flux) or a section (inlet, probe)");
 
   auto* study = app.add_subcommand("study", "Run a Section 3 study of the paper");
   study->require_subcommand(1);
   std::vector<double> shear_moduli, speeds, fractions;
   auto* overlap = study->add_subcommand("overlap", "Max overlap against shear modulus (Fig. 1)");
   overlap->add_option("--scene", scene, "Scene")->default_str("scenes/wall_impact.toml");
-  overlap->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)");
-  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)");
+  overlap->add_option("--shear-modulus", shear_moduli,
+                      "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)")
+      ->check(positive_finite());
+  overlap->add_option("--speed", speeds, "Impact speeds [m/s] (default 1 4 7)")
+      ->check(positive_finite());
   overlap->add_option("--out", out_dir, "Output directory (default out/study_overlap)");
   overlap->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   auto* timestep = study->add_subcommand("timestep", "Energy-conservation test (Fig. 3)");
   int collisions = 500;
   timestep->add_option("--scene", scene, "Scene")->default_str("scenes/energy_test.toml");
-  timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)");
-  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)");
+  timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)")
+      ->check(positive_finite());
+  timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")
+      ->check(positive_finite());
   timestep->add_option("--collisions", collisions, "Collisions per case")->check(CLI::Range(1, 100000));
   timestep->add_option("--out", out_dir, "Output directory (default out/study_timestep)");
   timestep->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
+
+  auto* new_cmd = app.add_subcommand("new", "Write a new scene file");
+  new_cmd->require_subcommand(1);
+  NewPipeCommand new_pipe;
+  add_new_pipe_command(*new_cmd, new_pipe);
+
+  // `elbow help COMMAND` is `elbow COMMAND --help`.
+  if (argc == 3 && std::string(argv[1]) == "help") {
+    std::vector<std::string> args = {argv[0], argv[2], "--help"};
+    std::vector<char*> ptrs;
+    for (auto& a : args) ptrs.push_back(a.data());
+    return run_main(int(ptrs.size()), ptrs.data());
+  }
+  // `elbow`, `elbow help`, `elbow bogus`, `elbow study`: what may be typed, and the nearest.
+  if (const auto code = check_command_names(app, argc, argv)) return *code;
 
   try {
     app.parse(argc, argv);
@@ -73,17 +107,32 @@ int run_main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "elbow: command line: {}\n", e.what());
-    return 2;
+    return exit_bad_input;
   }
   const int n_threads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(n_threads));
 
   if (*keys) {
-    fmt::print("{}", scene_keys_markdown());
-    return 0;
+    if (key_prefix.empty()) {
+      fmt::print("{}", scene_keys_markdown());
+      return exit_ok;
+    }
+    const std::string text = scene_keys_text(key_prefix);
+    if (text.empty()) {
+      std::vector<std::string> names;
+      for (const auto& k : scene_keys()) names.emplace_back(k.name);
+      const std::string near = nearest_name(key_prefix, names);
+      throw InputError(fmt::format("keys {}: no such key or section{}", key_prefix,
+                                   near.empty() ? "" : fmt::format(" (did you mean {}?)", near)));
+    }
+    fmt::print("{}", text);
+    return exit_ok;
   }
+  if (*new_pipe.app) return run_new_pipe_command(new_pipe, command_line(argc, argv));
   if (*study) {
     if (*overlap) {
       OverlapStudyOptions o;
@@ -143,22 +192,22 @@ int run_main(int argc, char** argv) {
   options.threads = n_threads;
   options.progress = !quiet;
   options.sequential = schedule == "ordered";
+  options.command_line = command_line(argc, argv);
+  options.overrides = overrides;
   const RunResult result = sim.run(options);
-  if (!quiet) {
-    fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",
-               sim.info().name, result.steps, result.simulated_time, result.wall_seconds, n_threads);
-    fmt::print("{}", sim.profiler().table(result.wall_seconds));
-    for (const auto& w : result.summary["stability"]["warnings"])
-      fmt::print(stderr, "warning: {}\n", w.get<std::string>());
-    fmt::print("wrote {}/summary.json{}{}\n", out_dir,
-               sim.info().dem ? ", particles.h5, particles.xdmf" : "",
-               sim.info().gas ? ", gas.xdmf + gas_*.h5" : "");
-  }
+  // --quiet hides the progress lines only: the results, warnings and errors still show.
+  fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n", sim.info().name,
+             result.steps, result.simulated_time, result.wall_seconds, n_threads);
+  fmt::print("{}", run_report(result.summary));
+  fmt::print("time per system:\n{}", sim.profiler().table(result.wall_seconds));
+  std::fflush(stdout);
+  for (const auto& w : result.summary["stability"]["warnings"])
+    fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
-    return 3;
+    return exit_unstable;
   }
-  return 0;
+  return exit_ok;
 }
 
 } // namespace

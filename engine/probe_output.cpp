@@ -2,6 +2,7 @@
 #include "engine/probe_output.hpp"
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -13,8 +14,8 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
   const std::string path = dir + "/probes.csv";
   {
     std::ofstream f(path + ".part");
-    f << "probe,station_xD,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
-         "crossings_total\n";
+    f << "probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
+         "crossings_total,window_start_s,window_end_s\n";
     for (const Probe& p : probes.probes) {
       double total = 0;
       for (double m : p.mass) total += m;
@@ -23,14 +24,28 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
         const double m = p.mass[std::size_t(b)];
         const double pct = total > 0 ? 100.0 * m / total : 0.0;
         percent.push_back(pct);
-        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{}\n", p.name, p.station, b,
+        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{:g},{}\n", p.name, p.station, b,
                          double(b) / p.bins, double(b + 1) / p.bins, pct,
                          m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
                          m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
-                         p.crossings);
+                         p.crossings, p.t_start,
+                         p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
       }
-      digest.push_back({{"probe", p.name}, {"station", p.station}, {"crossings", p.crossings},
-                        {"mass_percent", percent}});
+      // Where the rope is: the bin with the most mass (the first of equals).
+      int peak = 0;
+      for (int b = 1; b < p.bins; ++b)
+        if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
+      const nlohmann::json window_end =
+          p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json(); // null: end of the run
+      nlohmann::json entry{{"probe", p.name},       {"station_D", p.station},
+                           {"crossings", p.crossings}, {"window", {p.t_start, window_end}},
+                           {"mass_percent", percent}};
+      if (total > 0)
+        entry["peak"] = {{"bin", peak},
+                         {"from", double(peak) / p.bins},
+                         {"to", double(peak + 1) / p.bins},
+                         {"mass_percent", percent[std::size_t(peak)]}};
+      digest.push_back(entry);
       if (p.map_bins > 0) {
         const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
         std::ofstream g(map_path + ".part");
@@ -48,6 +63,40 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
     }
   }
   std::rename((path + ".part").c_str(), path.c_str());
+  return digest;
+}
+
+std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double end_time) {
+  std::vector<std::string> out;
+  for (const Probe& probe : probes.probes)
+    if (probe.t_start >= end_time)
+      out.push_back(fmt::format("probe {}: its averaging window never opened (t_start = {:g} s, "
+                                "the run ended at {:g} s); lower probe[].t_start or lengthen "
+                                "scene.duration",
+                                probe.name, probe.t_start, end_time));
+  return out;
+}
+
+nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir,
+                                   const std::string& title, bool plot, double end_time,
+                                   std::vector<std::string>& files) {
+  nlohmann::json digest = write_probe_csv(probes, dir);
+  if (probes.probes.empty()) return digest;
+  files.push_back(dir + "/probes.csv");
+  std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
+  if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
+  bool any_window_open = false;
+  for (const Probe& probe : probes.probes) {
+    any_window_open = any_window_open || probe.t_start < end_time;
+    if (probe.map_bins > 0) {
+      files.push_back(dir + "/probe_map_" + probe.name + ".csv");
+      plots.push_back("probe_map_" + probe.name + ".png");
+    }
+  }
+  for (const auto& png : plots) std::filesystem::remove(dir + "/" + png);
+  if (plot && any_window_open) plot_probes(dir, title); // no plot of windows that never opened
+  for (const auto& png : plots)
+    if (std::filesystem::exists(dir + "/" + png)) files.push_back(dir + "/" + png);
   return digest;
 }
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 #include "engine/particle_file.hpp"
+#include "engine/bend_turn_check.hpp"
+#include "engine/pipe_surface.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
 #include "systems/gas/gas_io.hpp"
@@ -189,6 +191,7 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     }
     pieces.push_back(spec);
   }
+  check_bend_turns(p, pieces);
   try {
     walls.pipe = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"),
                             p.vec3("geometry.inlet_axis"), pieces, wall_material);
@@ -229,7 +232,8 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     probe.station = p.real(key("station"));
     const double s = bend.s_end + probe.station * probes.diameter;
     if (s > pipe.total_length)
-      p.fail(key("station"), fmt::format("x/D = {:g} lies past the outlet ({:g} diameters after the bend)",
+      p.fail(key("station"), fmt::format("{:g} D lies past the outlet ({:g} diameters after the "
+                                         "bend)",
                                          probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
     const CentrelineFrame frame = centreline_at(pipe, s);
     probe.point = frame.point;
@@ -237,7 +241,7 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     probe.radial = bend.radial_out;
     probe.binormal = probe.axis.cross(probe.radial);
     probe.name = p.text(key("name"));
-    if (probe.name.empty()) probe.name = fmt::format("xD{:g}", probe.station);
+    if (probe.name.empty()) probe.name = fmt::format("sD{:g}", probe.station); // s/D after the bend
     probe.t_start = p.real(key("t_start"));
     probe.t_end = p.has(key("t_end")) ? p.real(key("t_end")) : 1e300;
     probe.bins = int(p.integer(key("bins")));
@@ -377,6 +381,14 @@ bool Simulation::advance_tick(bool sequential) {
   return info_.dem ? advance(info_.dem_steps_per_gas_step, sequential) : true;
 }
 
+ProgressStatus Simulation::progress_status() const {
+  ProgressStatus st;
+  if (info_.dem) st.particles = world_.get<ParticleState>().size();
+  if (info_.gas && !world_.get<GasMonitor>().pressure_drop.empty())
+    st.pressure_drop = world_.get<GasMonitor>().pressure_drop.back();
+  return st;
+}
+
 double Simulation::tick_seconds() const {
   return info_.gas ? world_.get<GasSolverSettings>().dt : world_.get<DemSettings>().dt;
 }
@@ -407,6 +419,8 @@ RunResult Simulation::run(const RunOptions& options) {
       snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
     }
     write_gas();
+    if (const auto& pipe = world_.get<Walls>().pipe)
+      write_pipe_surface(pipe_surface(*pipe), options.out_dir);
   }
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
@@ -433,17 +447,30 @@ RunResult Simulation::run(const RunOptions& options) {
         snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
       write_gas();
     }
-    progress.update(clock.time, k);
+    progress.update(clock.time, k, [&] { return progress_status(); });
   }
   progress.finish();
   result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
   result.simulated_time = clock.time;
   result.completed = result.failure.empty();
   result.summary = make_summary(*this, result, options);
+  const ProbeSet& probes = world_.get<ProbeSet>();
+  for (const auto& w : probe_window_warnings(probes, result.simulated_time))
+    result.summary["stability"]["warnings"].push_back(w);
   if (!options.out_dir.empty()) {
-    result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
-    if (options.plots && !world_.get<ProbeSet>().probes.empty())
-      plot_probes(options.out_dir, info_.name);
+    std::vector<std::string> files;
+    auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
+    wrote("summary.json");
+    if (snapshots && result.completed) wrote("particles.h5"), wrote("particles.xdmf");
+    if (info_.gas) {
+      wrote("gas.xdmf"), wrote("gas_grid.h5");
+      for (const auto& f : gas_series.files) wrote(f);
+    }
+    if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
+    result.summary["probes"] =
+        write_probe_outputs(probes, options.out_dir, info_.name, options.plots,
+                            result.simulated_time, files);
+    result.summary["files"] = files;
     if (result.completed && snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed
     write_json_atomically(options.out_dir + "/summary.json", result.summary);

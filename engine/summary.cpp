@@ -70,10 +70,9 @@ nlohmann::json particle_counts(const Simulation& sim) {
   }
   return j;
 }
-} // namespace
 
-nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
-                            const RunOptions& options) {
+nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
+                              const RunOptions& options) {
   using nlohmann::json;
   const World& w = sim.world();
   const auto& d = w.get<Diagnostics>();
@@ -163,6 +162,8 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
   }
   return json{{"scene", info.name},
               {"scene_file", info.file},
+              {"command", options.command_line},
+              {"overrides", options.overrides},
               {"model", info.model},
               {"status", result.completed ? "completed" : "failed"},
               {"threads", options.threads},
@@ -191,6 +192,15 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                           {"fraction_C", ts.fraction},
                           {"steps_per_collision", ts.steps_per_collision},
                           {"recommended_dt", ts.recommended_dt}}}};
+}
+
+} // namespace
+
+nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
+                            const RunOptions& options) {
+  nlohmann::json s = summary_fields(sim, result, options);
+  if (!sim.info().dem) s.erase("dt"); // "dt" is the DEM step: a gas-only run has none
+  return s;
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {
