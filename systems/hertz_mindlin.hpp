@@ -4,6 +4,7 @@
 #pragma once
 #include "components/materials.hpp"
 #include "components/vec3.hpp"
+#include <algorithm>
 #include <cmath>
 
 namespace elbow {
@@ -16,9 +17,9 @@ inline double hertz_stiffness(double effective_youngs, double effective_radius) 
 }
 
 struct ContactGeometry {
-  double overlap;      // delta_n > 0
-  Vec3 normal;         // unit, from j to i
-  Vec3 relative_velocity; // v_i - v_j at the contact point (incl. rotation)
+  double overlap;          // delta_n > 0
+  Vec3 normal;             // unit, from j to i
+  Vec3 relative_velocity;  // v_i - v_j at the contact point (incl. rotation)
   double effective_radius; // R*
   double effective_mass;   // m*
 };
@@ -36,7 +37,7 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
                                         Vec3& delta_t, double dt) {
   const Vec3& n = g.normal;
   const double sqrt_rd = std::sqrt(g.effective_radius * g.overlap);
-  const double normal_stiffness = 2.0 * c.effective_youngs * sqrt_rd;   // S_n
+  const double normal_stiffness = 2.0 * c.effective_youngs * sqrt_rd;    // S_n
   const double tangential_stiffness = 8.0 * c.effective_shear * sqrt_rd; // S_t
 
   const double vn = g.relative_velocity.dot(n);
@@ -45,7 +46,8 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
   // Normal: (4/3) E* sqrt(R*) delta^1.5 plus damping 2 sqrt(5/6) beta sqrt(S_n m*) v_n
   // (beta <= 0, so the damping opposes the normal relative velocity).
   const double spring_n = 4.0 / 3.0 * c.effective_youngs * sqrt_rd * g.overlap;
-  const double damp_n = damping_factor * c.beta * std::sqrt(normal_stiffness * g.effective_mass) * vn;
+  const double damp_n =
+      damping_factor * c.beta * std::sqrt(normal_stiffness * g.effective_mass) * vn;
   const double fn = spring_n + damp_n;
 
   // Tangential history: keep it in the tangent plane (preserving its length), then add v_t dt.
@@ -57,7 +59,9 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
 
   Vec3 ft = -tangential_stiffness * delta_t +
             damping_factor * c.beta * std::sqrt(tangential_stiffness * g.effective_mass) * vt;
-  const double cap = c.friction * std::abs(fn);
+  // Coulomb cap on the compressive part only: the damped contact ends in tension, which
+  // presses nothing together and so carries no friction (DESIGN 2).
+  const double cap = c.friction * std::max(fn, 0.0);
   const double ft_norm = ft.norm();
   if (ft_norm > cap) {
     // Coulomb: scale to the cap and reset delta_t so the spring alone gives it.
@@ -67,14 +71,14 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
   return {fn * n + ft, ft, fn};
 }
 
-// Magnitude mu_r |F_n| of the constant directional torque per unit lever (EDEM rolling
+// Magnitude mu_r max(F_n, 0) of the constant directional torque per unit lever (EDEM rolling
 // friction), capped at what stops the relative spin within one step: a constant torque
 // would otherwise flip a tiny spin back and forth every step. `spin_per_torque` is
 // dt * sum(R_k / I_k) over the bodies the torque acts on (one for a wall contact).
-inline double rolling_resistance(double rolling_friction, double normal_force,
-                                 double relative_spin, double spin_per_torque) {
+inline double rolling_resistance(double rolling_friction, double normal_force, double relative_spin,
+                                 double spin_per_torque) {
   if (rolling_friction == 0.0 || relative_spin == 0.0) return 0.0;
-  return std::min(rolling_friction * std::abs(normal_force), relative_spin / spin_per_torque);
+  return std::min(rolling_friction * std::max(normal_force, 0.0), relative_spin / spin_per_torque);
 }
 
 // Rolling torque on body i: T_i = -k R_i w_rel/|w_rel| (k from rolling_resistance).

@@ -82,8 +82,10 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     const double damp_t = damping * shear_ratio * std::sqrt(sn * m_eff);
     double ftx = -st * px + damp_t * vtx, fty = -st * py + damp_t * vty,
            ftz = -st * pz + damp_t * vtz;
-    // Coulomb: scale to mu |F_n| and reset delta_t so that the spring alone gives it.
-    const double cap = mu * std::abs(f_n);
+    // Coulomb: scale to mu max(F_n, 0) (a tensile contact carries no friction) and reset
+    // delta_t so that the spring alone gives it.
+    const double compression = std::max(f_n, 0.0);
+    const double cap = mu * compression;
     const double ft_sq = ftx * ftx + fty * fty + ftz * ftz;
     const bool slides = ft_sq > cap * cap;
     const double scale = slides ? cap / std::sqrt(ft_sq) : 1.0;
@@ -96,7 +98,7 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     const double wrx = b.wax[k] - b.wbx[k], wry = b.way[k] - b.wby[k], wrz = b.waz[k] - b.wbz[k];
     const double spin = std::sqrt(wrx * wrx + wry * wry + wrz * wrz);
     const double spin_per_torque = dt * (b.ra[k] / b.ia[k] + b.rb[k] / b.ib[k]);
-    const double roll = std::min(mu_r * std::abs(f_n), spin / spin_per_torque);
+    const double roll = std::min(mu_r * compression, spin / spin_per_torque);
     const double roll_per_spin = spin > 0.0 && mu_r != 0.0 ? roll / spin : 0.0;
     // Torque on i: l_i x F_t plus rolling.
     const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;

@@ -85,7 +85,7 @@ TEST_CASE("pair kernel: the same contact law as the scalar Hertz-Mindlin kernel"
   const PairConstants c = paper_pair();
   const double dt = 5e-6;
   std::mt19937_64 rng(7);
-  std::size_t sliding = 0, spinning = 0;
+  std::size_t sliding = 0, spinning = 0, tensile = 0;
   for (int trial = 0; trial < 50; ++trial) {
     PairBlock b;
     random_block(rng, b);
@@ -106,13 +106,15 @@ TEST_CASE("pair kernel: the same contact law as the scalar Hertz-Mindlin kernel"
       CHECK(relative(Vec3(b.tx[k], b.ty[k], b.tz[k]), ref.delta_t) < 1e-10);
       const Vec3 ft = Vec3(b.fx[k], b.fy[k], b.fz[k]) -
                       b.fn[k] * Vec3(in.dx[k], in.dy[k], in.dz[k]).normalized();
-      sliding += ft.norm() >= c.friction * std::abs(b.fn[k]) * (1 - 1e-9);
+      sliding += b.fn[k] > 0.0 && ft.norm() >= c.friction * b.fn[k] * (1 - 1e-9);
+      tensile += b.fn[k] < 0.0; // no friction at all: the cap is mu max(F_n, 0)
       spinning +=
           Vec3(in.wax[k] - in.wbx[k], in.way[k] - in.wby[k], in.waz[k] - in.wbz[k]).norm() > 0;
     }
   }
   CHECK(sliding > 100);  // the Coulomb branch was exercised
   CHECK(spinning > 100); // and rolling friction (relative spin)
+  CHECK(tensile > 100);  // and contacts in tension (separating faster than the spring pushes)
 }
 
 TEST_CASE("pair kernel: the (j, i) entry is the exact mirror of the (i, j) entry") {

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// Gas-particle force laws (DESIGN 3, docs/coupling.md): pure functions of scalars and
+// vectors. Each drag law is written as f_drag = beta (u - v), with beta >= 0 the drag
+// coefficient in kg/s (what a point-implicit gas step puts on its diagonal), evaluated
+// through C_D Re so that it stays finite at zero slip.
+#pragma once
+#include "components/vec3.hpp"
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace elbow {
+
+enum class DragLaw : std::uint8_t {
+  schiller_naumann, // C_D of DESIGN 3 with the 0.44 plateau above Re = 1000
+  di_felice,        // Di Felice (1994): Dallavalle C_D times the voidage function eps^(2-chi)
+};
+
+struct GasProperties {
+  double density = 1.225;    // rho_g, kg/m^3
+  double viscosity = 1.8e-5; // mu_g, Pa s
+};
+
+// Particle Reynolds number Re = eps_g rho_g d |u - v| / mu_g (eps_g = 1 in the simplified model).
+inline double particle_reynolds(const GasProperties& gas, double diameter, double eps_g,
+                                double slip_speed) {
+  return eps_g * gas.density * diameter * slip_speed / gas.viscosity;
+}
+
+// C_D Re of Schiller-Naumann as DESIGN 3 states it: 24 (Re <= 0.5), 24 (1 + 0.15 Re^0.687)
+// (0.5 < Re <= 1000), 0.44 Re (Re > 1000).
+inline double schiller_naumann_cd_re(double re) {
+  if (re <= 0.5) return 24.0;
+  if (re <= 1000.0) return 24.0 * (1.0 + 0.15 * std::pow(re, 0.687));
+  return 0.44 * re;
+}
+
+// Di Felice: C_D Re = (0.63 sqrt(Re) + 4.8)^2 (Dallavalle) and the exponent
+// chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2) of the voidage function eps^(2 - chi)
+// (Di Felice 1994, as in Zhou et al. 2010).
+inline double di_felice_cd_re(double re) {
+  const double a = 0.63 * std::sqrt(re) + 4.8;
+  return a * a;
+}
+inline double di_felice_chi(double re) {
+  if (!(re > 0.0)) return 3.7;
+  const double l = 1.5 - std::log10(re);
+  return 3.7 - 0.65 * std::exp(-0.5 * l * l);
+}
+
+// Drag coefficient beta (kg/s) of a sphere of diameter d with slip speed |u - v| in gas of
+// volume fraction eps_g: f_drag = beta (u - v). From f = 1/2 C_D rho_g A |u - v| (u - v),
+// A = pi d^2 / 4, and C_D = (C_D Re) / Re with Re = eps_g rho_g d |u - v| / mu_g:
+// beta = (C_D Re) A mu_g / (2 eps_g d) (times eps^(2 - chi) for Di Felice).
+inline double drag_coefficient(DragLaw law, const GasProperties& gas, double diameter,
+                               double eps_g, double slip_speed) {
+  const double re = particle_reynolds(gas, diameter, eps_g, slip_speed);
+  const double area = 0.25 * std::numbers::pi * diameter * diameter;
+  const double stokes_like = area * gas.viscosity / (2.0 * eps_g * diameter);
+  if (law == DragLaw::di_felice)
+    return di_felice_cd_re(re) * stokes_like * std::pow(eps_g, 2.0 - di_felice_chi(re));
+  return schiller_naumann_cd_re(re) * stokes_like;
+}
+
+// Drag force on the particle, f_drag = beta (u - v).
+inline Vec3 drag_force(DragLaw law, const GasProperties& gas, double diameter, double eps_g,
+                       const Vec3& slip) {
+  return drag_coefficient(law, gas, diameter, eps_g, slip.norm()) * slip;
+}
+
+// Pressure-gradient (buoyancy) force f_B = -V_p grad p (DESIGN 3).
+inline Vec3 pressure_gradient_force(double radius, const Vec3& grad_p) {
+  const double volume = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  return -volume * grad_p;
+}
+
+} // namespace elbow
