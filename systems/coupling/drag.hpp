@@ -52,8 +52,8 @@ inline double di_felice_chi(double re) {
 // volume fraction eps_g: f_drag = beta (u - v). From f = 1/2 C_D rho_g A |u - v| (u - v),
 // A = pi d^2 / 4, and C_D = (C_D Re) / Re with Re = eps_g rho_g d |u - v| / mu_g:
 // beta = (C_D Re) A mu_g / (2 eps_g d) (times eps^(2 - chi) for Di Felice).
-inline double drag_coefficient(DragLaw law, const GasProperties& gas, double diameter,
-                               double eps_g, double slip_speed) {
+inline double drag_coefficient(DragLaw law, const GasProperties& gas, double diameter, double eps_g,
+                               double slip_speed) {
   const double re = particle_reynolds(gas, diameter, eps_g, slip_speed);
   const double area = 0.25 * std::numbers::pi * diameter * diameter;
   const double stokes_like = area * gas.viscosity / (2.0 * eps_g * diameter);

@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+#include "systems/coupling/interpolation.hpp"
+#include "systems/coupling/kernel.hpp"
+#include "systems/parallel.hpp"
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace elbow {
+namespace {
+
+constexpr double kappa = 0.41, log_law_e = 9.8, linear_law_top = 11.225; // as the gas solver
+
+inline int lattice_index(const FluidGrid& g, int axis, int i) {
+  if (axis == g.periodic_axis) return (i % g.dims[axis] + g.dims[axis]) % g.dims[axis];
+  return i >= 0 && i < g.dims[axis] ? i : -1;
+}
+
+inline std::int32_t cell_at(const FluidGrid& g, int i, int j, int k) {
+  return g.dense[std::size_t(i) +
+                 std::size_t(g.dims[0]) * (std::size_t(j) + std::size_t(g.dims[1]) * k)];
+}
+
+// The stored cell containing x, -1 if none.
+std::int32_t containing_cell(const FluidGrid& g, const Vec3& x) {
+  int idx[3];
+  for (int a = 0; a < 3; ++a) {
+    idx[a] = lattice_index(g, a, int(std::floor((x[a] - g.origin[a]) / g.h)));
+    if (idx[a] < 0) return -1;
+  }
+  return cell_at(g, idx[0], idx[1], idx[2]);
+}
+
+template <class Body>
+void particle_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
+  if (n < serial_below) {
+    if (n > 0) body(std::size_t(0), n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
+// Interpolates all three components of a face field at x; counts missing components.
+Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
+                       std::uint64_t& missing) {
+  Vec3 out = Vec3::Zero();
+  const std::vector<double>* comp[3] = {&face.x, &face.y, &face.z};
+  for (int a = 0; a < 3; ++a) {
+    double v = 0.0;
+    if (!interpolate_face_component(g, a, *comp[a], x, v)) ++missing, v = 0.0;
+    out[a] = v;
+  }
+  return out;
+}
+
+} // namespace
+
+double wall_law_speed(double y, double u_tau, double nu) {
+  const double y_plus = y * u_tau / nu;
+  const double u_plus = y_plus < linear_law_top ? y_plus : std::log(log_law_e * y_plus) / kappa;
+  return u_tau * u_plus;
+}
+
+bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<double>& face,
+                                const Vec3& x, double& value) {
+  SplineWeights s[3];
+  for (int b = 0; b < 3; ++b)
+    s[b] = quadratic_bspline((x[b] - g.origin[b]) / g.h - (b == a ? 0.0 : 0.5));
+  const std::vector<std::uint8_t>& usable = g.usable[a];
+  double num = 0.0, den = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const int kk = lattice_index(g, 2, s[2].first + c);
+    if (kk < 0) continue;
+    for (int b = 0; b < 3; ++b) {
+      const int jj = lattice_index(g, 1, s[1].first + b);
+      if (jj < 0) continue;
+      const double wyz = s[1].w[b] * s[2].w[c];
+      for (int i = 0; i < 3; ++i) {
+        const int ii = lattice_index(g, 0, s[0].first + i);
+        if (ii < 0) continue;
+        const std::int32_t q = cell_at(g, ii, jj, kk);
+        if (q < 0 || !usable[q]) continue;
+        const double w = s[0].w[i] * wyz;
+        num += w * face[q];
+        den += w;
+      }
+    }
+  }
+  if (!(den > 0.0)) return false;
+  value = num / den;
+  return true;
+}
+
+InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
+                                             const Vec3Array& u, const std::vector<double>& u_tau,
+                                             double nu, const Vec3Array& position,
+                                             Vec3Array& gas_velocity, std::size_t serial_below) {
+  const std::size_t n = position.size();
+  gas_velocity.resize(n);
+  std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
+  // A particle can be within h of the wall only if its cell centre is within
+  // h + (sqrt(3)/2) h of it: the exact wall query runs only there.
+  const double screen = (1.0 + 0.5 * std::sqrt(3.0)) * g.h;
+  particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
+    std::uint64_t wall_n = 0, no_tau_n = 0, missing_n = 0;
+    for (std::size_t p = begin; p < end; ++p) {
+      const Vec3 x = position.get(p);
+      Vec3 v = interpolate_faces(g, u, x, missing_n);
+      const std::int32_t q = containing_cell(g, x);
+      PipeWallPoint w;
+      if ((q < 0 || g.wall_distance[q] < screen) && pipe_wall_query_within(pipe, x, g.h, w)) {
+        const double y = -w.signed_distance;
+        if (y > 0.0 && y < g.h) {
+          double ut = q >= 0 ? u_tau[q] : 0.0;
+          if (!(ut > 0.0) && q >= 0) { // the neighbour towards the wall (-normal)
+            int axis = 0;
+            for (int b = 1; b < 3; ++b)
+              if (std::abs(w.normal[b]) > std::abs(w.normal[axis])) axis = b;
+            const std::int32_t r = g.nb[w.normal[axis] > 0 ? dir_minus(axis) : dir_plus(axis)][q];
+            ut = r >= 0 ? u_tau[r] : 0.0;
+          }
+          if (ut > 0.0) {
+            const Vec3& nrm = w.normal;
+            const double normal_part = v.dot(nrm);
+            const Vec3 along = v - normal_part * nrm;
+            const double speed = along.norm();
+            v = (y / g.h) * normal_part * nrm;
+            if (speed > 0.0) v += (wall_law_speed(y, ut, nu) / speed) * along;
+            ++wall_n;
+          } else {
+            ++no_tau_n;
+          }
+        }
+      }
+      gas_velocity.set(p, v);
+    }
+    wall.fetch_add(wall_n, std::memory_order_relaxed);
+    no_tau.fetch_add(no_tau_n, std::memory_order_relaxed);
+    missing.fetch_add(missing_n, std::memory_order_relaxed);
+  });
+  return {wall.load(), no_tau.load(), missing.load()};
+}
+
+void face_pressure_gradient(const FluidGrid& g, const std::vector<double>& p, Vec3Array& grad) {
+  grad.assign(g.n_cells);
+  std::vector<double>* comp[3] = {&grad.x, &grad.y, &grad.z};
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t c = 0; c < g.n_cells; ++c) {
+      const std::int32_t m = g.nb[dir_minus(a)][c];
+      (*comp[a])[c] = g.usable[a][c] && m >= 0 ? (p[c] - p[m]) / g.h : 0.0;
+    }
+}
+
+InterpolationReport interpolate_face_field(const FluidGrid& g, const Vec3Array& face,
+                                           const Vec3Array& position, Vec3Array& out,
+                                           std::size_t serial_below) {
+  const std::size_t n = position.size();
+  out.resize(n);
+  std::atomic<std::uint64_t> missing{0};
+  particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
+    std::uint64_t missing_n = 0;
+    for (std::size_t p = begin; p < end; ++p)
+      out.set(p, interpolate_faces(g, face, position.get(p), missing_n));
+    missing.fetch_add(missing_n, std::memory_order_relaxed);
+  });
+  InterpolationReport r;
+  r.no_fluid_face = missing.load();
+  return r;
+}
+
+} // namespace elbow

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// Gas quantities at the particles with the coupling kernel (docs/coupling.md): each
+// velocity component from its own face lattice, from the usable faces only (open and
+// centred in the fluid; never a face in the wall, never a closed face counted as zero),
+// and inside the first cell off the wall the wall function's profile at the particle's
+// exact wall distance. Pure functions of the static grid and plain field arrays.
+#pragma once
+#include "components/fluid_cells.hpp"
+#include "components/pipe_geometry.hpp"
+#include "components/vec3.hpp"
+#include <cstdint>
+#include <vector>
+
+namespace elbow {
+
+// Law of the wall of the gas solver's wall function: u+ = y+ below y+ = 11.225, else
+// u+ = ln(9.8 y+) / 0.41, with y+ = y u_tau / nu. Returns u_tau u+ (m/s).
+double wall_law_speed(double wall_distance, double u_tau, double kinematic_viscosity);
+
+struct InterpolationReport {
+  std::uint64_t wall_function = 0;        // particles that got the wall-law profile
+  std::uint64_t no_friction_velocity = 0; // within a cell of the wall, but no u_tau there
+  std::uint64_t no_fluid_face = 0;        // components with no usable face in reach (set 0)
+};
+
+// Component a of a face field (values on the cells' minus faces normal to a) at x: the
+// kernel-weighted mean over the usable faces, sum w_f u_f / sum w_f. False when no usable
+// face is in reach (value left alone).
+bool interpolate_face_component(const FluidGrid& grid, int a, const std::vector<double>& face,
+                                const Vec3& x, double& value);
+
+// Gas velocity at every particle position (see above). y < h counts as the first cell off
+// the wall: there the wall-parallel part of the interpolated velocity gets the wall-law
+// speed at y with the u_tau of the particle's cell (or of its neighbour towards the wall),
+// and the wall-normal part is scaled by y / h. Particle loops run in parallel from
+// `serial_below` particles; each particle writes only its own slot.
+InterpolationReport interpolate_gas_velocity(const FluidGrid& grid, const PipeSystem& pipe,
+                                             const Vec3Array& u, const std::vector<double>& u_tau,
+                                             double kinematic_viscosity, const Vec3Array& position,
+                                             Vec3Array& gas_velocity,
+                                             std::size_t serial_below = 8192);
+
+// The pressure gradient on each usable face, (p_c - p_m) / h between the face's two cells
+// (the gradient the gas momentum equation uses), 0 on the others.
+void face_pressure_gradient(const FluidGrid& grid, const std::vector<double>& p, Vec3Array& grad);
+
+// A face field (e.g. the face pressure gradient) at every particle position, usable faces
+// only, no wall function.
+InterpolationReport interpolate_face_field(const FluidGrid& grid, const Vec3Array& face,
+                                           const Vec3Array& position, Vec3Array& out,
+                                           std::size_t serial_below = 8192);
+
+} // namespace elbow

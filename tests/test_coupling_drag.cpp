@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: MIT
+// Gas-particle force laws (systems/coupling/drag.hpp) against independent numbers: the
+// drag coefficients by hand, the terminal velocity of a falling sphere found by bisection
+// on the closed-form law and reached by integrating the particle ODE with the library's
+// drag function, and the start-up of a particle at rest in a uniform stream.
+#include "systems/coupling/drag.hpp"
+#include <cmath>
+#include <doctest/doctest.h>
+#include <functional>
+
+using namespace elbow;
+
+namespace {
+
+constexpr double g = 9.81, rho_p = 1123.0;
+const GasProperties air{1.225, 1.8e-5};
+
+double mass(double d) {
+  return rho_p * M_PI * d * d * d / 6.0;
+}
+
+// The drag force magnitude written from DESIGN 3 directly, as C_D (not C_D Re):
+// 1/2 C_D rho_g (pi d^2 / 4) w^2, Re = eps rho_g d w / mu_g.
+double schiller_naumann_closed_form(double d, double eps, double w) {
+  const double re = eps * air.density * d * w / air.viscosity;
+  const double cd = re <= 0.5    ? 24.0 / re
+                    : re <= 1000 ? 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687))
+                                 : 0.44;
+  return 0.5 * cd * air.density * M_PI * d * d / 4.0 * w * w;
+}
+
+// Di Felice at eps = 1 (voidage function 1): C_D = (0.63 + 4.8 / sqrt(Re))^2.
+double di_felice_closed_form_eps1(double d, double w) {
+  const double re = air.density * d * w / air.viscosity;
+  const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+  return 0.5 * cd * air.density * M_PI * d * d / 4.0 * w * w;
+}
+
+// v with m g = drag(v), by bisection on [0, 100] m/s (drag grows with v).
+double terminal_by_bisection(const std::function<double(double)>& drag, double m) {
+  double lo = 0.0, hi = 100.0;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (drag(mid) < m * g ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// dv/dt = g - f(v)/m for a particle falling (v downward, positive) through still air, with
+// the library's drag_force (slip u - v = -v), RK4.
+double fall(DragLaw law, double d, double t_end, double dt) {
+  const double m = mass(d);
+  auto accel = [&](double v) {
+    const Vec3 f = drag_force(law, air, d, 1.0, Vec3(0, 0, v)); // gas at rest, particle at -v
+    return g - f.z() / m;
+  };
+  double v = 0.0;
+  for (double t = 0; t < t_end; t += dt) {
+    const double k1 = accel(v), k2 = accel(v + 0.5 * dt * k1), k3 = accel(v + 0.5 * dt * k2),
+                 k4 = accel(v + dt * k3);
+    v += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return v;
+}
+
+} // namespace
+
+TEST_CASE("Schiller-Naumann drag coefficient in its three ranges, by hand") {
+  // C_D = (C_D Re) / Re. Hand values: 24/0.3 = 80; 24/100 (1 + 0.15 * 100^0.687) with
+  // 100^0.687 = 23.6592 -> 1.09173; 0.44 above Re = 1000.
+  CHECK(schiller_naumann_cd_re(0.3) / 0.3 == doctest::Approx(80.0).epsilon(1e-14));
+  CHECK(schiller_naumann_cd_re(100.0) / 100.0 == doctest::Approx(1.091732).epsilon(1e-6));
+  CHECK(schiller_naumann_cd_re(2000.0) / 2000.0 == doctest::Approx(0.44).epsilon(1e-14));
+  // Re uses eps_g: at eps = 0.5 the same slip has half the Reynolds number.
+  const double d = 3e-3, w = 2.0;
+  const double re1 = particle_reynolds(air, d, 1.0, w);
+  CHECK(re1 == doctest::Approx(1.225 * 3e-3 * 2.0 / 1.8e-5).epsilon(1e-14));
+  CHECK(particle_reynolds(air, d, 0.5, w) == doctest::Approx(0.5 * re1).epsilon(1e-14));
+  CHECK(drag_coefficient(DragLaw::schiller_naumann, air, d, 0.5, w) * w ==
+        doctest::Approx(schiller_naumann_closed_form(d, 0.5, w)).epsilon(1e-12));
+  // Zero slip: finite coefficient (Stokes 3 pi mu d / eps), zero force.
+  CHECK(drag_coefficient(DragLaw::schiller_naumann, air, d, 1.0, 0.0) ==
+        doctest::Approx(3.0 * M_PI * air.viscosity * d).epsilon(1e-14));
+  CHECK(drag_force(DragLaw::schiller_naumann, air, d, 1.0, Vec3::Zero()) == Vec3::Zero());
+}
+
+TEST_CASE("Di Felice drag: Dallavalle C_D and the voidage function eps^(2 - chi)") {
+  // chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2): at Re = 10^1.5 the exponent is 3.05.
+  const double re = std::pow(10.0, 1.5);
+  CHECK(di_felice_chi(re) == doctest::Approx(3.05).epsilon(1e-14));
+  const double d = 3e-3, w = re * air.viscosity / (air.density * d); // Re at eps = 1
+  const double beta1 = drag_coefficient(DragLaw::di_felice, air, d, 1.0, w);
+  CHECK(beta1 * w == doctest::Approx(di_felice_closed_form_eps1(d, w)).epsilon(1e-12));
+  // At eps = 0.6, by hand: Re' = 0.6 Re, C_D (Re') from Dallavalle, times 0.6^(2 - chi(Re')).
+  const double rp = 0.6 * re, cd = std::pow(0.63 + 4.8 / std::sqrt(rp), 2);
+  const double chi = 3.7 - 0.65 * std::exp(-0.5 * std::pow(1.5 - std::log10(rp), 2));
+  const double f = 0.5 * cd * air.density * M_PI * d * d / 4.0 * w * w * std::pow(0.6, 2.0 - chi);
+  CHECK(drag_coefficient(DragLaw::di_felice, air, d, 0.6, w) * w ==
+        doctest::Approx(f).epsilon(1e-12));
+}
+
+TEST_CASE("a 3 mm, 1123 kg/m^3 sphere falling through still air reaches the drag law's terminal "
+          "velocity") {
+  // Terminal velocity from m g = drag(v) by bisection on the closed-form law (~9 m/s,
+  // Re ~ 1800: the 0.44 plateau), and reached by integrating dv/dt = g - f(v)/m with the
+  // library's drag function for 10 s (~11 relaxation times v_t / g: tanh(11) = 1 - 5e-10).
+  // The issue asks for 1 %; both sides are exact to ~1e-9, so 1e-6 is checked. A 0.5 mm
+  // sphere (Re ~ 120, the intermediate range) and the Di Felice law at eps = 1 likewise.
+  struct Case {
+    DragLaw law;
+    double d;
+    std::function<double(double)> closed_form;
+  };
+  const Case cases[] = {
+      {DragLaw::schiller_naumann, 3e-3,
+       [](double v) { return schiller_naumann_closed_form(3e-3, 1.0, v); }},
+      {DragLaw::schiller_naumann, 0.5e-3,
+       [](double v) { return schiller_naumann_closed_form(0.5e-3, 1.0, v); }},
+      {DragLaw::di_felice, 3e-3, [](double v) { return di_felice_closed_form_eps1(3e-3, v); }},
+  };
+  for (const Case& c : cases) {
+    const double v_t = terminal_by_bisection(c.closed_form, mass(c.d));
+    const double v = fall(c.law, c.d, 10.0, 1e-3);
+    CHECK(v == doctest::Approx(v_t).epsilon(1e-6));
+  }
+  const double v3 = terminal_by_bisection(cases[0].closed_form, mass(3e-3));
+  CHECK(v3 ==
+        doctest::Approx(std::sqrt(4.0 * g * 3e-3 * rho_p / (3.0 * 0.44 * 1.225))).epsilon(1e-9));
+  CHECK(particle_reynolds(air, 3e-3, 1.0, v3) > 1000.0); // on the plateau, as stated
+  CHECK(particle_reynolds(air, 0.5e-3, 1.0,
+                          terminal_by_bisection(cases[1].closed_form, mass(0.5e-3))) < 1000.0);
+}
+
+TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law predicts") {
+  // Initial acceleration a0 = drag(U) / m from the closed form; the velocity after 50 ms
+  // against an RK4 integration of dv/dt = drag(U - v)/m with the closed-form law at a
+  // 1e-6 s step, while the library's drag_force is stepped like the DEM (symplectic
+  // Euler at 5e-6 s, first order: ~5e-6 relative over 50 ms, checked at 1e-4).
+  const double d = 2.8e-3, U = 11.9, m = mass(d);
+  const Vec3 stream(U, 0, 0);
+  for (double eps : {1.0, 0.7}) {
+    const Vec3 f0 = drag_force(DragLaw::schiller_naumann, air, d, eps, stream);
+    CHECK(f0.x() / m ==
+          doctest::Approx(schiller_naumann_closed_form(d, eps, U) / m).epsilon(1e-12));
+    CHECK(f0.y() == 0.0);
+    double v_ref = 0.0;
+    const double h = 1e-6;
+    for (int k = 0; k < 50000; ++k) {
+      auto a = [&](double v) { return schiller_naumann_closed_form(d, eps, U - v) / m; };
+      const double k1 = a(v_ref), k2 = a(v_ref + 0.5 * h * k1), k3 = a(v_ref + 0.5 * h * k2),
+                   k4 = a(v_ref + h * k3);
+      v_ref += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    Vec3 v = Vec3::Zero();
+    for (int k = 0; k < 10000; ++k)
+      v += 5e-6 / m * drag_force(DragLaw::schiller_naumann, air, d, eps, stream - v);
+    CHECK(v.x() == doctest::Approx(v_ref).epsilon(1e-4));
+    CHECK(v_ref > 0.1 * f0.x() / m * 0.05); // it did accelerate (a sizeable part of a0 t)
+  }
+}
+
+TEST_CASE("pressure-gradient force is -V_p grad p") {
+  // Hydrostatic air, grad p = rho_g g (downward g): f_B = rho_g V_p g upward (buoyancy).
+  const double r = 1.5e-3, volume = 4.0 / 3.0 * M_PI * r * r * r;
+  const Vec3 f = pressure_gradient_force(r, Vec3(0, 0, -1.225 * 9.81));
+  CHECK(f.z() == doctest::Approx(1.225 * 9.81 * volume).epsilon(1e-14));
+  CHECK(f.x() == 0.0);
+}
