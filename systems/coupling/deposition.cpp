@@ -42,17 +42,19 @@ std::uint32_t particle_stencil(const FluidGrid& g, const CellStencils& st, const
             g.dense[std::size_t(ii) +
                     std::size_t(g.dims[0]) * (std::size_t(jj) + std::size_t(g.dims[1]) * kk)];
         if (q < 0 || std::size_t(q) >= g.n_fluid || !(g.volume_fraction[q] > 0.0)) continue;
-        const double w = s[0].w[a] * s[1].w[b] * s[2].w[c] * g.volume_fraction[q];
+        const double w = s[0].w[a] * s[1].w[b] * s[2].w[c];
         cell[k] = q;
         weight[k] = w;
-        sum += w;
+        sum += w * g.volume_fraction[q];
         ++k;
       }
     }
   }
   resolved = sum > 0.0;
+  // W_pc / V_c = (w_c phi_c / sum) / (phi_c h^3) = w_c / (sum h^3).
+  const double scale = resolved ? 1.0 / (sum * cell_volume) : 0.0;
   for (std::size_t e = 0; e < k; ++e)
-    weight[e] = weight[e] / sum / (g.volume_fraction[cell[e]] * cell_volume);
+    weight[e] *= scale;
   if (!resolved) k = 0;
   for (std::size_t e = k; e < width; ++e)
     cell[e] = -1, weight[e] = 0.0;

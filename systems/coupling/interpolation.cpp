@@ -41,14 +41,73 @@ void particle_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
                     [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
 }
 
+// The 4 x 4 x 4 block of stored cells that holds the 27-node stencils of all three face
+// lattices and of the cell-centre lattice at one position (one set of lookups for all).
+struct CellBlock {
+  int lo[3];
+  std::int32_t q[4][4][4]; // [k][j][i], -1 off the grid or not stored
+};
+
+// Spline weights of component a's face lattice along each axis at x.
+void face_weights(const FluidGrid& g, int a, const Vec3& x, SplineWeights s[3]) {
+  for (int b = 0; b < 3; ++b)
+    s[b] = quadratic_bspline((x[b] - g.origin[b]) / g.h - (b == a ? 0.0 : 0.5));
+}
+
+void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
+  for (int b = 0; b < 3; ++b) {
+    const double s = (x[b] - g.origin[b]) / g.h;
+    block.lo[b] = int(std::min(std::floor(s + 0.5), std::floor(s))) - 1;
+  }
+  for (int k = 0; k < 4; ++k) {
+    const int kk = lattice_index(g, 2, block.lo[2] + k);
+    for (int j = 0; j < 4; ++j) {
+      const int jj = lattice_index(g, 1, block.lo[1] + j);
+      for (int i = 0; i < 4; ++i) {
+        const int ii = lattice_index(g, 0, block.lo[0] + i);
+        block.q[k][j][i] = kk < 0 || jj < 0 || ii < 0 ? -1 : cell_at(g, ii, jj, kk);
+      }
+    }
+  }
+}
+
+// sum w_f u_f / sum w_f over the usable faces of component a's stencil.
+bool block_component(const FluidGrid& g, int a, const std::vector<double>& face, const Vec3& x,
+                     const CellBlock& block, double& value) {
+  SplineWeights s[3];
+  face_weights(g, a, x, s);
+  const int di = s[0].first - block.lo[0], dj = s[1].first - block.lo[1],
+            dk = s[2].first - block.lo[2];
+  const std::uint8_t* usable = g.usable[a].data();
+  const double* u = face.data();
+  double num = 0.0, den = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (int b = 0; b < 3; ++b) {
+      const double wyz = s[1].w[b] * s[2].w[c];
+      const std::int32_t* row = block.q[dk + c][dj + b] + di;
+      for (int i = 0; i < 3; ++i) {
+        const std::int32_t q = row[i];
+        if (q < 0 || !usable[q]) continue;
+        const double w = s[0].w[i] * wyz;
+        num += w * u[q];
+        den += w;
+      }
+    }
+  if (!(den > 0.0)) return false;
+  value = num / den;
+  return true;
+}
+
 // Interpolates all three components of a face field at x; counts missing components.
 Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
                        std::uint64_t& missing) {
+  CellBlock block;
+  gather_block(g, x, block);
   Vec3 out = Vec3::Zero();
   const std::vector<double>* comp[3] = {&face.x, &face.y, &face.z};
   for (int a = 0; a < 3; ++a) {
     double v = 0.0;
-    if (!interpolate_face_component(g, a, *comp[a], x, v)) ++missing, v = 0.0;
+    if (!block_component(g, a, *comp[a], x, block, v)) ++missing, v = 0.0;
     out[a] = v;
   }
   return out;
@@ -64,32 +123,9 @@ double wall_law_speed(double y, double u_tau, double nu) {
 
 bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<double>& face,
                                 const Vec3& x, double& value) {
-  SplineWeights s[3];
-  for (int b = 0; b < 3; ++b)
-    s[b] = quadratic_bspline((x[b] - g.origin[b]) / g.h - (b == a ? 0.0 : 0.5));
-  const std::vector<std::uint8_t>& usable = g.usable[a];
-  double num = 0.0, den = 0.0;
-  for (int c = 0; c < 3; ++c) {
-    const int kk = lattice_index(g, 2, s[2].first + c);
-    if (kk < 0) continue;
-    for (int b = 0; b < 3; ++b) {
-      const int jj = lattice_index(g, 1, s[1].first + b);
-      if (jj < 0) continue;
-      const double wyz = s[1].w[b] * s[2].w[c];
-      for (int i = 0; i < 3; ++i) {
-        const int ii = lattice_index(g, 0, s[0].first + i);
-        if (ii < 0) continue;
-        const std::int32_t q = cell_at(g, ii, jj, kk);
-        if (q < 0 || !usable[q]) continue;
-        const double w = s[0].w[i] * wyz;
-        num += w * face[q];
-        den += w;
-      }
-    }
-  }
-  if (!(den > 0.0)) return false;
-  value = num / den;
-  return true;
+  CellBlock block;
+  gather_block(g, x, block);
+  return block_component(g, a, face, x, block, value);
 }
 
 InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
@@ -99,9 +135,8 @@ InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSyste
   const std::size_t n = position.size();
   gas_velocity.resize(n);
   std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
-  // A particle can be within h of the wall only if its cell centre is within
-  // h + (sqrt(3)/2) h of it: the exact wall query runs only there.
-  const double screen = (1.0 + 0.5 * std::sqrt(3.0)) * g.h;
+  // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
+  // bound is below h does the exact wall query run.
   particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
     std::uint64_t wall_n = 0, no_tau_n = 0, missing_n = 0;
     for (std::size_t p = begin; p < end; ++p) {
@@ -109,7 +144,12 @@ InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSyste
       Vec3 v = interpolate_faces(g, u, x, missing_n);
       const std::int32_t q = containing_cell(g, x);
       PipeWallPoint w;
-      if ((q < 0 || g.wall_distance[q] < screen) && pipe_wall_query_within(pipe, x, g.h, w)) {
+      bool near = q < 0;
+      if (!near) {
+        const Vec3 centre = g.origin + g.h * Vec3(g.ci[q] + 0.5, g.cj[q] + 0.5, g.ck[q] + 0.5);
+        near = g.wall_distance[q] - (x - centre).norm() < g.h;
+      }
+      if (near && pipe_wall_query_within(pipe, x, g.h, w)) {
         const double y = -w.signed_distance;
         if (y > 0.0 && y < g.h) {
           double ut = q >= 0 ? u_tau[q] : 0.0;
