@@ -27,29 +27,32 @@ std::uint32_t particle_stencil(const FluidGrid& g, const CellStencils& st, const
   for (int a = 0; a < 3; ++a)
     s[a] = quadratic_bspline((x[a] - g.origin[a]) / g.h - 0.5);
   const double cell_volume = g.h * g.h * g.h;
+  // Dense offsets of the three planes along each axis (-1: off the grid).
+  std::int64_t off[3][3];
+  const std::int64_t stride[3] = {1, g.dims[0], std::int64_t(g.dims[0]) * g.dims[1]};
+  for (int b = 0; b < 3; ++b)
+    for (int i = 0; i < 3; ++i) {
+      const int l = lattice_index(g, b, s[b].first + i);
+      off[b][i] = l < 0 ? -1 : l * stride[b];
+    }
   std::size_t k = 0;
   double sum = 0;
-  for (int c = 0; c < 3; ++c) {
-    const int kk = lattice_index(g, 2, s[2].first + c);
-    if (kk < 0) continue;
+  for (int c = 0; c < 3; ++c)
     for (int b = 0; b < 3; ++b) {
-      const int jj = lattice_index(g, 1, s[1].first + b);
-      if (jj < 0) continue;
+      if (off[2][c] < 0 || off[1][b] < 0) continue;
+      const std::int64_t base = off[2][c] + off[1][b];
+      const double wyz = s[1].w[b] * s[2].w[c];
       for (int a = 0; a < 3; ++a) {
-        const int ii = lattice_index(g, 0, s[0].first + a);
-        if (ii < 0) continue;
-        const std::int32_t q =
-            g.dense[std::size_t(ii) +
-                    std::size_t(g.dims[0]) * (std::size_t(jj) + std::size_t(g.dims[1]) * kk)];
+        if (off[0][a] < 0) continue;
+        const std::int32_t q = g.dense[std::size_t(base + off[0][a])];
         if (q < 0 || std::size_t(q) >= g.n_fluid || !(g.volume_fraction[q] > 0.0)) continue;
-        const double w = s[0].w[a] * s[1].w[b] * s[2].w[c];
+        const double w = s[0].w[a] * wyz;
         cell[k] = q;
         weight[k] = w;
         sum += w * g.volume_fraction[q];
         ++k;
       }
     }
-  }
   resolved = sum > 0.0;
   // W_pc / V_c = (w_c phi_c / sum) / (phi_c h^3) = w_c / (sum h^3).
   const double scale = resolved ? 1.0 / (sum * cell_volume) : 0.0;

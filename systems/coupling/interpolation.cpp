@@ -55,20 +55,25 @@ void face_weights(const FluidGrid& g, int a, const Vec3& x, SplineWeights s[3]) 
 }
 
 void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
+  // Dense offsets of the four planes along each axis (-1: off the grid).
+  std::int64_t off[3][4];
+  const std::int64_t stride[3] = {1, g.dims[0], std::int64_t(g.dims[0]) * g.dims[1]};
   for (int b = 0; b < 3; ++b) {
     const double s = (x[b] - g.origin[b]) / g.h;
     block.lo[b] = int(std::min(std::floor(s + 0.5), std::floor(s))) - 1;
-  }
-  for (int k = 0; k < 4; ++k) {
-    const int kk = lattice_index(g, 2, block.lo[2] + k);
-    for (int j = 0; j < 4; ++j) {
-      const int jj = lattice_index(g, 1, block.lo[1] + j);
-      for (int i = 0; i < 4; ++i) {
-        const int ii = lattice_index(g, 0, block.lo[0] + i);
-        block.q[k][j][i] = kk < 0 || jj < 0 || ii < 0 ? -1 : cell_at(g, ii, jj, kk);
-      }
+    for (int k = 0; k < 4; ++k) {
+      const int i = lattice_index(g, b, block.lo[b] + k);
+      off[b][k] = i < 0 ? -1 : i * stride[b];
     }
   }
+  const std::int32_t* dense = g.dense.data();
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j) {
+      const bool plane = off[2][k] >= 0 && off[1][j] >= 0;
+      const std::int64_t base = off[2][k] + off[1][j];
+      for (int i = 0; i < 4; ++i)
+        block.q[k][j][i] = plane && off[0][i] >= 0 ? dense[base + off[0][i]] : -1;
+    }
 }
 
 // sum w_f u_f / sum w_f over the usable faces of component a's stencil.
@@ -80,18 +85,23 @@ bool block_component(const FluidGrid& g, int a, const std::vector<double>& face,
             dk = s[2].first - block.lo[2];
   const std::uint8_t* usable = g.usable[a].data();
   const double* u = face.data();
+  // Row by row (three nodes along x), so that the sums are short chains: 9 additions each
+  // instead of 27 in a row.
   double num = 0.0, den = 0.0;
   for (int c = 0; c < 3; ++c)
     for (int b = 0; b < 3; ++b) {
-      const double wyz = s[1].w[b] * s[2].w[c];
       const std::int32_t* row = block.q[dk + c][dj + b] + di;
+      double rn = 0.0, rd = 0.0;
       for (int i = 0; i < 3; ++i) {
         const std::int32_t q = row[i];
-        if (q < 0 || !usable[q]) continue;
-        const double w = s[0].w[i] * wyz;
-        num += w * u[q];
-        den += w;
+        const bool use = q >= 0 && usable[q];
+        const double w = use ? s[0].w[i] : 0.0;
+        rn += w * (use ? u[q] : 0.0);
+        rd += w;
       }
+      const double wyz = s[1].w[b] * s[2].w[c];
+      num += wyz * rn;
+      den += wyz * rd;
     }
   if (!(den > 0.0)) return false;
   value = num / den;
