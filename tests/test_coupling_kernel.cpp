@@ -203,7 +203,7 @@ TEST_CASE("a uniform gas field is interpolated exactly, from usable faces only")
   CHECK((w.get(0) - U).norm() < 1e-13 * U.norm());
 }
 
-TEST_CASE("a linear pressure field gives the exact gradient and f_B at the particle") {
+TEST_CASE("a linear pressure field gives the exact gradient at the particle") {
   // p = p0 + G . x on the cells: the face gradient (p_c - p_m)/h is G exactly on every usable
   // face, so the interpolated gradient is G anywhere in the pipe.
   const Bend& b = bend();
@@ -223,6 +223,16 @@ TEST_CASE("a linear pressure field gives the exact gradient and f_B at the parti
   for (std::size_t k = 0; k < x.size(); ++k)
     worst = std::max(worst, (at.get(k) - G).norm());
   CHECK(worst < 1e-9 * G.norm()); // differences of ~1e3 Pa over 5 mm: ~1e-11 relative round-off
+  // The one-pass form gives the same numbers bit for bit as the two separate calls.
+  Vec3Array u, v1, v2, at2;
+  u.assign(g.n_cells, 7.0);
+  const std::vector<double> u_tau(g.n_cells, 0.4);
+  interpolate_gas_velocity(g, b.pipe, u, u_tau, kNu, x, v1);
+  interpolate_gas_state(g, b.pipe, u, grad, u_tau, kNu, x, v2, at2);
+  CHECK(v1.x == v2.x);
+  CHECK(v1.z == v2.z);
+  CHECK(at.x == at2.x);
+  CHECK(at.y == at2.y);
 }
 
 TEST_CASE("inside the first cell off the wall the gas speed follows the wall law at the particle's "

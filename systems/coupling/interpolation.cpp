@@ -110,9 +110,7 @@ bool block_component(const FluidGrid& g, int a, const std::vector<double>& face,
 
 // Interpolates all three components of a face field at x; counts missing components.
 Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
-                       std::uint64_t& missing) {
-  CellBlock block;
-  gather_block(g, x, block);
+                       const CellBlock& block, std::uint64_t& missing) {
   Vec3 out = Vec3::Zero();
   const std::vector<double>* comp[3] = {&face.x, &face.y, &face.z};
   for (int a = 0; a < 3; ++a) {
@@ -138,12 +136,16 @@ bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<dou
   return block_component(g, a, face, x, block, value);
 }
 
-InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
-                                             const Vec3Array& u, const std::vector<double>& u_tau,
-                                             double nu, const Vec3Array& position,
-                                             Vec3Array& gas_velocity, std::size_t serial_below) {
+namespace {
+// The gas velocity at each particle and, when `second` is given, a second face field from
+// the same block of cell lookups.
+InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                                     const Vec3Array* second, const std::vector<double>& u_tau,
+                                     double nu, const Vec3Array& position, Vec3Array& gas_velocity,
+                                     Vec3Array* second_out, std::size_t serial_below) {
   const std::size_t n = position.size();
   gas_velocity.resize(n);
+  if (second_out) second_out->resize(n);
   std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
   // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
   // bound is below h does the exact wall query run.
@@ -151,7 +153,10 @@ InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSyste
     std::uint64_t wall_n = 0, no_tau_n = 0, missing_n = 0;
     for (std::size_t p = begin; p < end; ++p) {
       const Vec3 x = position.get(p);
-      Vec3 v = interpolate_faces(g, u, x, missing_n);
+      CellBlock block;
+      gather_block(g, x, block);
+      Vec3 v = interpolate_faces(g, u, x, block, missing_n);
+      if (second) second_out->set(p, interpolate_faces(g, *second, x, block, missing_n));
       const std::int32_t q = containing_cell(g, x);
       PipeWallPoint w;
       bool near = q < 0;
@@ -191,6 +196,24 @@ InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSyste
   });
   return {wall.load(), no_tau.load(), missing.load()};
 }
+} // namespace
+
+InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
+                                             const Vec3Array& u, const std::vector<double>& u_tau,
+                                             double nu, const Vec3Array& position,
+                                             Vec3Array& gas_velocity, std::size_t serial_below) {
+  return gas_at_particles(g, pipe, u, nullptr, u_tau, nu, position, gas_velocity, nullptr,
+                          serial_below);
+}
+
+InterpolationReport interpolate_gas_state(const FluidGrid& g, const PipeSystem& pipe,
+                                          const Vec3Array& u, const Vec3Array& face_grad_p,
+                                          const std::vector<double>& u_tau, double nu,
+                                          const Vec3Array& position, Vec3Array& gas_velocity,
+                                          Vec3Array& grad_p, std::size_t serial_below) {
+  return gas_at_particles(g, pipe, u, &face_grad_p, u_tau, nu, position, gas_velocity, &grad_p,
+                          serial_below);
+}
 
 void face_pressure_gradient(const FluidGrid& g, const std::vector<double>& p, Vec3Array& grad) {
   grad.assign(g.n_cells);
@@ -210,8 +233,11 @@ InterpolationReport interpolate_face_field(const FluidGrid& g, const Vec3Array& 
   std::atomic<std::uint64_t> missing{0};
   particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
     std::uint64_t missing_n = 0;
-    for (std::size_t p = begin; p < end; ++p)
-      out.set(p, interpolate_faces(g, face, position.get(p), missing_n));
+    for (std::size_t p = begin; p < end; ++p) {
+      CellBlock block;
+      gather_block(g, position.get(p), block);
+      out.set(p, interpolate_faces(g, face, position.get(p), block, missing_n));
+    }
     missing.fetch_add(missing_n, std::memory_order_relaxed);
   });
   InterpolationReport r;

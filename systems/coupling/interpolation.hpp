@@ -40,6 +40,16 @@ InterpolationReport interpolate_gas_velocity(const FluidGrid& grid, const PipeSy
                                              Vec3Array& gas_velocity,
                                              std::size_t serial_below = 8192);
 
+// Both at once, from one set of cell lookups per particle: the gas velocity as
+// interpolate_gas_velocity and a second face field (the face pressure gradient, for
+// f_B = -V_p grad p) as interpolate_face_field.
+InterpolationReport interpolate_gas_state(const FluidGrid& grid, const PipeSystem& pipe,
+                                          const Vec3Array& u, const Vec3Array& face_grad_p,
+                                          const std::vector<double>& u_tau,
+                                          double kinematic_viscosity, const Vec3Array& position,
+                                          Vec3Array& gas_velocity, Vec3Array& grad_p,
+                                          std::size_t serial_below = 8192);
+
 // The pressure gradient on each usable face, (p_c - p_m) / h between the face's two cells
 // (the gradient the gas momentum equation uses), 0 on the others.
 void face_pressure_gradient(const FluidGrid& grid, const std::vector<double>& p, Vec3Array& grad);
