@@ -114,6 +114,16 @@ TEST_CASE(
     deposited += b.grid.volume_fraction[c] * h3 * (1.0 - eps[c]);
   CHECK(deposited == doctest::Approx(particle_volume(r)).epsilon(1e-12));
   CHECK(-pipe_signed_distance(b.pipe, one.get(0)) == doctest::Approx(r).epsilon(1e-9));
+  // Particles off the grid (10 m away, or not finite) deposit nothing and are counted.
+  one.push_back(Vec3(10.0, -3.0, 1e12));
+  one.push_back(Vec3(std::nan(""), 0.0, 0.0));
+  build_cell_stencils(b.grid, one, st);
+  CHECK(st.unresolved == 2);
+  gas_volume_fraction(b.grid, st, {r, r, r}, 0.3, eps);
+  deposited = 0;
+  for (std::size_t c = 0; c < b.grid.n_fluid; ++c)
+    deposited += b.grid.volume_fraction[c] * h3 * (1.0 - eps[c]);
+  CHECK(deposited == doctest::Approx(particle_volume(r)).epsilon(1e-12));
 }
 
 TEST_CASE("eps_g is clamped at the floor and each clamp is counted") {
@@ -201,6 +211,12 @@ TEST_CASE("a uniform gas field is interpolated exactly, from usable faces only")
   Vec3Array w;
   interpolate_face_field(g, u, x, w);
   CHECK((w.get(0) - U).norm() < 1e-13 * U.norm());
+  // Off the grid (far away, or not finite): no face in reach, counted, set to zero.
+  Vec3Array lost;
+  lost.push_back(Vec3(50.0, 0.0, 0.0));
+  lost.push_back(Vec3(0.0, std::nan(""), 0.0));
+  CHECK(interpolate_face_field(g, u, lost, w).no_fluid_face == 6);
+  CHECK(w.get(1) == Vec3::Zero());
 }
 
 TEST_CASE("a linear pressure field gives the exact gradient at the particle") {

@@ -23,6 +23,12 @@ inline int lattice_index(const FluidGrid& g, int axis, int i) {
 // One particle's stencil; returns its group key.
 std::uint32_t particle_stencil(const FluidGrid& g, const CellStencils& st, const Vec3& x,
                                std::int32_t* cell, double* weight, bool& resolved) {
+  if (!x.allFinite()) { // left to the stability guard: no deposit
+    resolved = false;
+    std::fill(cell, cell + width, -1);
+    std::fill(weight, weight + width, 0.0);
+    return 0;
+  }
   SplineWeights s[3];
   for (int a = 0; a < 3; ++a)
     s[a] = quadratic_bspline((x[a] - g.origin[a]) / g.h - 0.5);
@@ -64,9 +70,11 @@ std::uint32_t particle_stencil(const FluidGrid& g, const CellStencils& st, const
   // Group: the slab(s) of the planes the kernel spans across the slab axis.
   const int L = st.slab_axis, first = s[L].first, last = first + 2;
   if (L == g.periodic_axis && (first < 0 || last >= g.dims[L])) return std::uint32_t(2 * st.slabs);
-  const int lo = std::max(first, 0), hi = std::min(last, g.dims[L] - 1);
-  const std::size_t slab = std::size_t(std::max(lo, 0) / CellStencils::slab_planes);
-  const bool crosses = std::size_t(std::max(hi, 0) / CellStencils::slab_planes) != slab;
+  // Clamped to the grid: a particle off the grid has an empty stencil, any group will do.
+  const int top = g.dims[L] - 1;
+  const int lo = std::clamp(first, 0, top), hi = std::clamp(last, 0, top);
+  const std::size_t slab = std::size_t(lo / CellStencils::slab_planes);
+  const bool crosses = std::size_t(hi / CellStencils::slab_planes) != slab;
   return std::uint32_t(crosses ? st.slabs + slab : slab);
 }
 

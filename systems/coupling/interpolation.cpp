@@ -60,7 +60,8 @@ void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
   const std::int64_t stride[3] = {1, g.dims[0], std::int64_t(g.dims[0]) * g.dims[1]};
   for (int b = 0; b < 3; ++b) {
     const double s = (x[b] - g.origin[b]) / g.h;
-    block.lo[b] = int(std::min(std::floor(s + 0.5), std::floor(s))) - 1;
+    // (clamped like quadratic_bspline: far off the grid, or not finite, gives no cell)
+    block.lo[b] = int(std::fmin(std::fmax(std::floor(s), -1e9), 1e9)) - 1;
     for (int k = 0; k < 4; ++k) {
       const int i = lattice_index(g, b, block.lo[b] + k);
       off[b][k] = i < 0 ? -1 : i * stride[b];

@@ -18,7 +18,8 @@ struct SplineWeights {
 };
 
 inline SplineWeights quadratic_bspline(double s) {
-  const double nearest = std::floor(s + 0.5);
+  // Clamped so that a position far off any grid still gives valid (far off) node indices.
+  const double nearest = std::fmin(std::fmax(std::floor(s + 0.5), -1e9), 1e9);
   const double r = s - nearest;
   SplineWeights out;
   out.first = std::int32_t(nearest) - 1;
