@@ -32,17 +32,9 @@ struct WallContacts {
   static constexpr std::uint8_t outside_pipe = 2; // outside the pipe by more than the radius
   static constexpr std::uint8_t pipe_query_skipped = 4; // inside its clearance: no query
 
+  // Rows are added, removed and reordered with the particles (components/particle_rows.hpp,
+  // which also holds the value of a new row).
   std::size_t particles() const { return max_overlap.size(); }
-  void resize(std::size_t n) {
-    wall.resize(n * slots, -1);
-    side.resize(n * slots, 0);
-    tangential.resize(n * slots);
-    normal_force.resize(n * slots, 0.0);
-    max_overlap.resize(n, -1e300);
-    flags.resize(n, 0);
-    clearance.resize(n, -1.0);
-    clearance_origin.resize(n);
-  }
 };
 
 // Verlet neighbour list with the contact history of each pair, stored as a full list: each
@@ -86,14 +78,5 @@ struct NeighbourList {
     std::vector<double> overlap;
   } scratch;
 };
-
-} // namespace elbow
-
-namespace elbow {
-
-// Keeps the rows of the particles whose flag is 0.
-void compact_wall_contacts(WallContacts& c, const std::vector<char>& particle_remove_flag);
-// Puts particle slot order[k]'s rows into slot k.
-void permute_wall_contacts(WallContacts& c, const std::vector<std::uint32_t>& order);
 
 } // namespace elbow

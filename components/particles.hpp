@@ -18,9 +18,9 @@ struct ParticleState {
 
 // Per-particle constants (spheres).
 struct ParticleProperties {
-  std::vector<double> radius;      // m
-  std::vector<double> mass;        // kg
-  std::vector<double> inertia;     // kg m^2, 2/5 m R^2
+  std::vector<double> radius;  // m
+  std::vector<double> mass;    // kg
+  std::vector<double> inertia; // kg m^2, 2/5 m R^2
   std::vector<std::uint16_t> material;
   std::vector<std::uint64_t> id;
   // Bumped whenever particles are removed or reordered (slots of existing particles
@@ -44,26 +44,17 @@ struct ForceBuffer {
     torque.resize(n);
   }
 };
-struct WallForces : ForceBuffer {};     // particle-wall contacts
-struct ContactForces : ForceBuffer {};  // particle-particle contacts
-struct FluidForces : ForceBuffer {};    // gas-particle forces (drag, pressure gradient)
+struct WallForces : ForceBuffer {};    // particle-wall contacts
+struct ContactForces : ForceBuffer {}; // particle-particle contacts
+struct FluidForces : ForceBuffer {};   // gas-particle forces (drag, pressure gradient)
 
-// Appends one particle to state and properties (density from its material).
+// Appends one particle to state and properties only (density from its material); a
+// system adds particles with append_particle(ParticleRows, ...), which sizes every other
+// per-particle component too (components/particle_rows.hpp).
 void append_particle(ParticleState& state, ParticleProperties& props, std::uint64_t id,
                      const Vec3& position, const Vec3& velocity, const Vec3& angular_velocity,
                      double radius, double density, std::uint16_t material);
 
-// Removes the particles whose slot is flagged, keeping the order of the others.
-void remove_particles(ParticleState& state, ParticleProperties& props,
-                      const std::vector<char>& remove_flag);
-
-// Puts slot order[k] into slot k for every per-particle array.
-void permute_particles(ParticleState& state, ParticleProperties& props,
-                       const std::vector<std::uint32_t>& order);
-
-// The same for a force buffer (shorter buffers, e.g. before the first force pass, are
-// left alone: their particles have no force yet).
-void compact_forces(ForceBuffer& f, const std::vector<char>& remove_flag);
-void permute_forces(ForceBuffer& f, const std::vector<std::uint32_t>& order);
+// Removal, reordering and new rows of every per-particle component: components/particle_rows.hpp.
 
 } // namespace elbow

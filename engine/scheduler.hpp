@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Builds a oneTBB flow graph from systems whose access is read off their signatures:
-// a `const T&` parameter reads component T, a `T&` parameter writes it. A node depends
+// a `const T&` parameter reads component T, a `T&` parameter writes it, and a
+// ComponentRefs<Ts...> parameter (e.g. ParticleRows) writes each of Ts. A node depends
 // on the last writer of everything it touches and, if it writes, on the readers since.
 #pragma once
+#include "components/particle_rows.hpp"
 #include "engine/profiler.hpp"
 #include "engine/world.hpp"
 #include <functional>
@@ -25,19 +27,38 @@ struct SystemNode {
 };
 
 namespace detail {
+// One parameter: a component by reference...
+template <class A>
+struct parameter {
+  static_assert(std::is_lvalue_reference_v<A>,
+                "systems take components by reference (or a ComponentRefs bundle by value)");
+  using T = std::remove_cvref_t<A>;
+  static void access(std::vector<ComponentAccess>& out) {
+    out.push_back({component_index<T>(), !std::is_const_v<std::remove_reference_t<A>>});
+  }
+  static A fetch(World& w) { return w.get<T>(); }
+};
+// ... or a bundle of components, each written.
+template <class... Ts>
+struct parameter<ComponentRefs<Ts...>> {
+  static void access(std::vector<ComponentAccess>& out) {
+    (out.push_back({component_index<Ts>(), true}), ...);
+  }
+  static ComponentRefs<Ts...> fetch(World& w) { return ComponentRefs<Ts...>::from(w); }
+};
+
 template <class F>
 struct signature;
 template <class... Args>
 struct signature<void (*)(Args...)> {
   static std::vector<ComponentAccess> access() {
-    static_assert((std::is_lvalue_reference_v<Args> && ...),
-                  "systems take components by reference");
-    return {ComponentAccess{component_index<std::remove_cvref_t<Args>>(),
-                            !std::is_const_v<std::remove_reference_t<Args>>}...};
+    std::vector<ComponentAccess> out;
+    (parameter<Args>::access(out), ...);
+    return out;
   }
   template <auto Fn>
   static void call(World& w) {
-    Fn(w.get<std::remove_cvref_t<Args>>()...);
+    Fn(parameter<Args>::fetch(w)...);
   }
 };
 } // namespace detail

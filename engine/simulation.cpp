@@ -152,7 +152,7 @@ void Simulation::build_world(const Params& p) {
                                    "dem.allow_unstable = true to run anyway",
                                    settings.dt, timestep_.reason, timestep_.recommended_dt));
   }
-  world_.get<WallContacts>().resize(state.size());
+  fit_particle_rows(ParticleRows::from(world_)); // every per-particle component, one row each
 }
 
 void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_material,

@@ -6,9 +6,10 @@
 namespace elbow {
 
 void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimClock& clock,
-                     Inlet& inlet, ParticleState& state, ParticleProperties& props,
-                     WallContacts& wall_contacts, ParticleCounts& counts) {
+                     Inlet& inlet, ParticleRows rows, ParticleCounts& counts) {
   if (!inlet.enabled || !walls.pipe) return;
+  const ParticleState& state = rows.get<ParticleState>();
+  const ParticleProperties& props = rows.get<ParticleProperties>();
   const double t = clock.time;
   if (t <= inlet.start_time || t - settings.dt >= inlet.end_time) return;
   const PipeSystem& pipe = *walls.pipe;
@@ -46,7 +47,7 @@ void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimC
         ++inlet.placement_retries;
         continue;
       }
-      append_particle(state, props, inlet.next_id++, x, inlet.velocity * axis, Vec3::Zero(), r,
+      append_particle(rows, inlet.next_id++, x, inlet.velocity * axis, Vec3::Zero(), r,
                       inlet.density, inlet.material);
       placed = true;
     }
@@ -59,7 +60,6 @@ void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimC
     counts.inserted_mass += mass;
   }
   inlet.deferred_steps += waited;
-  wall_contacts.resize(state.size());
 }
 
 } // namespace elbow

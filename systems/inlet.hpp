@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include "components/contacts.hpp"
-#include "components/particles.hpp"
+#include "components/particle_rows.hpp"
 #include "components/population.hpp"
 #include "components/settings.hpp"
 #include "components/walls.hpp"
@@ -13,8 +13,8 @@ namespace elbow {
 // owed. Positions are drawn uniformly over the face (clear of the wall) and up to one
 // step's travel inside it; a draw that would overlap a particle is redrawn, and after
 // 32 failed draws the particle waits for the next step (the mass stays owed).
+// A new particle gets a new row in every per-particle component.
 void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimClock& clock,
-                     Inlet& inlet, ParticleState& state, ParticleProperties& props,
-                     WallContacts& wall_contacts, ParticleCounts& counts);
+                     Inlet& inlet, ParticleRows rows, ParticleCounts& counts);
 
 } // namespace elbow

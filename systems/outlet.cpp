@@ -15,11 +15,12 @@ bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_
 
 } // namespace
 
-void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& state,
-                    ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
-                    ContactForces& contact, FluidForces& fluid, ParticleCounts& counts,
-                    Diagnostics& diagnostics) {
+void outlet_removal(const Walls& walls, const SimClock& clock, ParticleRows rows,
+                    ParticleCounts& counts, Diagnostics& diagnostics) {
   if (!walls.pipe) return;
+  const ParticleState& state = rows.get<ParticleState>();
+  const ParticleProperties& props = rows.get<ParticleProperties>();
+  const WallContacts& wall_contacts = rows.get<WallContacts>();
   const PipeSystem& pipe = *walls.pipe;
   const std::size_t n = state.size();
   // 1 outlet, 2 inlet, 3 escaped. A branch-free screen first: past either face plane, or
@@ -67,11 +68,7 @@ void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& st
     }
   }
   if (removed == 0) return;
-  compact_wall_contacts(wall_contacts, reason);
-  compact_forces(wall, reason);
-  compact_forces(contact, reason);
-  compact_forces(fluid, reason);
-  remove_particles(state, props, reason);
+  remove_particle_rows(rows, reason);
 }
 
 } // namespace elbow

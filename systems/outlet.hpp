@@ -2,7 +2,7 @@
 #pragma once
 #include "components/contacts.hpp"
 #include "components/diagnostics.hpp"
-#include "components/particles.hpp"
+#include "components/particle_rows.hpp"
 #include "components/population.hpp"
 #include "components/settings.hpp"
 #include "components/walls.hpp"
@@ -12,9 +12,7 @@ namespace elbow {
 // Removes particles whose centre has passed the outlet face (or fallen back out of the
 // open inlet face), and particles outside the pipe by more than their radius (escaped:
 // recorded with id, place and step). Every per-particle component is compacted alike.
-void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& state,
-                    ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
-                    ContactForces& contact, FluidForces& fluid, ParticleCounts& counts,
-                    Diagnostics& diagnostics);
+void outlet_removal(const Walls& walls, const SimClock& clock, ParticleRows rows,
+                    ParticleCounts& counts, Diagnostics& diagnostics);
 
 } // namespace elbow

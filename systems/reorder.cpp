@@ -6,9 +6,9 @@
 
 namespace elbow {
 
-void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleState& state,
-                       ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
-                       ContactForces& contact, FluidForces& fluid) {
+void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleRows rows) {
+  const ParticleState& state = rows.get<ParticleState>();
+  const ParticleProperties& props = rows.get<ParticleProperties>();
   const std::size_t n = state.size();
   if (settings.reorder_interval == 0 || clock.step % settings.reorder_interval != 0 || n < 2)
     return;
@@ -46,11 +46,7 @@ void reorder_particles(const DemSettings& settings, const SimClock& clock, Parti
   for (std::size_t k = 0; k < n && identity; ++k)
     identity = order[k] == k;
   if (identity) return;
-  permute_wall_contacts(wall_contacts, order);
-  permute_forces(wall, order);
-  permute_forces(contact, order);
-  permute_forces(fluid, order);
-  permute_particles(state, props, order);
+  permute_particle_rows(rows, order);
 }
 
 } // namespace elbow

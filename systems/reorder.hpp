@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include "components/contacts.hpp"
-#include "components/particles.hpp"
+#include "components/particle_rows.hpp"
 #include "components/settings.hpp"
 
 namespace elbow {
@@ -9,8 +9,7 @@ namespace elbow {
 // Every dem.reorder_interval steps, sorts particle slots along a Z-order curve over cells
 // of one diameter (then by id) so that neighbours sit close in memory. Ids, and therefore all
 // outputs, are unchanged; forces are gathered in id order, so results are bitwise the same.
-void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleState& state,
-                       ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
-                       ContactForces& contact, FluidForces& fluid);
+// Every per-particle component is permuted alike.
+void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleRows rows);
 
 } // namespace elbow

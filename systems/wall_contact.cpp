@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 namespace elbow {
 namespace {
@@ -111,7 +112,8 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
                   const MaterialTable& materials, const DemSettings& settings,
                   WallContacts& contacts, WallForces& forces) {
   const std::size_t n = state.size();
-  contacts.resize(n);
+  if (contacts.particles() != n) // the particle-row registry keeps them aligned
+    throw std::logic_error("wall_contact: WallContacts rows do not match the particles");
   forces.resize_for_overwrite(n);           // every slot is written below
   std::atomic<std::uint64_t> overflowed{0}; // rare: contention does not matter
   const WallContext context{state,       props,    walls,  materials,
