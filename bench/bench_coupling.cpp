@@ -8,7 +8,7 @@
 #include "systems/coupling/deposition.hpp"
 #include "systems/coupling/drag.hpp"
 #include "systems/coupling/interpolation.hpp"
-#include "systems/gas/gas_solver.hpp"
+#include "systems/gas/gas_grid.hpp"
 #include <algorithm>
 #include <cstdlib>
 #include <ctime>
@@ -84,9 +84,16 @@ int main(int argc, char** argv) {
   const int rounds = argc > 3 ? std::atoi(argv[3]) : 5;
   const PipeSystem pipe = hv_bend();
   const FluidGrid grid = build_fluid_grid(pipe, FluidGridOptions{});
-  GasSolverSettings s;
-  FluidCells cells;
-  init_fluid_cells(grid, s, cells);
+  // A plug flow of 11.9 m/s along each leg's axis is enough for the cost: the usable
+  // faces carry it, the pressure falls linearly along x.
+  Vec3Array u;
+  u.assign(grid.n_cells);
+  std::vector<double> p(grid.n_cells);
+  for (std::size_t c = 0; c < grid.n_cells; ++c) {
+    u.x[c] = grid.usable[0][c] ? 11.9 : 0.0;
+    u.z[c] = grid.usable[2][c] ? 0.5 : 0.0;
+    p[c] = -100.0 * grid.ci[c] * grid.h;
+  }
   const std::vector<double> u_tau(grid.n_cells, 0.5);
   const Vec3Array x = particles(pipe, n, 1.4e-3);
   const std::vector<double> radius(n, 1.4e-3);
@@ -97,8 +104,8 @@ int main(int argc, char** argv) {
   Vec3Array S;
   S.assign(grid.n_cells);
   std::vector<double> eps;
-  face_pressure_gradient(grid, cells.p, grad);
-  const double nu = s.viscosity / s.density;
+  face_pressure_gradient(grid, p, grad);
+  const double nu = 1.8e-5 / 1.225;
   fmt::print("{} particles, {} gas cells (5 mm H-V grid), best of {} rounds x {} calls\n", n,
              grid.n_cells, rounds, calls);
   fmt::print("{:<34} {:>12} {:>16}\n", "kernel", "us per call", "ns per particle");
@@ -107,15 +114,14 @@ int main(int argc, char** argv) {
   };
   row("build_cell_stencils", best_us(calls, rounds, [&] { build_cell_stencils(grid, x, st); }));
   row("deposit_force", best_us(calls, rounds, [&] { deposit_force(st, f, 0.01, S); }));
-  row("interpolate_gas_velocity", best_us(calls, rounds, [&] {
-        interpolate_gas_velocity(grid, pipe, cells.u, u_tau, nu, x, v);
-      }));
+  row("interpolate_gas_velocity",
+      best_us(calls, rounds, [&] { interpolate_gas_velocity(grid, pipe, u, u_tau, nu, x, v); }));
   row("drag_force (Schiller-Naumann)", best_us(calls, rounds, [&] {
         for (std::size_t p = 0; p < n; ++p)
           f.set(p, drag_force(DragLaw::schiller_naumann, GasProperties{}, 2.8e-3, 1.0, v.get(p)));
       }));
   row("interpolate_gas_state (u and grad p)", best_us(calls, rounds, [&] {
-        interpolate_gas_state(grid, pipe, cells.u, grad, u_tau, nu, x, v, at);
+        interpolate_gas_state(grid, pipe, u, grad, u_tau, nu, x, v, at);
       }));
   row("interpolate_face_field (grad p)",
       best_us(calls, rounds, [&] { interpolate_face_field(grid, grad, x, at); }));
@@ -123,6 +129,6 @@ int main(int argc, char** argv) {
   row("gas_volume_fraction (per gas step)",
       best_us(per_gas_step, rounds, [&] { gas_volume_fraction(grid, st, radius, 0.3, eps); }));
   row("face_pressure_gradient (per gas step)",
-      best_us(per_gas_step, rounds, [&] { face_pressure_gradient(grid, cells.p, grad); }));
+      best_us(per_gas_step, rounds, [&] { face_pressure_gradient(grid, p, grad); }));
   return 0;
 }

@@ -7,7 +7,7 @@
 #include "systems/coupling/deposition.hpp"
 #include "systems/coupling/interpolation.hpp"
 #include "systems/coupling/kernel.hpp"
-#include "systems/gas/gas_solver.hpp"
+#include "systems/gas/gas_grid.hpp"
 #include <atomic>
 #include <chrono>
 #include <cmath>

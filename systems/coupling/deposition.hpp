@@ -5,7 +5,7 @@
 // give bitwise-identical fields. Pure functions of the static grid and plain arrays.
 #pragma once
 #include "components/coupling_stencils.hpp"
-#include "components/fluid_cells.hpp"
+#include "components/fluid_grid.hpp"
 #include "components/vec3.hpp"
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "systems/coupling/interpolation.hpp"
 #include "systems/coupling/kernel.hpp"
+#include "systems/gas/wall_function.hpp"
 #include "systems/parallel.hpp"
 #include <algorithm>
 #include <atomic>
@@ -8,8 +9,6 @@
 
 namespace elbow {
 namespace {
-
-constexpr double kappa = 0.41, log_law_e = 9.8, linear_law_top = 11.225; // as the gas solver
 
 inline int lattice_index(const FluidGrid& g, int axis, int i) {
   if (axis == g.periodic_axis) return (i % g.dims[axis] + g.dims[axis]) % g.dims[axis];
@@ -125,9 +124,7 @@ Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
 } // namespace
 
 double wall_law_speed(double y, double u_tau, double nu) {
-  const double y_plus = y * u_tau / nu;
-  const double u_plus = y_plus < linear_law_top ? y_plus : std::log(log_law_e * y_plus) / kappa;
-  return u_tau * u_plus;
+  return wall_law::speed_at(y, u_tau, nu); // the gas solver's own law of the wall
 }
 
 bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<double>& face,

@@ -5,7 +5,7 @@
 // and inside the first cell off the wall the wall function's profile at the particle's
 // exact wall distance. Pure functions of the static grid and plain field arrays.
 #pragma once
-#include "components/fluid_cells.hpp"
+#include "components/fluid_grid.hpp"
 #include "components/pipe_geometry.hpp"
 #include "components/vec3.hpp"
 #include <cstdint>
@@ -13,8 +13,9 @@
 
 namespace elbow {
 
-// Law of the wall of the gas solver's wall function: u+ = y+ below y+ = 11.225, else
-// u+ = ln(9.8 y+) / 0.41, with y+ = y u_tau / nu. Returns u_tau u+ (m/s).
+// Law of the wall of the gas solver's wall function (systems/gas/wall_function.hpp):
+// u+ = y+ below y+ = 11.225, else u+ = ln(9.8 y+) / 0.41, with y+ = y u_tau / nu. Returns
+// u_tau u+ (m/s).
 double wall_law_speed(double wall_distance, double u_tau, double kinematic_viscosity);
 
 struct InterpolationReport {
