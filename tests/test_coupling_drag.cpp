@@ -166,3 +166,16 @@ TEST_CASE("pressure-gradient force is -V_p grad p") {
   CHECK(f.z() == doctest::Approx(1.225 * 9.81 * volume).epsilon(1e-14));
   CHECK(f.x() == 0.0);
 }
+
+TEST_CASE("model A bookkeeping: the particle feels drag + f_B, S gets drag (traditional) or both "
+          "(simplified)") {
+  // DESIGN 3: in the traditional model the gas already has -eps_g grad p, so depositing f_B
+  // too would count the pressure force on the particles twice.
+  const Vec3 drag(3e-5, -1e-6, 2e-6), f_b(0, 0, 1.7e-7);
+  const GasForceSplit t = split_gas_force(GasModel::traditional, drag, f_b);
+  const GasForceSplit s = split_gas_force(GasModel::simplified, drag, f_b);
+  CHECK(t.on_particle == drag + f_b);
+  CHECK(s.on_particle == drag + f_b);
+  CHECK(t.deposited == drag);
+  CHECK(s.deposited == drag + f_b);
+}

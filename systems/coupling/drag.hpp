@@ -4,6 +4,7 @@
 // coefficient in kg/s (what a point-implicit gas step puts on its diagonal), evaluated
 // through C_D Re so that it stays finite at zero slip.
 #pragma once
+#include "components/gas_settings.hpp"
 #include "components/vec3.hpp"
 #include <cmath>
 #include <cstdint>
@@ -72,6 +73,18 @@ inline Vec3 drag_force(DragLaw law, const GasProperties& gas, double diameter, d
 inline Vec3 pressure_gradient_force(double radius, const Vec3& grad_p) {
   const double volume = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   return -volume * grad_p;
+}
+
+// Momentum bookkeeping (DESIGN 3, Zhou et al. 2010 "model A"): what the particle feels and
+// what goes into the gas momentum sink S. Traditional: the gas has -eps_g grad p, so only
+// the drag is deposited; simplified: the gas has -grad p with eps_g = 1, drag + f_B is
+// deposited. The particle feels drag + f_B in both.
+struct GasForceSplit {
+  Vec3 on_particle; // N
+  Vec3 deposited;   // N, into S (the gas equations carry -S)
+};
+inline GasForceSplit split_gas_force(GasModel model, const Vec3& drag, const Vec3& f_b) {
+  return {drag + f_b, model == GasModel::traditional ? drag : Vec3(drag + f_b)};
 }
 
 } // namespace elbow
