@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: MIT
+#include "systems/coupling/interpolation.hpp"
+#include "systems/coupling/kernel.hpp"
+#include "systems/gas/wall_function.hpp"
+#include "systems/parallel.hpp"
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace elbow {
+namespace {
+
+inline int lattice_index(const FluidGrid& g, int axis, int i) {
+  if (axis == g.periodic_axis) return (i % g.dims[axis] + g.dims[axis]) % g.dims[axis];
+  return i >= 0 && i < g.dims[axis] ? i : -1;
+}
+
+inline std::int32_t cell_at(const FluidGrid& g, int i, int j, int k) {
+  return g.dense[std::size_t(i) +
+                 std::size_t(g.dims[0]) * (std::size_t(j) + std::size_t(g.dims[1]) * k)];
+}
+
+// The stored cell containing x, -1 if none.
+std::int32_t containing_cell(const FluidGrid& g, const Vec3& x) {
+  int idx[3];
+  for (int a = 0; a < 3; ++a) {
+    idx[a] = lattice_index(g, a, int(std::floor((x[a] - g.origin[a]) / g.h)));
+    if (idx[a] < 0) return -1;
+  }
+  return cell_at(g, idx[0], idx[1], idx[2]);
+}
+
+template <class Body>
+void particle_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
+  if (n < serial_below) {
+    if (n > 0) body(std::size_t(0), n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
+// The 4 x 4 x 4 block of stored cells that holds the 27-node stencils of all three face
+// lattices and of the cell-centre lattice at one position (one set of lookups for all).
+struct CellBlock {
+  int lo[3];
+  std::int32_t q[4][4][4]; // [k][j][i], -1 off the grid or not stored
+};
+
+// Spline weights of component a's face lattice along each axis at x.
+void face_weights(const FluidGrid& g, int a, const Vec3& x, SplineWeights s[3]) {
+  for (int b = 0; b < 3; ++b)
+    s[b] = quadratic_bspline((x[b] - g.origin[b]) / g.h - (b == a ? 0.0 : 0.5));
+}
+
+void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
+  // Dense offsets of the four planes along each axis (-1: off the grid).
+  std::int64_t off[3][4];
+  const std::int64_t stride[3] = {1, g.dims[0], std::int64_t(g.dims[0]) * g.dims[1]};
+  for (int b = 0; b < 3; ++b) {
+    const double s = (x[b] - g.origin[b]) / g.h;
+    // (clamped like quadratic_bspline: far off the grid, or not finite, gives no cell)
+    block.lo[b] = int(std::fmin(std::fmax(std::floor(s), -1e9), 1e9)) - 1;
+    for (int k = 0; k < 4; ++k) {
+      const int i = lattice_index(g, b, block.lo[b] + k);
+      off[b][k] = i < 0 ? -1 : i * stride[b];
+    }
+  }
+  const std::int32_t* dense = g.dense.data();
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j) {
+      const bool plane = off[2][k] >= 0 && off[1][j] >= 0;
+      const std::int64_t base = off[2][k] + off[1][j];
+      for (int i = 0; i < 4; ++i)
+        block.q[k][j][i] = plane && off[0][i] >= 0 ? dense[base + off[0][i]] : -1;
+    }
+}
+
+// sum w_f u_f / sum w_f over the usable faces of component a's stencil.
+bool block_component(const FluidGrid& g, int a, const std::vector<double>& face, const Vec3& x,
+                     const CellBlock& block, double& value) {
+  SplineWeights s[3];
+  face_weights(g, a, x, s);
+  const int di = s[0].first - block.lo[0], dj = s[1].first - block.lo[1],
+            dk = s[2].first - block.lo[2];
+  const std::uint8_t* usable = g.usable[a].data();
+  const double* u = face.data();
+  // Row by row (three nodes along x), so that the sums are short chains: 9 additions each
+  // instead of 27 in a row.
+  double num = 0.0, den = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (int b = 0; b < 3; ++b) {
+      const std::int32_t* row = block.q[dk + c][dj + b] + di;
+      double rn = 0.0, rd = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const std::int32_t q = row[i];
+        const bool use = q >= 0 && usable[q];
+        const double w = use ? s[0].w[i] : 0.0;
+        rn += w * (use ? u[q] : 0.0);
+        rd += w;
+      }
+      const double wyz = s[1].w[b] * s[2].w[c];
+      num += wyz * rn;
+      den += wyz * rd;
+    }
+  if (!(den > 0.0)) return false;
+  value = num / den;
+  return true;
+}
+
+// Interpolates all three components of a face field at x; counts missing components.
+Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
+                       const CellBlock& block, std::uint64_t& missing) {
+  Vec3 out = Vec3::Zero();
+  const std::vector<double>* comp[3] = {&face.x, &face.y, &face.z};
+  for (int a = 0; a < 3; ++a) {
+    double v = 0.0;
+    if (!block_component(g, a, *comp[a], x, block, v)) ++missing, v = 0.0;
+    out[a] = v;
+  }
+  return out;
+}
+
+} // namespace
+
+double wall_law_speed(double y, double u_tau, double nu) {
+  return wall_law::speed_at(y, u_tau, nu); // the gas solver's own law of the wall
+}
+
+bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<double>& face,
+                                const Vec3& x, double& value) {
+  CellBlock block;
+  gather_block(g, x, block);
+  return block_component(g, a, face, x, block, value);
+}
+
+namespace {
+// The gas velocity at each particle and, when `second` is given, a second face field from
+// the same block of cell lookups.
+InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                                     const Vec3Array* second, const std::vector<double>& u_tau,
+                                     double nu, const Vec3Array& position, Vec3Array& gas_velocity,
+                                     Vec3Array* second_out, std::size_t serial_below) {
+  const std::size_t n = position.size();
+  gas_velocity.resize(n);
+  if (second_out) second_out->resize(n);
+  std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
+  // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
+  // bound is below h does the exact wall query run.
+  particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
+    std::uint64_t wall_n = 0, no_tau_n = 0, missing_n = 0;
+    for (std::size_t p = begin; p < end; ++p) {
+      const Vec3 x = position.get(p);
+      CellBlock block;
+      gather_block(g, x, block);
+      Vec3 v = interpolate_faces(g, u, x, block, missing_n);
+      if (second) second_out->set(p, interpolate_faces(g, *second, x, block, missing_n));
+      const std::int32_t q = containing_cell(g, x);
+      PipeWallPoint w;
+      bool near = q < 0;
+      if (!near) {
+        const Vec3 centre = g.origin + g.h * Vec3(g.ci[q] + 0.5, g.cj[q] + 0.5, g.ck[q] + 0.5);
+        near = g.wall_distance[q] - (x - centre).norm() < g.h;
+      }
+      if (near && pipe_wall_query_within(pipe, x, g.h, w)) {
+        const double y = -w.signed_distance;
+        if (y > 0.0 && y < g.h) {
+          double ut = q >= 0 ? u_tau[q] : 0.0;
+          if (!(ut > 0.0) && q >= 0) { // the neighbour towards the wall (-normal)
+            int axis = 0;
+            for (int b = 1; b < 3; ++b)
+              if (std::abs(w.normal[b]) > std::abs(w.normal[axis])) axis = b;
+            const std::int32_t r = g.nb[w.normal[axis] > 0 ? dir_minus(axis) : dir_plus(axis)][q];
+            ut = r >= 0 ? u_tau[r] : 0.0;
+          }
+          if (ut > 0.0) {
+            const Vec3& nrm = w.normal;
+            const double normal_part = v.dot(nrm);
+            const Vec3 along = v - normal_part * nrm;
+            const double speed = along.norm();
+            v = (y / g.h) * normal_part * nrm;
+            if (speed > 0.0) v += (wall_law_speed(y, ut, nu) / speed) * along;
+            ++wall_n;
+          } else {
+            ++no_tau_n;
+          }
+        }
+      }
+      gas_velocity.set(p, v);
+    }
+    wall.fetch_add(wall_n, std::memory_order_relaxed);
+    no_tau.fetch_add(no_tau_n, std::memory_order_relaxed);
+    missing.fetch_add(missing_n, std::memory_order_relaxed);
+  });
+  return {wall.load(), no_tau.load(), missing.load()};
+}
+} // namespace
+
+InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
+                                             const Vec3Array& u, const std::vector<double>& u_tau,
+                                             double nu, const Vec3Array& position,
+                                             Vec3Array& gas_velocity, std::size_t serial_below) {
+  return gas_at_particles(g, pipe, u, nullptr, u_tau, nu, position, gas_velocity, nullptr,
+                          serial_below);
+}
+
+InterpolationReport interpolate_gas_state(const FluidGrid& g, const PipeSystem& pipe,
+                                          const Vec3Array& u, const Vec3Array& face_grad_p,
+                                          const std::vector<double>& u_tau, double nu,
+                                          const Vec3Array& position, Vec3Array& gas_velocity,
+                                          Vec3Array& grad_p, std::size_t serial_below) {
+  return gas_at_particles(g, pipe, u, &face_grad_p, u_tau, nu, position, gas_velocity, &grad_p,
+                          serial_below);
+}
+
+void face_pressure_gradient(const FluidGrid& g, const std::vector<double>& p, Vec3Array& grad) {
+  grad.assign(g.n_cells);
+  std::vector<double>* comp[3] = {&grad.x, &grad.y, &grad.z};
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t c = 0; c < g.n_cells; ++c) {
+      const std::int32_t m = g.nb[dir_minus(a)][c];
+      (*comp[a])[c] = g.usable[a][c] && m >= 0 ? (p[c] - p[m]) / g.h : 0.0;
+    }
+}
+
+InterpolationReport interpolate_face_field(const FluidGrid& g, const Vec3Array& face,
+                                           const Vec3Array& position, Vec3Array& out,
+                                           std::size_t serial_below) {
+  const std::size_t n = position.size();
+  out.resize(n);
+  std::atomic<std::uint64_t> missing{0};
+  particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
+    std::uint64_t missing_n = 0;
+    for (std::size_t p = begin; p < end; ++p) {
+      CellBlock block;
+      gather_block(g, position.get(p), block);
+      out.set(p, interpolate_faces(g, face, position.get(p), block, missing_n));
+    }
+    missing.fetch_add(missing_n, std::memory_order_relaxed);
+  });
+  InterpolationReport r;
+  r.no_fluid_face = missing.load();
+  return r;
+}
+
+} // namespace elbow
