@@ -9,7 +9,7 @@ namespace elbow {
 struct DemSettings {
   double dt = 5e-6;                   // s
   Vec3 gravity{0, 0, -9.81};          // m/s^2
-  double overlap_warning = 0.05;      // overlap / radius that raises a warning
+  double overlap_warning = 0.2;       // overlap / smaller radius counted as excessive
   double skin_ratio = 1.0;            // largest neighbour-list skin / largest radius
   std::uint64_t skin_steps = 40;      // steps at its speed that a particle's allowance covers
   std::uint64_t reorder_interval = 0; // steps between reorderings by cell (0 = never)

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The `elbow` command line: run, check, graph, keys, study.
+#include "engine/exit_codes.hpp"
 #include "engine/params.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
@@ -131,10 +132,13 @@ int run_main(int argc, char** argv) {
     return 0;
   }
   if (*check) {
-    if (sim.timestep_report().verdict.empty())
-      throw InputError(fmt::format("{}: nothing to check: the scene has no particles", scene));
-    fmt::print("{}", sim.timestep_report().text());
-    return 0;
+    const auto& dem = sim.timestep_report();
+    const auto& gas = sim.gas_cfl_report();
+    if (dem.verdict.empty() && gas.verdict.empty())
+      throw InputError(fmt::format("{}: nothing to check: the scene has no particles and no gas", scene));
+    if (!dem.verdict.empty()) fmt::print("{}", dem.text());
+    if (!gas.verdict.empty()) fmt::print("{}", gas.text());
+    return dem.verdict == "unstable" || gas.verdict == "unstable" ? exit_check_unstable : exit_ok;
   }
   // run
   if (out_dir.empty()) out_dir = "out/" + sim.info().name;
@@ -148,6 +152,8 @@ int run_main(int argc, char** argv) {
     fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",
                sim.info().name, result.steps, result.simulated_time, result.wall_seconds, n_threads);
     fmt::print("{}", sim.profiler().table(result.wall_seconds));
+    for (const auto& w : result.summary["stability"]["notes"])
+      fmt::print(stderr, "note: {}\n", w.get<std::string>());
     for (const auto& w : result.summary["stability"]["warnings"])
       fmt::print(stderr, "warning: {}\n", w.get<std::string>());
     fmt::print("wrote {}/summary.json{}{}\n", out_dir,
@@ -156,7 +162,7 @@ int run_main(int argc, char** argv) {
   }
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
-    return 3;
+    return exit_unstable;
   }
   return 0;
 }

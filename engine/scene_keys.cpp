@@ -88,8 +88,11 @@ const std::array keys{
             "[1/10, 1] of the largest); 0 gives every particle the largest."),
     integer("dem.reorder_interval", "2000", 0, 1e12,
             "Steps between reorderings of particle storage by cell (0 = never)."),
-    real("dem.overlap_warning", "-", "0.05", 0.0, 1.0, true, false,
-         "Overlap / radius above which an excessive-overlap warning is raised."),
+    real("dem.overlap_warning", "-", "0.2", 0.0, 1.0, true, false,
+         "Overlap / smaller radius above which a contact counts as excessive: the stability "
+         "guard counts such contact-steps and reports the worst, and `elbow check` warns when "
+         "the elastic Hertz overlap at the impact speed exceeds it. The paper's G = 1e7 Pa "
+         "reaches 0.14 at 7 m/s (Fig. 1)."),
     ELBOW_MATERIAL_KEYS("material.particle", "particles"),
     ELBOW_MATERIAL_KEYS("material.wall", "walls"),
     optional(typed("particles.file", KeyType::text, "-", "",

@@ -101,12 +101,11 @@ void Simulation::build_world(const Params& p) {
       max_speed = std::max(max_speed, q.velocity.norm());
     }
   }
-  info_.impact_speed = p.real("check.impact_speed") > 0 ? p.real("check.impact_speed") : max_speed;
   build_gas(p);
   auto& inlet = world_.get<Inlet>();
   inlet.next_id = state.size();
   for (std::uint64_t id : props.id) inlet.next_id = std::max(inlet.next_id, id + 1);
-  if (inlet.enabled) max_speed = std::max(max_speed, inlet.velocity);
+  set_impact_speed(p, max_speed);
   info_.wall_contacts = walls.count() > 0;
   info_.inlet = inlet.enabled;
   info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
@@ -144,15 +143,48 @@ void Simulation::build_world(const Params& p) {
     double r_min = props.radius.empty() ? inlet.particle_radius : props.radius[0];
     for (double r : props.radius) r_min = std::min(r_min, r);
     if (inlet.enabled) r_min = std::min(r_min, inlet.particle_radius);
-    timestep_ = check_timestep(settings.dt, r_min, materials.materials[particle_material],
-                               materials.materials[wall_material], info_.wall_contacts,
-                               info_.pair_contacts, info_.impact_speed);
+    TimestepCheckInput check;
+    check.dt = settings.dt;
+    check.radius = r_min;
+    check.particle = materials.materials[particle_material];
+    check.wall = materials.materials[wall_material];
+    check.walls = info_.wall_contacts;
+    check.pairs = info_.pair_contacts;
+    check.impact_speed = info_.impact_speed;
+    check.impact_source = info_.impact_source;
+    check.overlap_limit = settings.overlap_warning;
+    timestep_ = check_timestep(check);
     if (timestep_.verdict == "unstable" && !p.boolean("dem.allow_unstable"))
       p.fail("dem.dt", fmt::format("{:g} s is unstable ({}); use dem.dt <= {:.3g} s, or set "
                                    "dem.allow_unstable = true to run anyway",
                                    settings.dt, timestep_.reason, timestep_.recommended_dt));
   }
   world_.get<WallContacts>().resize(state.size());
+}
+
+// The largest expected impact speed: check.impact_speed if given, else the largest of the
+// initial particle speeds, the inlet velocity and, with gas, the gas speed next to the bend's
+// inner wall (gas_impact_overspeed x the bulk inlet velocity), which carries the particles.
+void Simulation::set_impact_speed(const Params& p, double initial_speed) {
+  if (p.real("check.impact_speed") > 0) {
+    info_.impact_speed = p.real("check.impact_speed");
+    info_.impact_source = "check.impact_speed";
+    return;
+  }
+  info_.impact_speed = initial_speed;
+  info_.impact_source = "largest initial particle speed";
+  const auto& inlet = world_.get<Inlet>();
+  if (inlet.enabled && inlet.velocity > info_.impact_speed) {
+    info_.impact_speed = inlet.velocity;
+    info_.impact_source = "inlet.velocity";
+  }
+  const double gas = gas_impact_overspeed * world_.get<GasSolverSettings>().inlet_velocity;
+  if (info_.gas && gas > info_.impact_speed) {
+    info_.impact_speed = gas;
+    info_.impact_source = fmt::format("{:g} x gas.inlet_velocity: the gas overspeed at the bend's "
+                                      "inner wall carries the particles",
+                                      gas_impact_overspeed);
+  }
 }
 
 void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_material,
@@ -276,6 +308,7 @@ void Simulation::build_gas(const Params& p) {
                                         0.5 * walls.pipe->radius));
   if (s.dt > info_.duration)
     p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dt, info_.duration));
+  gas_cfl_ = check_gas_cfl(s.inlet_velocity, s.dt, s.cell_size, s.max_substep_cfl);
   try {
     GasPhase phase = make_gas_phase(*walls.pipe, s);
     world_.get<FluidGrid>() = std::move(phase.grid);

@@ -17,6 +17,7 @@ struct SceneInfo {
   double duration = 1.0;
   double snapshot_interval = 0;
   double impact_speed = 0; // largest expected impact speed (check)
+  std::string impact_source; // where impact_speed comes from
   bool pair_contacts = false;
   bool wall_contacts = false;
   bool monitor = false;
@@ -69,10 +70,13 @@ public:
   nlohmann::json metrics() const;
   // The time-step assessment (`elbow check`); empty verdict if the scene has no particles.
   const TimestepReport& timestep_report() const { return timestep_; }
+  // The gas CFL assessment; empty verdict without gas.
+  const GasCflReport& gas_cfl_report() const { return gas_cfl_; }
 
 private:
   SceneInfo info_;
   TimestepReport timestep_;
+  GasCflReport gas_cfl_;
   std::string resolved_config_;
   World world_;
   Profiler profiler_;
@@ -81,6 +85,7 @@ private:
   void build_world(const Params& params);
   void build_stages();
   void build_gas(const Params& params);
+  void set_impact_speed(const Params& params, double initial_speed);
   void build_pipe_and_inlet(const Params& params, std::uint16_t wall_material,
                             std::uint16_t particle_material);
 };

@@ -66,8 +66,13 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                                    d.max_overlap_ratio));
   const auto& ts = sim.timestep_report();
   if (!ts.verdict.empty() && ts.verdict != "ok")
-    warnings.push_back(fmt::format("time step {}: {}; use dem.dt <= {:.3g} s", ts.verdict,
-                                   ts.reason, ts.recommended_dt));
+    warnings.push_back(ts.dt_limited ? fmt::format("time step {}: {}; use dem.dt <= {:.3g} s",
+                                                   ts.verdict, ts.reason, ts.recommended_dt)
+                                     : fmt::format("time step {}: {}", ts.verdict, ts.reason));
+  json notes = json::array(); // said once: not a fault, but what a setting costs
+  if (!ts.note.empty()) notes.push_back(ts.note);
+  if (!sim.gas_cfl_report().note.empty()) notes.push_back(sim.gas_cfl_report().note);
+
   if (!result.failure.empty()) warnings.push_back(result.failure);
   const auto& info = sim.info();
   json gas;
@@ -103,10 +108,10 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                {"pressure_drop_Pa", mean},
                {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
                {"pressure_drop_stations_m", m.station_distance}};
-    if (m.max_cfl > 1.0)
-      warnings.push_back(fmt::format("gas CFL reached {:.3g}: convection was sub-stepped ({} sub-steps "
-                                     "at most); a smaller gas.dt avoids the extra passes",
-                                     m.max_cfl, m.max_convective_substeps));
+    if (m.max_cfl > gas_accuracy_cfl)
+      warnings.push_back(fmt::format("gas CFL reached {:.3g} (> {:g}): convection was sub-stepped ({} "
+                                     "sub-steps at most) and the flow depends on gas.dt; reduce gas.dt",
+                                     m.max_cfl, gas_accuracy_cfl, m.max_convective_substeps));
     if (m.max_mass_imbalance > 1e-3)
       warnings.push_back(fmt::format("gas outlet flow differed from the inlet flow by {:.3g} % at "
                                      "some step; tighten gas.tolerance",
@@ -132,7 +137,8 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                 {"particle_steps", d.particle_steps},
                 {"pipe_wall_queries_skipped", d.pipe_queries_skipped},
                 {"events", events},
-                {"warnings", warnings}}},
+                {"warnings", warnings},
+                {"notes", notes}}},
               {"metrics", sim.metrics()},
               {"gas", gas},
               {"timestep",

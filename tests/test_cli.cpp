@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The command line: check, graph, keys and run outputs.
+#include "engine/exit_codes.hpp"
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>
@@ -8,18 +9,22 @@
 
 using namespace elbow;
 
-TEST_CASE("check: a far too long time step on the stiff energy test is unstable") {
-  // G = 1e9, v = 7 m/s: the Hertz collision lasts 2.5e-5 s, so dt = 5e-5 s cannot
-  // resolve it; the step to use is 0.9 sqrt(m/k_n) = 5.98e-7 s.
+TEST_CASE("check: a far too long time step on the stiff energy test is unstable (exit 4)") {
+  // G = 1e9, v = 7 m/s: the Hertz collision lasts 2.49e-5 s, so dt = 5e-5 s cannot
+  // resolve it; the step to use gives 26 steps per collision: 2.49e-5 / 26 = 9.59e-7 s
+  // (C = 1.44; the energy study measures 0.036 % at C = 1.4). A script can tell the verdict
+  // from the exit code alone: exit_check_unstable.
   const auto r = test::run_elbow(fmt::format(
       "check '{}' --set dem.dt=5e-5 --set material.particle.shear_modulus=1e9 "
       "--set material.wall.shear_modulus=1e9",
       test::source_path("scenes/energy_test.toml")));
   CAPTURE(r.output);
-  CHECK(r.exit_code == 0);
-  CHECK(r.output.find("verdict: unstable") != std::string::npos);
-  CHECK(r.output.find("use dem.dt <= 5.98e-07 s") != std::string::npos);
-  CHECK(r.output.find("sqrt(m/k_n)                      6.64") != std::string::npos);
+  CHECK(r.exit_code == exit_check_unstable);
+  CHECK(r.output.find("verdict: unstable (particle-wall: 0.498 steps per collision at 7 m/s") !=
+        std::string::npos);
+  CHECK(r.output.find("use dem.dt <= 9.59e-07 s") != std::string::npos);
+  CHECK(r.output.find("sqrt(m*/k_n)                     6.64663e-07 s  (C = 75.23)") !=
+        std::string::npos);
 }
 
 TEST_CASE("check: the paper's soft-particle step is ok") {
@@ -27,6 +32,7 @@ TEST_CASE("check: the paper's soft-particle step is ok") {
       "check '{}' --set dem.dt=5.98e-6 --set material.particle.shear_modulus=1e7 "
       "--set material.wall.shear_modulus=1e7",
       test::source_path("scenes/energy_test.toml")));
+  CHECK(r.exit_code == exit_ok);
   CHECK(r.output.find("verdict: ok") != std::string::npos);
 }
 
@@ -64,7 +70,7 @@ TEST_CASE("an unstable time step is refused with the step to use, or run with a 
   CAPTURE(r.output);
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("--set dem.dt=2e-4: dem.dt: 0.0002 s is unstable") != std::string::npos);
-  CHECK(r.output.find("use dem.dt <= 5.98e-07 s") != std::string::npos);
+  CHECK(r.output.find("use dem.dt <= 9.59e-07 s") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out));
   r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' {} --set dem.allow_unstable=true",
                                   scene, out, set));

@@ -135,9 +135,10 @@ TEST_CASE("time step rule reproduces the paper's two time steps") {
   m.poisson = poisson;
   m.restitution = 1.0;
   m.shear_modulus = 1e9;
-  const auto stiff = check_timestep(1e-7, radius, m, m, true, false, 7.0);
+  TimestepCheckInput in{1e-7, radius, m, m, true, false, 7.0, "test", 0.2};
+  const auto stiff = check_timestep(in);
   CHECK(std::stod(fmt::format("{:.3g}", 1.0 * stiff.contacts[0].sqrt_m_over_k)) == 6.65e-7);
-  m.shear_modulus = 1e7;
-  const auto soft = check_timestep(1e-7, radius, m, m, true, false, 7.0);
+  in.particle.shear_modulus = in.wall.shear_modulus = 1e7;
+  const auto soft = check_timestep(in);
   CHECK(std::stod(fmt::format("{:.3g}", 0.9 * soft.contacts[0].sqrt_m_over_k)) == 5.98e-6);
 }

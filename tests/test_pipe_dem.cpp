@@ -279,8 +279,10 @@ TEST_CASE("particles leaving through the open faces are removed; particles outsi
     // Hertz max overlap against this wall is ~0.17 m >> r: the centre crosses the wall
     // (an escape in diagnostics), the two-sided wall then pushes it further out, and once
     // it is a radius outside it is removed and counted as escaped.
+    // `elbow check` predicts it (elastic overlap > r) and the run is refused without
+    // dem.allow_unstable (tests/test_stability.cpp).
     auto sim = run({"particle[0].position=" + vec(0.5, 0.0, -0.02), "particle[0].velocity=" + vec(0.0, 0.0, -30.0),
-                    "material.wall.shear_modulus=1e4"},
+                    "material.wall.shear_modulus=1e4", "dem.allow_unstable=true"},
                    0.01);
     CHECK(sim->world().get<ParticleState>().size() == 0);
     const auto s = summary_of(*sim);
