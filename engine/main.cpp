@@ -154,12 +154,13 @@ int run_main(int argc, char** argv) {
     fmt::print("{}", sim.profiler().table(result.wall_seconds));
     for (const auto& w : result.summary["stability"]["notes"])
       fmt::print(stderr, "note: {}\n", w.get<std::string>());
-    for (const auto& w : result.summary["stability"]["warnings"])
-      fmt::print(stderr, "warning: {}\n", w.get<std::string>());
     fmt::print("wrote {}/summary.json{}{}\n", out_dir,
                sim.info().dem ? ", particles.h5, particles.xdmf" : "",
                sim.info().gas ? ", gas.xdmf + gas_*.h5" : "");
   }
+  // Warnings go to stderr with --quiet too: it hides progress only.
+  for (const auto& w : result.summary["stability"]["warnings"])
+    fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
     return exit_unstable;

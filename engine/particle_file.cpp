@@ -82,6 +82,7 @@ std::vector<InitialParticle> read_csv(const std::string& path) {
     if (id < 0 || id != std::floor(id) || id > 9.007199254740992e15)
       throw InputError(fmt::format("{}:{}: id: {:g} must be a non-negative integer", path, line_no, id));
     p.id = std::uint64_t(id);
+    p.line = line_no;
     if (!ids.insert(p.id).second)
       throw InputError(fmt::format("{}:{}: id: {} appears twice", path, line_no, p.id));
     out.push_back(p);

@@ -13,6 +13,7 @@ struct InitialParticle {
   Vec3 position, velocity, angular_velocity;
   double radius = 0;
   std::uint64_t id = 0;
+  std::size_t line = 0; // CSV row's line number (0: from an HDF5 snapshot)
 };
 
 // Throws InputError "FILE:LINE: column: what is wrong" on any bad row.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
 #include "engine/particle_file.hpp"
+#include "engine/particle_fit.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
 #include "systems/gas/gas_io.hpp"
@@ -83,8 +84,16 @@ void Simulation::build_world(const Params& p) {
   auto& props = world_.get<ParticleProperties>();
   const double density = materials.materials[particle_material].density;
   double max_speed = 0;
+  const auto& pipe = walls.pipe;
   for (std::size_t k = 0; k < p.count("particle"); ++k) {
     const Vec3 v = p.vec3(Params::element("particle", k, "velocity"));
+    if (pipe) {
+      const FitProblem why =
+          particle_fit_problem(*pipe, p.vec3(Params::element("particle", k, "position")),
+                               p.real(Params::element("particle", k, "radius")), settings.overlap_warning);
+      if (!why.message.empty())
+        p.fail(Params::element("particle", k, why.radius ? "radius" : "position"), why.message);
+    }
     append_particle(state, props, k, p.vec3(Params::element("particle", k, "position")), v,
                     p.vec3(Params::element("particle", k, "angular_velocity")),
                     p.real(Params::element("particle", k, "radius")), density, particle_material);
@@ -96,6 +105,12 @@ void Simulation::build_world(const Params& p) {
     if (file.is_relative()) file = scene_dir / file;
     const std::size_t explicit_count = state.size();
     for (const auto& q : read_particle_file(file.string())) {
+      const FitProblem why =
+          pipe ? particle_fit_problem(*pipe, q.position, q.radius, settings.overlap_warning) : FitProblem{};
+      if (!why.message.empty())
+        throw InputError(q.line > 0 ? fmt::format("{}:{}: {}: {}", file.string(), q.line,
+                                                  why.radius ? "radius" : "x, y, z", why.message)
+                                    : fmt::format("{}: particle {}: {}", file.string(), q.id, why.message));
       append_particle(state, props, explicit_count + q.id, q.position, q.velocity,
                       q.angular_velocity, q.radius, density, particle_material);
       max_speed = std::max(max_speed, q.velocity.norm());
@@ -246,6 +261,15 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   inlet.rng.seed(std::uint64_t(p.integer("scene.seed")));
   if (inlet.enabled && inlet.particle_radius >= 0.5 * pipe.radius)
     p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
+  const double fraction = inlet_solids_fraction(inlet.mass_flux, inlet.density, inlet.velocity);
+  if (inlet.enabled && fraction > random_close_packing)
+    p.fail("inlet.mass_flux",
+           fmt::format("{:g} kg/(m^2 s) at inlet.velocity = {:g} m/s needs a solids volume fraction of "
+                       "{:.3g} at the inlet face (G_s / (rho_p v)), above random close packing {:g}; "
+                       "the random insertion reaches {:g}, i.e. at most {:.4g} kg/(m^2 s) here: lower "
+                       "inlet.mass_flux or raise inlet.velocity",
+                       inlet.mass_flux, inlet.velocity, fraction, random_close_packing,
+                       random_insertion_jamming, random_insertion_jamming * inlet.density * inlet.velocity));
 
   // Probes: stations along the outlet leg, measured from the end of the last bend.
   auto& probes = world_.get<ProbeSet>();

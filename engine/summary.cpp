@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/summary.hpp"
+#include "engine/particle_fit.hpp"
 #include "engine/simulation.hpp"
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
@@ -50,6 +52,24 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                       {"where", e.where},
                       {"value", e.value}});
   json warnings = json::array();
+  const auto& inlet = w.get<Inlet>();
+  const auto& counts = w.get<ParticleCounts>();
+  if (inlet.enabled && w.get<Walls>().pipe && counts.insertion_time > 0) {
+    // Short by more than 1 % (and by more than the one particle still owed): say so.
+    const double r = w.get<Walls>().pipe->radius, area = 3.141592653589793 * r * r;
+    const double requested = inlet.mass_flux * area * counts.insertion_time;
+    const double particle = inlet.density * 4.0 / 3.0 * 3.141592653589793 *
+                            std::pow(inlet.particle_radius, 3);
+    const double short_by = requested - counts.inserted_mass;
+    if (short_by > 0.01 * requested && short_by > particle)
+      warnings.push_back(fmt::format(
+          "the inlet delivered {:.4g} of the requested {:.4g} kg/(m^2 s) ({:.1f} % short): random "
+          "insertion jams near a solids fraction of {:g} at the inlet face, {:.4g} kg/(m^2 s) at "
+          "inlet.velocity = {:g} m/s; lower inlet.mass_flux or raise inlet.velocity",
+          counts.inserted_mass / (area * counts.insertion_time), inlet.mass_flux,
+          100.0 * short_by / requested, random_insertion_jamming,
+          random_insertion_jamming * inlet.density * inlet.velocity, inlet.velocity));
+  }
   if (w.get<ParticleCounts>().escaped > 0)
     warnings.push_back(fmt::format("{} particle(s) left the pipe through its wall (removed): the "
                                    "wall contact is too soft or the time step too large",

@@ -267,13 +267,12 @@ TEST_CASE("particles leaving through the open faces are removed; particles outsi
     CHECK(c.removed_outlet == 0);
     CHECK(c.escaped == 0);
   }
-  SUBCASE("outside: a particle placed 2 radii outside the wall is counted as escaped") {
-    auto sim = run({"particle[0].position=" + vec(0.5, 0.0, -(pipe_radius + 2.0 * r))}, 1e-4);
-    CHECK(sim->world().get<ParticleState>().size() == 0);
-    const auto s = summary_of(*sim);
-    CHECK(s["particles"]["escaped"] == 1);
-    CHECK(s["particles"]["removed"] == 0);
-    CHECK(s["stability"]["warnings"].size() >= 1);
+  SUBCASE("outside: a particle placed 2 radii outside the wall is refused at load") {
+    // Removing it later as "left the pipe through its wall" would blame the stiffness.
+    CHECK_THROWS_WITH_AS(run({"particle[0].position=" + vec(0.5, 0.0, -(pipe_radius + 2.0 * r))}, 1e-4),
+                         doctest::Contains("particle[0].position: centre lies outside the pipe, "
+                                           "0.003 m beyond its wall"),
+                         InputError);
   }
   SUBCASE("through: fired at 30 m/s into a very soft wall (G = 1e4 Pa), it passes through") {
     // Hertz max overlap against this wall is ~0.17 m >> r: the centre crosses the wall
