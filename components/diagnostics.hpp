@@ -9,7 +9,7 @@
 namespace elbow {
 
 struct TroubleEvent {
-  std::string kind; // "nan", "overlap", "escape"
+  std::string kind; // "nan", "runaway", "overlap", "escape", "energy"
   std::uint64_t particle_id = 0;
   std::uint64_t step = 0;
   double time = 0;
@@ -19,6 +19,16 @@ struct TroubleEvent {
 };
 
 struct Diagnostics {
+  // The worst overlap above dem.overlap_warning so far (value = overlap / smaller radius;
+  // where = wall name or "particle ID"); kind is empty until there is one.
+  TroubleEvent worst_overlap;
+  // Closed elastic scenes (DemSettings::closed_elastic): kinetic + rotational + potential
+  // energy at the first step, and its largest growth since, relative to the largest kinetic
+  // energy seen.
+  bool energy_tracked = false;
+  double initial_energy = 0, energy_scale = 0; // J
+  double max_energy_growth = 0;
+  std::string fatal_reason; // why the guard stopped the run
   std::uint64_t nan_count = 0;
   std::uint64_t overlap_warnings = 0; // contact-steps with overlap above the threshold
   std::uint64_t escapes = 0;          // particle centres that crossed a wall surface
@@ -27,7 +37,7 @@ struct Diagnostics {
   std::uint64_t pipe_queries_skipped = 0; // particle-steps without a pipe query (clearance)
   std::vector<TroubleEvent> events;   // first events of each kind (capped)
   static constexpr std::size_t max_events_per_kind = 20;
-  bool fatal = false; // NaN/Inf: the run stops
+  bool fatal = false; // NaN/Inf or a runaway speed: the run stops
   void add(const TroubleEvent& e);
 };
 

@@ -13,6 +13,12 @@ struct DemSettings {
   double skin_ratio = 1.0;            // largest neighbour-list skin / largest radius
   std::uint64_t skin_steps = 40;      // steps at its speed that a particle's allowance covers
   std::uint64_t reorder_interval = 0; // steps between reorderings by cell (0 = never)
+  // A particle faster than this has blown up: the guard stops the run before NaN appears.
+  // 10 x the largest expected impact speed, at least 100 m/s (set by the scene).
+  double runaway_speed = 1e3;              // m/s
+  // No inlet, no open pipe, no gas and restitution 1 everywhere: energy must not grow.
+  bool closed_elastic = false;
+  double energy_growth_limit = 0.01;       // relative growth that the guard reports
 };
 
 struct SimClock {

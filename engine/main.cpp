@@ -160,7 +160,7 @@ int run_main(int argc, char** argv) {
   }
   // Warnings go to stderr with --quiet too: it hides progress only.
   for (const auto& w : result.summary["stability"]["warnings"])
-    fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+    if (w.get<std::string>() != result.failure) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
     return exit_unstable;

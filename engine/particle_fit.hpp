@@ -15,8 +15,8 @@ inline constexpr double random_close_packing = 0.64;
 // G_s = 0.38 rho_p v (tests/scenes/pipe_inlet.toml: 2990 of 3300 kg/(m^2 s) at 7 m/s).
 inline constexpr double random_insertion_jamming = 0.38;
 
-// Why a particle of radius r centred at x cannot start in the pipe, or an empty message if it can: it is
-// wider than the pipe, its centre lies outside, or it overlaps the wall by more than
+// Why a particle of radius r centred at x cannot start in the pipe, or an empty message if it can:
+// it is wider than the pipe, its centre lies outside, or it overlaps the wall by more than
 // overlap_limit of its radius (dem.overlap_warning; a restart's resting contacts are fine).
 struct FitProblem {
   std::string message; // empty: it fits

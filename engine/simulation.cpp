@@ -154,6 +154,10 @@ void Simulation::build_world(const Params& p) {
       monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
     }
   }
+  settings.runaway_speed = std::max(100.0, 10.0 * info_.impact_speed);
+  bool elastic = true;
+  for (const Material& m : materials.materials) elastic = elastic && m.restitution == 1.0;
+  settings.closed_elastic = elastic && !walls.pipe && !info_.gas && !inlet.enabled;
   if (state.size() > 0 || inlet.enabled) {
     double r_min = props.radius.empty() ? inlet.particle_radius : props.radius[0];
     for (double r : props.radius) r_min = std::min(r_min, r);
@@ -491,11 +495,12 @@ RunResult Simulation::run(const RunOptions& options) {
             "nothing else until the CFL is below the sub-stepping limit",
             clock.time, world_.get<GasMonitor>().max_cfl);
       } else {
-        const auto& e = diagnostics.events.back();
+        result.unstable = true;
         result.failure = fmt::format(
-            "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
-            "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
-            e.particle_id, e.step, e.time);
+            "{}: the time step is too large for the contact stiffness; run `elbow check` and "
+            "reduce dem.dt{}",
+            diagnostics.fatal_reason,
+            snapshots ? " (particles.h5 keeps the snapshots before the blow-up)" : "");
       }
       break;
     }
@@ -515,7 +520,8 @@ RunResult Simulation::run(const RunOptions& options) {
     result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
     if (options.plots && !world_.get<ProbeSet>().probes.empty())
       plot_probes(options.out_dir, info_.name);
-    if (result.completed && snapshots) snapshots->finish();
+    // A run the guard stopped keeps its snapshots: all were written before the blow-up.
+    if ((result.completed || result.unstable) && snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed
     write_json_atomically(options.out_dir + "/summary.json", result.summary);
   }

@@ -44,6 +44,7 @@ struct RunResult {
   std::uint64_t steps = 0;
   double simulated_time = 0, wall_seconds = 0;
   std::string failure; // why the run stopped early
+  bool unstable = false; // the stability guard stopped it (NaN/Inf, runaway speed)
   nlohmann::json summary;
 };
 

@@ -70,7 +70,8 @@ std::vector<OverlapCase> run_overlap_study(const OverlapStudyOptions& o) {
     std::vector<std::string> set = {
         "material.particle.shear_modulus=" + g_str(c.shear_modulus),
         "material.wall.shear_modulus=" + g_str(c.shear_modulus),
-        fmt::format("particle[0].velocity=[0.0, 0.0, {}]", g_str(-c.speed)), "output.monitor=true"};
+        fmt::format("particle[0].velocity=[0.0, 0.0, {}]", g_str(-c.speed)), "output.monitor=true",
+        "dem.allow_unstable=true"}; // the soft cases pass through the wall: that is the result
     const Params base = Params::load(o.scene, set);
     const Timescales ts = timescales(base, c.speed);
     // 0.02 sqrt(m/k_n) resolves even the softest impacts with > 100 steps; run until the
@@ -132,7 +133,8 @@ TimestepStudyResult run_timestep_study(const TimestepStudyOptions& o) {
     TimestepCase& c = r.cases[k];
     std::vector<std::string> set = {"material.particle.shear_modulus=" + g_str(c.shear_modulus),
                                     "material.wall.shear_modulus=" + g_str(c.shear_modulus),
-                                    "output.monitor=true"};
+                                    "output.monitor=true",
+                                    "dem.allow_unstable=true"}; // the sweep goes past C = 2
     const Params base = Params::load(o.scene, set);
     const double v0 = base.vec3("particle[0].velocity").norm();
     const Timescales ts = timescales(base, v0);

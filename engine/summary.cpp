@@ -78,17 +78,25 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
     warnings.push_back(fmt::format("{} particle centre(s) crossed a wall: the contact is too soft "
                                    "for the impact speed; raise material.*.shear_modulus",
                                    d.escapes));
-  if (d.overlap_warnings > 0)
-    warnings.push_back(fmt::format("overlap above {:.3g} of the radius in {} contact-steps (max "
-                                   "{:.3g}); raise the shear modulus or accept the overlap via "
-                                   "dem.overlap_warning",
-                                   w.get<DemSettings>().overlap_warning, d.overlap_warnings,
-                                   d.max_overlap_ratio));
+  if (d.overlap_warnings > 0) {
+    const auto& o = d.worst_overlap;
+    warnings.push_back(fmt::format(
+        "overlap above {:.3g} of the radius in {} contact-steps, worst {:.3g} (particle {} on {} "
+        "at t = {:.6g} s, {:.3g} m/s); raise the shear modulus or accept the overlap via "
+        "dem.overlap_warning",
+        w.get<DemSettings>().overlap_warning, d.overlap_warnings, o.value, o.particle_id, o.where,
+        o.time, o.velocity.norm()));
+  }
+  if (d.max_energy_growth > w.get<DemSettings>().energy_growth_limit)
+    warnings.push_back(fmt::format("energy grew by {:.3g} % of the kinetic energy in a closed "
+                                   "elastic scene: the time step is too large; reduce dem.dt "
+                                   "(`elbow check`)",
+                                   100.0 * d.max_energy_growth));
   const auto& ts = sim.timestep_report();
   if (!ts.verdict.empty() && ts.verdict != "ok")
-    warnings.push_back(ts.dt_limited ? fmt::format("time step {}: {}; use dem.dt <= {:.3g} s",
+    warnings.push_back(ts.dt_limited ? fmt::format("elbow check: {}: {}; use dem.dt <= {:.3g} s",
                                                    ts.verdict, ts.reason, ts.recommended_dt)
-                                     : fmt::format("time step {}: {}", ts.verdict, ts.reason));
+                                     : fmt::format("elbow check: {}: {}", ts.verdict, ts.reason));
   json notes = json::array(); // said once: not a fault, but what a setting costs
   if (!ts.note.empty()) notes.push_back(ts.note);
   if (!sim.gas_cfl_report().note.empty()) notes.push_back(sim.gas_cfl_report().note);
@@ -140,7 +148,7 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
   return json{{"scene", info.name},
               {"scene_file", info.file},
               {"model", info.model},
-              {"status", result.completed ? "completed" : "failed"},
+              {"status", result.completed ? "completed" : result.unstable ? "unstable" : "failed"},
               {"threads", options.threads},
               {"steps", result.steps},
               {"dt", w.get<DemSettings>().dt},
@@ -153,6 +161,16 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                 {"overlap_warnings", d.overlap_warnings},
                 {"max_overlap_ratio", d.max_overlap_ratio},
                 {"escapes", d.escapes},
+                {"worst_overlap",
+                 d.worst_overlap.kind.empty()
+                     ? json()
+                     : json{{"ratio", d.worst_overlap.value},
+                            {"particle_id", d.worst_overlap.particle_id},
+                            {"where", d.worst_overlap.where},
+                            {"step", d.worst_overlap.step},
+                            {"time", d.worst_overlap.time},
+                            {"speed", d.worst_overlap.velocity.norm()}}},
+                {"energy_growth", w.get<DemSettings>().closed_elastic ? json(d.max_energy_growth) : json()},
                 {"wall_contact_overflow", w.get<WallContacts>().overflow},
                 {"particle_steps", d.particle_steps},
                 {"pipe_wall_queries_skipped", d.pipe_queries_skipped},

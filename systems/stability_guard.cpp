@@ -28,16 +28,45 @@ std::string wall_name(const Walls& walls, std::size_t w) {
 
 // Counts and a max: the reduction gives the same result for any split (deterministic).
 struct Scan {
-  std::size_t non_finite = 0, over = 0, crossed = 0, skipped = 0;
+  std::size_t non_finite = 0, runaway = 0, over = 0, crossed = 0, skipped = 0;
   double max_ratio = 0;
   void join(const Scan& o) {
     non_finite += o.non_finite;
+    runaway += o.runaway;
     over += o.over;
     crossed += o.crossed;
     skipped += o.skipped;
     max_ratio = std::max(max_ratio, o.max_ratio);
   }
 };
+
+// Kinetic, rotational and gravitational energy (contact energy left out: it is >= 0, so
+// this sum never exceeds the total). Serial: closed elastic scenes are small test scenes,
+// and a fixed order keeps the sum identical at any thread count.
+void track_energy(const ParticleState& state, const ParticleProperties& props,
+                  const DemSettings& settings, const SimClock& clock, Diagnostics& diagnostics) {
+  double kinetic = 0, potential = 0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    kinetic += 0.5 * props.mass[i] * state.velocity.get(i).squaredNorm() +
+               0.5 * props.inertia[i] * state.angular_velocity.get(i).squaredNorm();
+    potential -= props.mass[i] * settings.gravity.dot(state.position.get(i));
+  }
+  // Growth relative to the largest kinetic energy seen (the potential has no natural zero).
+  diagnostics.energy_scale = std::max(diagnostics.energy_scale, kinetic);
+  if (!diagnostics.energy_tracked) {
+    diagnostics.initial_energy = kinetic + potential;
+    diagnostics.energy_tracked = true;
+    return;
+  }
+  if (diagnostics.energy_scale <= 0) return;
+  const double growth = (kinetic + potential - diagnostics.initial_energy) / diagnostics.energy_scale;
+  if (growth > diagnostics.max_energy_growth) {
+    const bool first = diagnostics.max_energy_growth <= settings.energy_growth_limit;
+    diagnostics.max_energy_growth = growth;
+    if (first && growth > settings.energy_growth_limit && state.size() > 0)
+      diagnostics.add(event("energy", state, props, 0, clock, "closed elastic scene", growth));
+  }
+}
 
 } // namespace
 
@@ -47,6 +76,7 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
                      Diagnostics& diagnostics) {
   const std::size_t n = state.size();
   const double limit = settings.overlap_warning;
+  const double runaway2 = settings.runaway_speed * settings.runaway_speed;
   const Scan particles = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), Scan{},
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
@@ -57,6 +87,10 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
                              state.velocity.x[i] + state.velocity.y[i] + state.velocity.z[i] +
                              state.angular_velocity.x[i] + state.angular_velocity.y[i] +
                              state.angular_velocity.z[i]);
+          const double v2 = state.velocity.x[i] * state.velocity.x[i] +
+                            state.velocity.y[i] * state.velocity.y[i] +
+                            state.velocity.z[i] * state.velocity.z[i];
+          acc.runaway += v2 > runaway2;
           if (i < wall_contacts.particles())
             acc.skipped += (wall_contacts.flags[i] & WallContacts::pipe_query_skipped) != 0;
           if (i < wall_contacts.particles() && wall_contacts.max_overlap[i] > 0.0) {
@@ -85,11 +119,54 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
     diagnostics.nan_count += particles.non_finite;
     diagnostics.fatal = true;
     for (std::size_t i = 0; i < n; ++i)
-      if (!(finite(state.position, i) && finite(state.velocity, i))) {
+      if (!(finite(state.position, i) && finite(state.velocity, i) &&
+            finite(state.angular_velocity, i))) {
         diagnostics.add(event("nan", state, props, i, clock, "", 0.0));
+        diagnostics.fatal_reason = fmt::format(
+            "non-finite particle state (particle {}, step {}, t = {:.6g} s)", props.id[i],
+            clock.step, clock.time);
+        break;
+      }
+  } else if (particles.runaway > 0) {
+    // Blown up but still finite: stop now, before NaN reaches an output.
+    diagnostics.fatal = true;
+    for (std::size_t i = 0; i < n; ++i)
+      if (state.velocity.get(i).squaredNorm() > runaway2) {
+        const double speed = state.velocity.get(i).norm();
+        diagnostics.add(event("runaway", state, props, i, clock, "", speed));
+        diagnostics.fatal_reason = fmt::format(
+            "particle {} reached {:.3g} m/s at step {} (t = {:.6g} s), above the runaway speed "
+            "{:g} m/s (10 x the largest expected impact speed)",
+            props.id[i], speed, clock.step, clock.time, settings.runaway_speed);
         break;
       }
   }
+  // The worst overlap so far, with where it happened (only when a new worst appears).
+  const double step_worst = std::max(particles.max_ratio, pairs.max_ratio);
+  if (step_worst > limit && step_worst > diagnostics.worst_overlap.value) {
+    if (particles.max_ratio >= pairs.max_ratio) {
+      for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i)
+        if (wall_contacts.max_overlap[i] / props.radius[i] == particles.max_ratio) {
+          const std::int16_t w = wall_contacts.wall[i * WallContacts::slots];
+          diagnostics.worst_overlap = event("overlap", state, props, i, clock,
+                                            w >= 0 ? wall_name(walls, std::size_t(w)) : "wall",
+                                            particles.max_ratio);
+          break;
+        }
+    } else {
+      for (std::size_t p = 0; p < rows && diagnostics.worst_overlap.value < pairs.max_ratio; ++p)
+        for (auto k = neighbours.offsets[p]; k < neighbours.offsets[p + 1]; ++k) {
+          const std::uint32_t q = neighbours.partner[k];
+          const double ratio = neighbours.overlap[k] / std::min(props.radius[p], props.radius[q]);
+          if (ratio == pairs.max_ratio) {
+            diagnostics.worst_overlap = event("overlap", state, props, p, clock,
+                                              fmt::format("particle {}", props.id[q]), ratio);
+            break;
+          }
+        }
+    }
+  }
+  if (settings.closed_elastic) track_energy(state, props, settings, clock, diagnostics);
   if (particles.over + particles.crossed > 0) {
     bool first_overlap = diagnostics.overlap_warnings == 0;
     for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i) {

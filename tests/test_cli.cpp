@@ -61,7 +61,7 @@ TEST_CASE("run writes summary.json with the profile, and HDF5 + XDMF snapshots")
   CHECK(xdmf.find("particles.h5:/snapshots/000001/velocity") != std::string::npos);
 }
 
-TEST_CASE("an unstable time step is refused with the step to use, or run with a warning") {
+TEST_CASE("an unstable time step is refused with the step to use, or run until the guard stops it") {
   const std::string out = test::temp_dir("unstable") + "/run";
   const std::string scene = test::source_path("scenes/energy_test.toml");
   const std::string set = "--set dem.dt=2e-4 --set scene.duration=0.01 "
@@ -72,11 +72,19 @@ TEST_CASE("an unstable time step is refused with the step to use, or run with a 
   CHECK(r.output.find("--set dem.dt=2e-4: dem.dt: 0.0002 s is unstable") != std::string::npos);
   CHECK(r.output.find("use dem.dt <= 9.59e-07 s") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out));
+  // Run anyway: the first step drives the particle 1.4 mm into the 1e9 wall and it leaves at
+  // ~6 km/s; the guard stops the run there (runaway speed, 10 x 7 m/s or at least 100 m/s),
+  // before NaN, exit 3, and particles.h5 keeps the good snapshot of t = 0.
   r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' {} --set dem.allow_unstable=true",
                                   scene, out, set));
-  CHECK(r.exit_code == 0);
+  CHECK(r.exit_code == exit_unstable);
+  CHECK(r.output.find("elbow: run failed: particle 0 reached 6.1e+03 m/s at step 1") != std::string::npos);
   const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  CHECK(s["status"] == "unstable");
+  CHECK(s["steps"] == 1);
   CHECK(s["timestep"]["verdict"] == "unstable");
   CHECK(s["stability"]["overlap_warnings"].get<int>() > 0);
   CHECK(s["stability"]["warnings"].size() >= 2);
+  CHECK(std::filesystem::exists(out + "/particles.h5"));
+  CHECK_FALSE(std::filesystem::exists(out + "/particles.h5.part"));
 }

@@ -87,7 +87,8 @@ TEST_CASE("check: G = 1e3 at 1 m/s passes through the wall, and an impact at 30 
   CHECK(has(r.output, "the elastic Hertz overlap at 1 m/s (largest initial particle speed) is "
                       "1.57 radii: the particle passes through the wall"));
   // 30 m/s on G = 1e7: 0.0394 x 30^0.8 = 0.60 radii (overlap ~ v^(4/5)), above 0.2.
-  r = test::run_elbow(fmt::format("check '{}' --set 'particle[0].velocity=[0.0, 0.0, -30.0]'", scene));
+  r = test::run_elbow(
+      fmt::format("check '{}' --set 'particle[0].velocity=[0.0, 0.0, -30.0]'", scene));
   CHECK(r.exit_code == exit_ok);
   CHECK(has(r.output, "verdict: warning (expect overlaps up to 0.6 of the radius at 30 m/s"));
 }
@@ -101,7 +102,8 @@ TEST_CASE("check: a gas-only scene gets its gas CFL checked; far too long a gas 
   CHECK(has(r.output, "gas verdict: ok (CFL 1.79)"));
   CHECK(has(r.output, "2 sweeps per direction"));
   // 16 m/s at 10x the paper's gas step: CFL 24, bounded by 27 sweeps but not accurate.
-  r = test::run_elbow(fmt::format("check '{}' --set gas.inlet_velocity=16 --set gas.dt=5e-3", scene));
+  r = test::run_elbow(
+      fmt::format("check '{}' --set gas.inlet_velocity=16 --set gas.dt=5e-3", scene));
   CHECK(r.exit_code == exit_ok);
   CHECK(has(r.output, "gas verdict: warning (CFL 24 > 3"));
   CHECK(has(r.output, "27 sweeps per direction"));

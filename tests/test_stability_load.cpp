@@ -26,8 +26,9 @@ TEST_CASE("load: an inlet mass flux above packing is refused, not left to jam") 
   // 31100 kg/(m^2 s) at 7 m/s needs G_s / (rho_p v) = 31100 / (1123 x 7) = 3.96 of the face
   // volume in solids: more than random close packing (0.64), more than space itself.
   const std::string out = test::temp_dir("flux") + "/run";
-  const auto r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' --set inlet.mass_flux=31100",
-                                             test::source_path("tests/scenes/pipe_inlet.toml"), out));
+  const auto r =
+      test::run_elbow(fmt::format("run '{}' --quiet --out '{}' --set inlet.mass_flux=31100",
+                                  test::source_path("tests/scenes/pipe_inlet.toml"), out));
   CAPTURE(r.output);
   CHECK(r.exit_code == exit_bad_input);
   CHECK(has(r.output, "--set inlet.mass_flux=31100: inlet.mass_flux: 31100 kg/(m^2 s) at "
@@ -53,11 +54,13 @@ TEST_CASE("run: an inlet that falls short of its mass flux by more than 1 % warn
   CHECK(achieved < 0.99 * 3300);
   CHECK(achieved > 0.8 * 3300);
   bool warned = false;
-  for (const auto& w : s["stability"]["warnings"]) warned |= has(w.get<std::string>(), "the inlet delivered");
+  for (const auto& w : s["stability"]["warnings"])
+    warned |= has(w.get<std::string>(), "the inlet delivered");
   CHECK(warned);
   // The shipped scene's own flux is delivered: no such warning.
-  const auto ok = test::run_elbow(fmt::format("run '{}' --quiet --out '{}2' --set scene.duration=0.005",
-                                              test::source_path("tests/scenes/pipe_inlet.toml"), out));
+  const auto ok =
+      test::run_elbow(fmt::format("run '{}' --quiet --out '{}2' --set scene.duration=0.005",
+                                  test::source_path("tests/scenes/pipe_inlet.toml"), out));
   CHECK(ok.exit_code == exit_ok);
   CHECK_FALSE(has(ok.output, "the inlet delivered"));
 }
@@ -93,9 +96,11 @@ TEST_CASE("load: particles from a CSV that cannot fit are refused with file:line
   CAPTURE(r.output);
   CHECK(r.exit_code == exit_bad_input);
   CHECK(has(r.output, "p.csv:3: radius: radius 0.03 m does not fit in the pipe (radius 0.025 m)"));
-  const std::string outside = test::write_temp_file("q.csv", "x,y,z,vx,vy,vz,radius\n0.3,0.04,0,0,0,0,0.002\n");
+  const std::string outside =
+      test::write_temp_file("q.csv", "x,y,z,vx,vy,vz,radius\n0.3,0.04,0,0,0,0,0.002\n");
   text = test::read_file(test::source_path("tests/scenes/pipe_leg.toml"));
-  text = text.substr(0, text.find("[[particle]]")) + fmt::format("[particles]\nfile = '{}'\n", outside);
+  text = text.substr(0, text.find("[[particle]]")) +
+         fmt::format("[particles]\nfile = '{}'\n", outside);
   r = test::run_elbow(fmt::format("check '{}'", test::write_temp_file("leg.toml", text)));
   CHECK(r.exit_code == exit_bad_input);
   CHECK(has(r.output, "q.csv:2: x, y, z: centre lies outside the pipe, 0.015 m beyond its wall"));
