@@ -123,3 +123,23 @@ TEST_CASE("check: the paper's bend time step gets a note, not a warning; energy_
   CHECK(has(r.output, "verdict: ok (C = 1, 37.5 steps per collision)"));
   CHECK_FALSE(has(r.output, "note:"));
 }
+
+TEST_CASE("run: the shipped scenes run without warnings; the bend says its note once") {
+  // Issue 12: the bend scenes warned on every run (overlap above 0.05 of the radius, C = 1.17
+  // above 0.9). Now: the dry H-V bend (0.02 s: the first particles reach the bend wall)
+  // prints the strict-bound note once and no warning; energy_test prints neither.
+  const std::string out = test::temp_dir("shipped");
+  auto r = test::run_elbow(fmt::format("run '{}' --out '{}/hv' --set scene.duration=0.02",
+                                       test::source_path("scenes/hv_bend_dry.toml"), out));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == exit_ok);
+  CHECK_FALSE(has(r.output, "warning:"));
+  const auto first = r.output.find("note: particle-particle: 19.2 steps per collision");
+  CHECK(first != std::string::npos);
+  CHECK(r.output.find("note: particle-particle", first + 1) == std::string::npos);
+  r = test::run_elbow(
+      fmt::format("run '{}' --out '{}/e'", test::source_path("scenes/energy_test.toml"), out));
+  CHECK(r.exit_code == exit_ok);
+  CHECK_FALSE(has(r.output, "warning:"));
+  CHECK_FALSE(has(r.output, "note:"));
+}
