@@ -66,3 +66,8 @@ foreach(src ${ELBOW_TEST_SOURCES})
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   endif()
 endforeach()
+# The benchmark harness end to end (bench/harness.py --quick: a small matrix, no timings
+# asserted; ~20 s on 2 cores).
+add_test(NAME bench_harness_quick
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/harness.py --quick
+                 --elbow $<TARGET_FILE:elbow> --out ${CMAKE_BINARY_DIR}/harness_quick)
