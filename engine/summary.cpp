@@ -184,6 +184,9 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                    ? nlohmann::json()
                    : json{{"verdict", ts.verdict},
                           {"fraction_C", ts.fraction},
+                          {"impact_speed", ts.impact_speed},
+                          {"impact_speed_from", ts.impact_source},
+                          {"predicted_overlap_ratio", ts.overlap_ratio},
                           {"steps_per_collision", ts.steps_per_collision},
                           {"recommended_dt", ts.recommended_dt}}}};
 }

@@ -80,6 +80,11 @@ TEST_CASE("guard: an impact at 30 m/s on G = 1e7 overlaps beyond the limit, wors
   CHECK(r.summary["stability"]["overlap_warnings"].get<int>() > 100);
   CHECK(has(r.cli.output, "warning: overlap above 0.2 of the radius in "));
   CHECK(has(r.cli.output, "worst 0.444 (particle 0 on floor at t = 5.64e-05 s"));
+  // The summary records what the check predicted from that speed.
+  CHECK(r.summary["timestep"]["impact_speed"] == 30.0);
+  CHECK(r.summary["timestep"]["impact_speed_from"] == "largest initial particle speed");
+  CHECK(r.summary["timestep"]["predicted_overlap_ratio"].get<double>() ==
+        doctest::Approx(0.60).epsilon(0.01));
   // At 1 m/s (the shipped scene) nothing is reported.
   const auto ok = run("scenes/wall_impact.toml", "", "v1");
   CHECK(ok.summary["stability"]["overlap_warnings"] == 0);
