@@ -123,6 +123,7 @@ def main():
                                  C=dt / sqrt_mk, dt=dt, why=why, threads=threads))
 
     rows = []
+    profiles = {}  # (case, config, threads) -> {system: seconds}
     done_seconds = 0.0
     for k, r in enumerate(runs):
         eta = "" if k == 0 else f", ETA {done_seconds / k * (len(runs) - k):.0f} s"
@@ -151,6 +152,7 @@ def main():
                    s["stability"]["escapes"] else float("nan"),
                    top_systems="; ".join(f"{e['system']} {e['seconds']:.3g}"
                                          for e in sorted(s.get("profile", []), key=lambda e: -e["seconds"])[:3]))
+        profiles[(r["case"], r["label"], r["threads"])] = {e["system"]: e["seconds"] for e in s.get("profile", [])}
         if rc != 0:
             print(f"  exit {rc}: {text.strip().splitlines()[-1] if text.strip() else ''}", flush=True)
         rows.append(row)
@@ -193,7 +195,8 @@ def main():
                   f"{r['threads']} | {r['wall_s']:.3g} | {r['dem_steps']} | {r['figure']} | "
                   f"{r['value']:.4g} | {r['error_vs_reference']:.3g} | {r['speedup_vs_reference']:.3g} | "
                   f"{r['ideal_speedup']:.3g} |")
-    md += ["", "![error against run time](error_vs_time.png)", "", "![speedup](speedup.png)", ""]
+    md += ["", "![error against run time](error_vs_time.png)", "", "![speedup](speedup.png)", "",
+           "![per-system cost](system_costs.png)", ""]
     open(os.path.join(out, "report.md"), "w").write("\n".join(md))
 
     import matplotlib
@@ -205,6 +208,17 @@ def main():
         ax.scatter([r["wall_s"] for r in pts], [abs(r["error_vs_reference"]) for r in pts])
         for r in pts:
             ax.annotate(r["config"], (r["wall_s"], abs(r["error_vs_reference"])), fontsize=7)
+        # Pareto front: the configurations no other beats in both run time and error.
+        front = sorted((r["wall_s"], abs(r["error_vs_reference"])) for r in pts
+                       if math.isfinite(r["error_vs_reference"]))
+        best, line = float("inf"), []
+        for t, e in front:
+            if e < best:
+                best = e
+                line.append((t, e))
+        if line:
+            ax.step([t for t, _ in line], [e for _, e in line], where="post", color="C1", label="Pareto front")
+            ax.legend(fontsize=7)
         ax.set_xscale("log")
         ax.set_xlabel("wall time [s], 1 thread")
         ax.set_ylabel(f"|{CASES[case][2][0]} − reference|")
@@ -223,7 +237,28 @@ def main():
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "speedup.png"), dpi=110)
-    print(f"harness: wrote {out}/results.csv, results.json, report.md, error_vs_time.png, speedup.png "
+    # Per-system cost of each configuration, stacked (1 thread).
+    fig, axes = plt.subplots(1, len(CASES), figsize=(4.5 * len(CASES), 3.6))
+    for ax, case in zip(axes, CASES):
+        labels = [c[0] for c in configs]
+        systems = sorted({k for (cs, _, t), prof in profiles.items() if cs == case and t == 1 for k in prof})
+        # Shares of each run's system time (a log scale would distort a stack); the total on top.
+        totals = [sum(profiles.get((case, lab, 1), {}).values()) or 1.0 for lab in labels]
+        bottom = [0.0] * len(labels)
+        for sys_name in systems:
+            h = [profiles.get((case, lab, 1), {}).get(sys_name, 0.0) / t for lab, t in zip(labels, totals)]
+            ax.bar(range(len(labels)), h, bottom=bottom, label=sys_name)
+            bottom = [b + x for b, x in zip(bottom, h)]
+        for i, t in enumerate(totals):
+            ax.text(i, 1.01, f"{t:.2g} s", ha="center", fontsize=6)
+        ax.set_xticks(range(len(labels)), labels, rotation=45, fontsize=7)
+        ax.set_ylim(0, 1.08)
+        ax.set_ylabel("share of system time, 1 thread")
+        ax.set_title(case)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "system_costs.png"), dpi=110)
+    print(f"harness: wrote {out}/results.csv, results.json, report.md, error_vs_time.png, speedup.png, system_costs.png "
           f"({time.time() - t_start:.0f} s)")
 
     if a.quick:  # end-to-end checks, not timings
@@ -232,8 +267,8 @@ def main():
         problems += [f"{r['case']} {r['config']}: non-finite figure" for r in rows
                      if not all(math.isfinite(r[k]) for k in ("value", "wall_s", "speedup_vs_reference"))]
         problems += [f"missing {f}" for f in ("results.csv", "results.json", "report.md",
-                                              "error_vs_time.png", "speedup.png")
-                     if not os.path.getsize(os.path.join(out, f))]
+                                              "error_vs_time.png", "speedup.png", "system_costs.png")
+                     if not os.path.exists(os.path.join(out, f)) or not os.path.getsize(os.path.join(out, f))]
         expected = len(CASES) * (1 + 2 * len(moduli))
         if len(rows) != expected:
             problems.append(f"{len(rows)} runs, expected {expected}")
