@@ -11,9 +11,10 @@ One command runs a configuration matrix through the `elbow` binary:
 For each configuration: wall time, DEM steps, per-system cost, the case's figure (max
 overlap, energy error, particles in the pipe) and its difference from the reference run
 (G = 1e9 at the smallest C). Writes results.csv, results.json, report.md and PNG plots into
-the results folder, with a progress line and an ETA.
+the results folder, with a progress line and an ETA. Each configuration runs --rounds times
+(default 3) and the fastest round counts.
 
-  /usr/bin/python3 bench/harness.py [--quick] [--out DIR] [--elbow build/elbow]
+  /usr/bin/python3 bench/harness.py [--quick] [--out DIR] [--rounds N] [--elbow build/elbow]
 
 --quick (CI, ctest `bench_harness_quick`): G = 1e9 and 1e7, 50 collisions, a 5 ms bend; it
 checks that the harness works end to end (every run completed, every file written, every
@@ -83,6 +84,8 @@ def main():
     ap.add_argument("--elbow", default=os.path.join(ROOT, "build", "elbow"))
     ap.add_argument("--bend-duration", type=float, default=None, help="simulated time of the bend case, s")
     ap.add_argument("--keep-runs", action="store_true", help="keep each run's output folder under OUT/runs")
+    ap.add_argument("--rounds", type=int, default=None,
+                    help="runs of each configuration; the fastest counts (default 3, --quick 1)")
     a = ap.parse_args()
     out = a.out or os.path.join(ROOT, "bench", "results", "harness_quick" if a.quick else "harness")
     os.makedirs(out, exist_ok=True)
@@ -90,6 +93,7 @@ def main():
     collisions = 50 if a.quick else 500
     bend_duration = a.bend_duration or (0.005 if a.quick else 0.05)
     reference_c = 0.4 if a.quick else 0.2
+    rounds = a.rounds or (1 if a.quick else 3)
 
     t_start = time.time()
     print(f"harness: energy test for the allowed time step at G = {', '.join(f'{g:g}' for g in moduli)} Pa",
@@ -136,11 +140,18 @@ def main():
                 "--set", f"dem.dt={r['dt']:.17g}", "--set", "dem.allow_unstable=true"] + r["extra"]
         if r["case"] == "hv_bend_dry":
             args += ["--set", f"scene.duration={bend_duration:g}"]
+        # On a shared machine the fastest of a few rounds is the least disturbed figure.
         t0 = time.time()
-        rc, text = elbow(a.elbow, args)
+        s, rc, text = {}, 0, ""
+        for _ in range(rounds):
+            rc, text = elbow(a.elbow, args)
+            summary_path = os.path.join(run_dir, "summary.json")
+            this = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
+            if rc != 0 or not s or this.get("wall_time", 1e300) < s.get("wall_time", 1e300):
+                s = this
+            if rc != 0:
+                break
         done_seconds += time.time() - t0
-        summary_path = os.path.join(run_dir, "summary.json")
-        s = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
         figure_name, figure = CASES[r["case"]][2]
         row = dict(case=r["case"], config=r["label"], G_Pa=r["G"], C=r["C"], dt_s=r["dt"],
                    dt_from=r["why"], threads=r["threads"], exit_code=rc, status=s.get("status", "missing"),
@@ -182,7 +193,8 @@ def main():
                             text=True).stdout.strip()
     md = ["# DEM stiffness-reduction benchmark", "",
           f"`/usr/bin/python3 bench/harness.py{' --quick' if a.quick else ''}` at commit {commit} on "
-          f"{os.cpu_count()} cores — {len(rows)} runs, {time.time() - t_start:.0f} s. Speedup and ideal "
+          f"{os.cpu_count()} cores — {len(rows)} configurations, best of {rounds} round(s) each, "
+          f"{time.time() - t_start:.0f} s. Speedup and ideal "
           "(Δt ratio) are against the reference run of the same case (G = 1e9, smallest C, 1 thread). "
           "Allowed C per G (energy test, error < 0.05 %): "
           + ", ".join(f"{g:g} Pa: {allowed[g] if allowed[g] else 'passes through (0.9 used)'}" for g in moduli)
