@@ -180,10 +180,13 @@ int run_main(int argc, char** argv) {
     return 0;
   }
   if (*check) {
-    if (sim.timestep_report().verdict.empty())
-      throw InputError(fmt::format("{}: nothing to check: the scene has no particles", scene));
-    fmt::print("{}", sim.timestep_report().text());
-    return 0;
+    const auto& dem = sim.timestep_report();
+    const auto& gas = sim.gas_cfl_report();
+    if (dem.verdict.empty() && gas.verdict.empty())
+      throw InputError(fmt::format("{}: nothing to check: the scene has no particles and no gas", scene));
+    if (!dem.verdict.empty()) fmt::print("{}", dem.text());
+    if (!gas.verdict.empty()) fmt::print("{}", gas.text());
+    return dem.verdict == "unstable" || gas.verdict == "unstable" ? exit_check_unstable : exit_ok;
   }
   // run
   if (out_dir.empty()) out_dir = "out/" + sim.info().name;
@@ -195,14 +198,16 @@ int run_main(int argc, char** argv) {
   options.command_line = command_line(argc, argv);
   options.overrides = overrides;
   const RunResult result = sim.run(options);
-  // --quiet hides the progress lines only: the results, warnings and errors still show.
+  // --quiet hides the progress lines only: the results, notes, warnings and errors still show.
   fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n", sim.info().name,
              result.steps, result.simulated_time, result.wall_seconds, n_threads);
   fmt::print("{}", run_report(result.summary));
   fmt::print("time per system:\n{}", sim.profiler().table(result.wall_seconds));
   std::fflush(stdout);
+  for (const auto& w : result.summary["stability"]["notes"])
+    fmt::print(stderr, "note: {}\n", w.get<std::string>());
   for (const auto& w : result.summary["stability"]["warnings"])
-    fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+    if (w.get<std::string>() != result.failure) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
     return exit_unstable;

@@ -3,6 +3,7 @@
 #include "engine/particle_file.hpp"
 #include "engine/bend_turn_check.hpp"
 #include "engine/pipe_surface.hpp"
+#include "engine/particle_fit.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
 #include "systems/gas/gas_io.hpp"
@@ -85,8 +86,16 @@ void Simulation::build_world(const Params& p) {
   auto& props = world_.get<ParticleProperties>();
   const double density = materials.materials[particle_material].density;
   double max_speed = 0;
+  const auto& pipe = walls.pipe;
   for (std::size_t k = 0; k < p.count("particle"); ++k) {
     const Vec3 v = p.vec3(Params::element("particle", k, "velocity"));
+    if (pipe) {
+      const FitProblem why =
+          particle_fit_problem(*pipe, p.vec3(Params::element("particle", k, "position")),
+                               p.real(Params::element("particle", k, "radius")), settings.overlap_warning);
+      if (!why.message.empty())
+        p.fail(Params::element("particle", k, why.radius ? "radius" : "position"), why.message);
+    }
     append_particle(state, props, k, p.vec3(Params::element("particle", k, "position")), v,
                     p.vec3(Params::element("particle", k, "angular_velocity")),
                     p.real(Params::element("particle", k, "radius")), density, particle_material);
@@ -98,17 +107,22 @@ void Simulation::build_world(const Params& p) {
     if (file.is_relative()) file = scene_dir / file;
     const std::size_t explicit_count = state.size();
     for (const auto& q : read_particle_file(file.string())) {
+      const FitProblem why =
+          pipe ? particle_fit_problem(*pipe, q.position, q.radius, settings.overlap_warning) : FitProblem{};
+      if (!why.message.empty())
+        throw InputError(q.line > 0 ? fmt::format("{}:{}: {}: {}", file.string(), q.line,
+                                                  why.radius ? "radius" : "x, y, z", why.message)
+                                    : fmt::format("{}: particle {}: {}", file.string(), q.id, why.message));
       append_particle(state, props, explicit_count + q.id, q.position, q.velocity,
                       q.angular_velocity, q.radius, density, particle_material);
       max_speed = std::max(max_speed, q.velocity.norm());
     }
   }
-  info_.impact_speed = p.real("check.impact_speed") > 0 ? p.real("check.impact_speed") : max_speed;
   build_gas(p);
   auto& inlet = world_.get<Inlet>();
   inlet.next_id = state.size();
   for (std::uint64_t id : props.id) inlet.next_id = std::max(inlet.next_id, id + 1);
-  if (inlet.enabled) max_speed = std::max(max_speed, inlet.velocity);
+  set_impact_speed(p, max_speed);
   info_.wall_contacts = walls.count() > 0;
   info_.inlet = inlet.enabled;
   info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
@@ -142,19 +156,56 @@ void Simulation::build_world(const Params& p) {
       monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
     }
   }
+  settings.runaway_speed = std::max(100.0, 10.0 * info_.impact_speed);
+  bool elastic = true;
+  for (const Material& m : materials.materials) elastic = elastic && m.restitution == 1.0;
+  settings.closed_elastic = elastic && !walls.pipe && !info_.gas && !inlet.enabled;
   if (state.size() > 0 || inlet.enabled) {
     double r_min = props.radius.empty() ? inlet.particle_radius : props.radius[0];
     for (double r : props.radius) r_min = std::min(r_min, r);
     if (inlet.enabled) r_min = std::min(r_min, inlet.particle_radius);
-    timestep_ = check_timestep(settings.dt, r_min, materials.materials[particle_material],
-                               materials.materials[wall_material], info_.wall_contacts,
-                               info_.pair_contacts, info_.impact_speed);
+    TimestepCheckInput check;
+    check.dt = settings.dt;
+    check.radius = r_min;
+    check.particle = materials.materials[particle_material];
+    check.wall = materials.materials[wall_material];
+    check.walls = info_.wall_contacts;
+    check.pairs = info_.pair_contacts;
+    check.impact_speed = info_.impact_speed;
+    check.impact_source = info_.impact_source;
+    check.overlap_limit = settings.overlap_warning;
+    timestep_ = check_timestep(check);
     if (timestep_.verdict == "unstable" && !p.boolean("dem.allow_unstable"))
       p.fail("dem.dt", fmt::format("{:g} s is unstable ({}); use dem.dt <= {:.3g} s, or set "
                                    "dem.allow_unstable = true to run anyway",
                                    settings.dt, timestep_.reason, timestep_.recommended_dt));
   }
   fit_particle_rows(ParticleRows::from(world_)); // every per-particle component, one row each
+}
+
+// The largest expected impact speed: check.impact_speed if given, else the largest of the
+// initial particle speeds, the inlet velocity and, with gas, the gas speed next to the bend's
+// inner wall (gas_impact_overspeed x the bulk inlet velocity), which carries the particles.
+void Simulation::set_impact_speed(const Params& p, double initial_speed) {
+  if (p.real("check.impact_speed") > 0) {
+    info_.impact_speed = p.real("check.impact_speed");
+    info_.impact_source = "check.impact_speed";
+    return;
+  }
+  info_.impact_speed = initial_speed;
+  info_.impact_source = "largest initial particle speed";
+  const auto& inlet = world_.get<Inlet>();
+  if (inlet.enabled && inlet.velocity > info_.impact_speed) {
+    info_.impact_speed = inlet.velocity;
+    info_.impact_source = "inlet.velocity";
+  }
+  const double gas = gas_impact_overspeed * world_.get<GasSolverSettings>().inlet_velocity;
+  if (info_.gas && gas > info_.impact_speed) {
+    info_.impact_speed = gas;
+    info_.impact_source = fmt::format("{:g} x gas.inlet_velocity: the gas overspeed at the bend's "
+                                      "inner wall carries the particles",
+                                      gas_impact_overspeed);
+  }
 }
 
 void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_material,
@@ -217,6 +268,15 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   inlet.rng.seed(std::uint64_t(p.integer("scene.seed")));
   if (inlet.enabled && inlet.particle_radius >= 0.5 * pipe.radius)
     p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
+  const double fraction = inlet_solids_fraction(inlet.mass_flux, inlet.density, inlet.velocity);
+  if (inlet.enabled && fraction > random_close_packing)
+    p.fail("inlet.mass_flux",
+           fmt::format("{:g} kg/(m^2 s) at inlet.velocity = {:g} m/s needs a solids volume fraction of "
+                       "{:.3g} at the inlet face (G_s / (rho_p v)), above random close packing {:g}; "
+                       "the random insertion reaches {:g}, i.e. at most {:.4g} kg/(m^2 s) here: lower "
+                       "inlet.mass_flux or raise inlet.velocity",
+                       inlet.mass_flux, inlet.velocity, fraction, random_close_packing,
+                       random_insertion_jamming, random_insertion_jamming * inlet.density * inlet.velocity));
 
   // Probes: stations along the outlet leg, measured from the end of the last bend.
   auto& probes = world_.get<ProbeSet>();
@@ -280,6 +340,7 @@ void Simulation::build_gas(const Params& p) {
                                         0.5 * walls.pipe->radius));
   if (s.dt > info_.duration)
     p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dt, info_.duration));
+  gas_cfl_ = check_gas_cfl(s.inlet_velocity, s.dt, s.cell_size, s.max_substep_cfl);
   try {
     init_gas_world(world_, *walls.pipe, s, FluidGridOptions{});
   } catch (const std::invalid_argument& e) {
@@ -434,11 +495,12 @@ RunResult Simulation::run(const RunOptions& options) {
             "nothing else until the CFL is below the sub-stepping limit",
             clock.time, world_.get<GasMonitor>().max_cfl);
       } else {
-        const auto& e = diagnostics.events.back();
+        result.unstable = true;
         result.failure = fmt::format(
-            "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
-            "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
-            e.particle_id, e.step, e.time);
+            "{}: the time step is too large for the contact stiffness; run `elbow check` and "
+            "reduce dem.dt{}",
+            diagnostics.fatal_reason,
+            snapshots ? " (particles.h5 keeps the snapshots before the blow-up)" : "");
       }
       break;
     }
@@ -461,7 +523,9 @@ RunResult Simulation::run(const RunOptions& options) {
     std::vector<std::string> files;
     auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
     wrote("summary.json");
-    if (snapshots && result.completed) wrote("particles.h5"), wrote("particles.xdmf");
+    // a run the guard stopped keeps its snapshots: all were written before the blow-up
+    const bool keep_snapshots = snapshots && (result.completed || result.unstable);
+    if (keep_snapshots) wrote("particles.h5"), wrote("particles.xdmf");
     if (info_.gas) {
       wrote("gas.xdmf"), wrote("gas_grid.h5");
       for (const auto& f : gas_series.files) wrote(f);
@@ -471,7 +535,7 @@ RunResult Simulation::run(const RunOptions& options) {
         write_probe_outputs(probes, options.out_dir, info_.name, options.plots,
                             result.simulated_time, files);
     result.summary["files"] = files;
-    if (result.completed && snapshots) snapshots->finish();
+    if (keep_snapshots) snapshots->finish();
     snapshots.reset(); // an unfinished file is removed
     write_json_atomically(options.out_dir + "/summary.json", result.summary);
   }

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "engine/summary.hpp"
+#include "engine/particle_fit.hpp"
 #include "engine/simulation.hpp"
 #include "systems/gas/gas_loss.hpp"
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
@@ -90,6 +92,24 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
                       {"where", e.where},
                       {"value", e.value}});
   json warnings = json::array();
+  const auto& inlet = w.get<Inlet>();
+  const auto& counts = w.get<ParticleCounts>();
+  if (inlet.enabled && w.get<Walls>().pipe && counts.insertion_time > 0) {
+    // Short by more than 1 % (and by more than the one particle still owed): say so.
+    const double r = w.get<Walls>().pipe->radius, area = 3.141592653589793 * r * r;
+    const double requested = inlet.mass_flux * area * counts.insertion_time;
+    const double particle = inlet.density * 4.0 / 3.0 * 3.141592653589793 *
+                            std::pow(inlet.particle_radius, 3);
+    const double short_by = requested - counts.inserted_mass;
+    if (short_by > 0.01 * requested && short_by > particle)
+      warnings.push_back(fmt::format(
+          "the inlet delivered {:.4g} of the requested {:.4g} kg/(m^2 s) ({:.1f} % short): random "
+          "insertion jams near a solids fraction of {:g} at the inlet face, {:.4g} kg/(m^2 s) at "
+          "inlet.velocity = {:g} m/s; lower inlet.mass_flux or raise inlet.velocity",
+          counts.inserted_mass / (area * counts.insertion_time), inlet.mass_flux,
+          100.0 * short_by / requested, random_insertion_jamming,
+          random_insertion_jamming * inlet.density * inlet.velocity, inlet.velocity));
+  }
   if (w.get<ParticleCounts>().escaped > 0)
     warnings.push_back(fmt::format("{} particle(s) left the pipe through its wall (removed): the "
                                    "wall contact is too soft or the time step too large",
@@ -98,16 +118,29 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
     warnings.push_back(fmt::format("{} particle centre(s) crossed a wall: the contact is too soft "
                                    "for the impact speed; raise material.*.shear_modulus",
                                    d.escapes));
-  if (d.overlap_warnings > 0)
-    warnings.push_back(fmt::format("overlap above {:.3g} of the radius in {} contact-steps (max "
-                                   "{:.3g}); raise the shear modulus or accept the overlap via "
-                                   "dem.overlap_warning",
-                                   w.get<DemSettings>().overlap_warning, d.overlap_warnings,
-                                   d.max_overlap_ratio));
+  if (d.overlap_warnings > 0) {
+    const auto& o = d.worst_overlap;
+    warnings.push_back(fmt::format(
+        "overlap above {:.3g} of the radius in {} contact-steps, worst {:.3g} (particle {} on {} "
+        "at t = {:.6g} s, {:.3g} m/s); raise the shear modulus or accept the overlap via "
+        "dem.overlap_warning",
+        w.get<DemSettings>().overlap_warning, d.overlap_warnings, o.value, o.particle_id, o.where,
+        o.time, o.velocity.norm()));
+  }
+  if (d.max_energy_growth > w.get<DemSettings>().energy_growth_limit)
+    warnings.push_back(fmt::format("energy grew by {:.3g} % of the kinetic energy in a closed "
+                                   "elastic scene: the time step is too large; reduce dem.dt "
+                                   "(`elbow check`)",
+                                   100.0 * d.max_energy_growth));
   const auto& ts = sim.timestep_report();
   if (!ts.verdict.empty() && ts.verdict != "ok")
-    warnings.push_back(fmt::format("time step {}: {}; use dem.dt <= {:.3g} s", ts.verdict,
-                                   ts.reason, ts.recommended_dt));
+    warnings.push_back(ts.dt_limited ? fmt::format("elbow check: {}: {}; use dem.dt <= {:.3g} s",
+                                                   ts.verdict, ts.reason, ts.recommended_dt)
+                                     : fmt::format("elbow check: {}: {}", ts.verdict, ts.reason));
+  json notes = json::array(); // said once: not a fault, but what a setting costs
+  if (!ts.note.empty()) notes.push_back(ts.note);
+  if (!sim.gas_cfl_report().note.empty()) notes.push_back(sim.gas_cfl_report().note);
+
   if (!result.failure.empty()) warnings.push_back(result.failure);
   const auto& info = sim.info();
   json gas;
@@ -151,10 +184,10 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
       gas["loss_breakdown"] = loss_breakdown_json(gas_loss_breakdown(
           grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(), w.get<GasPressure>(),
           w.get<GasTurbulence>()));
-    if (m.max_cfl > 1.0)
-      warnings.push_back(fmt::format("gas CFL reached {:.3g}: convection was sub-stepped ({} sub-steps "
-                                     "at most); a smaller gas.dt avoids the extra passes",
-                                     m.max_cfl, m.max_convective_substeps));
+    if (m.max_cfl > gas_accuracy_cfl)
+      warnings.push_back(fmt::format("gas CFL reached {:.3g} (> {:g}): convection was sub-stepped ({} "
+                                     "sub-steps at most) and the flow depends on gas.dt; reduce gas.dt",
+                                     m.max_cfl, gas_accuracy_cfl, m.max_convective_substeps));
     if (m.max_mass_imbalance > 1e-3)
       warnings.push_back(fmt::format("gas outlet flow differed from the inlet flow by {:.3g} % at "
                                      "some step; tighten gas.tolerance",
@@ -165,7 +198,7 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
               {"command", options.command_line},
               {"overrides", options.overrides},
               {"model", info.model},
-              {"status", result.completed ? "completed" : "failed"},
+              {"status", result.completed ? "completed" : result.unstable ? "unstable" : "failed"},
               {"threads", options.threads},
               {"steps", result.steps},
               {"dt", w.get<DemSettings>().dt},
@@ -178,11 +211,22 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
                 {"overlap_warnings", d.overlap_warnings},
                 {"max_overlap_ratio", d.max_overlap_ratio},
                 {"escapes", d.escapes},
+                {"worst_overlap",
+                 d.worst_overlap.kind.empty()
+                     ? json()
+                     : json{{"ratio", d.worst_overlap.value},
+                            {"particle_id", d.worst_overlap.particle_id},
+                            {"where", d.worst_overlap.where},
+                            {"step", d.worst_overlap.step},
+                            {"time", d.worst_overlap.time},
+                            {"speed", d.worst_overlap.velocity.norm()}}},
+                {"energy_growth", w.get<DemSettings>().closed_elastic ? json(d.max_energy_growth) : json()},
                 {"wall_contact_overflow", w.get<WallContacts>().overflow},
                 {"particle_steps", d.particle_steps},
                 {"pipe_wall_queries_skipped", d.pipe_queries_skipped},
                 {"events", events},
-                {"warnings", warnings}}},
+                {"warnings", warnings},
+                {"notes", notes}}},
               {"metrics", sim.metrics()},
               {"gas", gas},
               {"timestep",
@@ -190,6 +234,9 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
                    ? nlohmann::json()
                    : json{{"verdict", ts.verdict},
                           {"fraction_C", ts.fraction},
+                          {"impact_speed", ts.impact_speed},
+                          {"impact_speed_from", ts.impact_source},
+                          {"predicted_overlap_ratio", ts.overlap_ratio},
                           {"steps_per_collision", ts.steps_per_collision},
                           {"recommended_dt", ts.recommended_dt}}}};
 }
