@@ -82,9 +82,13 @@ def main():
     ap.add_argument("--reference")
     ap.add_argument("--reference-label", default="OpenFOAM k-epsilon, body-fitted")
     ap.add_argument("--csv")
+    ap.add_argument("--trim", type=float, default=0.0,
+                    help="drop reference points within this r/D of a wall (e.g. a solver whose "
+                         "sampling runs linearly to zero across its first cell)")
     a = ap.parse_args()
     rows, time = elbow_profiles(a.dir)
     ref = read_reference(a.reference) if a.reference else []
+    ref = [r for r in ref if a.trim <= r[2] <= 1.0 - a.trim]
     if a.csv:
         with open(a.csv, "w") as f:
             f.write("station_D,line,r_over_D,u_axial_m_s\n")
