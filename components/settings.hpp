@@ -2,9 +2,27 @@
 // Run-wide constants and the clock, as components so systems declare that they read them.
 #pragma once
 #include "components/vec3.hpp"
+#include <atomic>
 #include <cstdint>
 
 namespace elbow {
+
+// How particle loops run (systems/parallel.hpp); results do not depend on it. The counters
+// are evidence for tests and the summary that the parallel path ran: loops that took it, and
+// chunks of them run on a thread other than the caller's (integer counts commute, so they
+// are the same whatever the order of the increments).
+struct ParallelPolicy {
+  std::size_t serial_below = 8192; // particles: smaller loops run serially (dem.serial_below)
+  mutable std::atomic<std::uint64_t> parallel_loops{0}, helper_chunks{0};
+  ParallelPolicy() = default;
+  ParallelPolicy(const ParallelPolicy& o) { *this = o; }
+  ParallelPolicy& operator=(const ParallelPolicy& o) {
+    serial_below = o.serial_below;
+    parallel_loops.store(o.parallel_loops.load());
+    helper_chunks.store(o.helper_chunks.load());
+    return *this;
+  }
+};
 
 struct DemSettings {
   double dt = 5e-6;                   // s
@@ -13,6 +31,7 @@ struct DemSettings {
   double skin_ratio = 1.0;            // largest neighbour-list skin / largest radius
   std::uint64_t skin_steps = 40;      // steps at its speed that a particle's allowance covers
   std::uint64_t reorder_interval = 0; // steps between reorderings by cell (0 = never)
+  ParallelPolicy parallel;
 };
 
 struct SimClock {

@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: MIT
 // The `elbow` command line: run, check, graph, keys, study.
+#include "engine/checkpoint.hpp"
+#include "engine/exit_codes.hpp"
+#include "engine/interrupt.hpp"
+#include "engine/output_dir.hpp"
 #include "engine/params.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
 #include "engine/studies.hpp"
 #include "engine/timestep_check.hpp"
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <thread>
@@ -28,11 +33,22 @@ int run_main(int argc, char** argv) {
   bool quiet = false;
 
   auto* run = app.add_subcommand("run", "Run a scene");
-  run->add_option("scene", scene, "Scene file (TOML)")->required();
+  run->add_option("scene", scene,
+                  "Scene file (TOML); with --restart, default: the restart file's scene");
   run->add_option("--set", overrides, "Override a scene key: key=value (TOML value)");
   run->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   run->add_option("--out", out_dir, "Output directory (default: out/<scene name>)");
   run->add_flag("--quiet", quiet, "No progress output");
+  bool force = false;
+  run->add_flag("--force", force, "Overwrite the outputs of an earlier run in the --out folder");
+  double checkpoint_every = 0;
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "Write a restart file OUT/checkpoint.h5 every T s of simulated time (and on "
+                  "SIGINT/SIGTERM and at the end)")
+      ->check(CLI::PositiveNumber);
+  std::string restart;
+  run->add_option("--restart", restart,
+                  "Continue the run saved in this restart file (default --out: its folder)");
   std::string schedule = "ordered";
   run->add_option("--schedule", schedule,
                   "ordered: stage nodes in dependency order, each system parallel inside; "
@@ -75,7 +91,7 @@ int run_main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "elbow: command line: {}\n", e.what());
-    return 2;
+    return exit_bad_input;
   }
   const int n_threads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(n_threads));
@@ -119,6 +135,13 @@ int run_main(int argc, char** argv) {
   }
 
   if (*check) overrides.push_back("dem.allow_unstable=true"); // check reports, never refuses
+  if (*run && !restart.empty()) {
+    const CheckpointHeader header = read_checkpoint_header(restart); // refuses a bad file
+    if (scene.empty()) scene = header.scene_file;
+    // The saved run's overrides first; the ones given now may change restart-safe keys.
+    overrides.insert(overrides.begin(), header.overrides.begin(), header.overrides.end());
+  }
+  if (scene.empty()) throw InputError("run: a scene file is required (or --restart FILE)");
   const Params params = Params::load(scene, overrides);
   Simulation sim(params);
   if (*graph) {
@@ -137,13 +160,40 @@ int run_main(int argc, char** argv) {
     return 0;
   }
   // run
-  if (out_dir.empty()) out_dir = "out/" + sim.info().name;
+  if (sim.info().gas && (checkpoint_every > 0 || !restart.empty()))
+    throw InputError(fmt::format("{}: --checkpoint-every and --restart are not yet supported for "
+                                 "gas scenes (gas.model = \"{}\")",
+                                 scene, sim.info().model));
   RunOptions options;
+  bool continuing = false;
+  if (!restart.empty()) {
+    read_checkpoint(sim, params, restart);
+    const std::filesystem::path from = std::filesystem::path(restart).parent_path();
+    const std::string from_dir = from.empty() ? "." : from.string();
+    if (out_dir.empty()) out_dir = from_dir;
+    std::error_code ec;
+    continuing = std::filesystem::equivalent(out_dir, from_dir, ec);
+    if (std::filesystem::exists(from_dir + "/particles.h5"))
+      options.continued_snapshots = from_dir + "/particles.h5";
+  }
+  if (out_dir.empty()) out_dir = "out/" + sim.info().name;
+  prepare_output_dir(out_dir, force, continuing);
+  if (continuing && !options.continued_snapshots.empty()) {
+    // The file is rewritten in place: carry its snapshots over from a copy.
+    const std::string copy = out_dir + "/particles.continued.h5";
+    std::filesystem::copy_file(options.continued_snapshots, copy,
+                               std::filesystem::copy_options::overwrite_existing);
+    options.continued_snapshots = copy;
+  }
   options.out_dir = out_dir;
   options.threads = n_threads;
   options.progress = !quiet;
   options.sequential = schedule == "ordered";
+  options.checkpoint_every = checkpoint_every;
+  install_interrupt_handlers();
   const RunResult result = sim.run(options);
+  if (continuing && !options.continued_snapshots.empty())
+    std::filesystem::remove(options.continued_snapshots);
   if (!quiet) {
     fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",
                sim.info().name, result.steps, result.simulated_time, result.wall_seconds, n_threads);
@@ -154,11 +204,18 @@ int run_main(int argc, char** argv) {
                sim.info().dem ? ", particles.h5, particles.xdmf" : "",
                sim.info().gas ? ", gas.xdmf + gas_*.h5" : "");
   }
+  if (result.interrupted) {
+    fmt::print(stderr, "elbow: interrupted at t = {:.6g} s{}\n", result.simulated_time,
+               result.checkpoint.empty()
+                   ? " (no restart file: use --checkpoint-every to be able to continue)"
+                   : fmt::format("; continue with: elbow run --restart {}", result.checkpoint));
+    return exit_interrupted;
+  }
   if (!result.completed) {
     fmt::print(stderr, "elbow: run failed: {}\n", result.failure);
-    return 3;
+    return exit_unstable;
   }
-  return 0;
+  return exit_ok;
 }
 
 } // namespace
@@ -168,6 +225,12 @@ int main(int argc, char** argv) {
     return run_main(argc, argv);
   } catch (const elbow::InputError& e) {
     fmt::print(stderr, "elbow: {}\n", e.what());
-    return 2;
+    return elbow::exit_bad_input;
+  } catch (const std::filesystem::filesystem_error& e) {
+    fmt::print(stderr, "elbow: {}\n", e.what());
+    return elbow::exit_bad_input;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "elbow: internal error: {} (please report)\n", e.what());
+    return elbow::exit_runtime_error;
   }
 }

@@ -339,6 +339,10 @@ std::string toml_literal(const ParamValue& v) {
 }
 } // namespace
 
+std::string Params::literal(const std::string& key) const {
+  return toml_literal(at(key).value);
+}
+
 std::string Params::resolved_toml() const {
   std::string out;
   for (const auto& [key, entry] : entries_)

@@ -47,6 +47,8 @@ public:
   const std::map<std::string, ParamEntry>& entries() const { return entries_; }
   // The resolved configuration as TOML text (written into every output).
   std::string resolved_toml() const;
+  // The value of a key as a TOML literal (exact: reals with 17 digits).
+  std::string literal(const std::string& key) const;
 
 private:
   std::string file_;

@@ -57,6 +57,11 @@ KeySpec nonzero(KeySpec k) {
   k.nonzero = true;
   return k;
 }
+// A key that `--restart` lets change: it changes no physics of the saved state.
+KeySpec restart_safe(KeySpec k) {
+  k.restart_safe = true;
+  return k;
+}
 
 // Material keys (Du et al. 2015, Tables 3-4). Walls use the same six keys.
 #define ELBOW_MATERIAL_KEYS(prefix, what)                                                   \
@@ -71,15 +76,19 @@ KeySpec nonzero(KeySpec k) {
                    "Rolling friction mu_r of the constant directional torque model.")
 
 const std::array keys{
-    typed("scene.name", KeyType::text, "-", "\"\"", "Name written into outputs."),
-    positive("scene.duration", "s", "1.0", "Simulated time."),
+    restart_safe(typed("scene.name", KeyType::text, "-", "\"\"", "Name written into outputs.")),
+    restart_safe(positive("scene.duration", "s", "1.0", "Simulated time.")),
     typed("scene.gravity", KeyType::vec3, "m/s^2", "[0.0, 0.0, -9.81]", "Gravity vector."),
     integer("scene.seed", "1", 0, 9.007199254740992e15, "Seed of every random draw."),
     positive("dem.dt", "s", "5e-6", "DEM time step."),
     typed("dem.pair_contacts", KeyType::boolean, "-", "true",
           "Compute particle-particle contacts (false: no broadphase is scheduled)."),
-    typed("dem.allow_unstable", KeyType::boolean, "-", "false",
-          "Run even when `elbow check` finds the time step unstable (for demonstrations)."),
+    restart_safe(typed("dem.allow_unstable", KeyType::boolean, "-", "false",
+                       "Run even when `elbow check` finds the time step unstable (for "
+                       "demonstrations).")),
+    restart_safe(integer("dem.serial_below", "8192", 0, 1e12,
+                         "Particle loops over fewer particles run serially (waking a second "
+                         "thread costs more below this); results do not depend on it.")),
     real("dem.skin_ratio", "-", "1.0", 0.0, 10.0, false, false,
          "Largest neighbour-list skin as a fraction of the largest radius. Each particle may "
          "move an allowance of up to half of it before the list is rebuilt."),
@@ -154,17 +163,18 @@ const std::array keys{
     typed("wall[].point", KeyType::vec3, "m", "", "A point on the plane."),
     nonzero(typed("wall[].normal", KeyType::vec3, "-", "", "Plane normal (any length).")),
     typed("wall[].name", KeyType::text, "-", "\"\"", "Label used in diagnostics."),
-    non_negative("output.snapshot_interval", "s", "0",
-                 "Time between HDF5 particle snapshots; 0 writes the first and last only."),
+    restart_safe(non_negative("output.snapshot_interval", "s", "0",
+                              "Time between HDF5 particle snapshots; 0 writes the first and last "
+                              "only.")),
     typed("output.monitor", KeyType::boolean, "-", "false",
           "Record every wall collision of particle 0 (impact and energy studies)."),
     optional(typed("output.monitor_plane_point", KeyType::vec3, "m", "",
                    "Point of the plane at whose crossings particle 0's speed is sampled.")),
     optional(nonzero(typed("output.monitor_plane_normal", KeyType::vec3, "-", "",
                            "Normal of the speed-sampling plane."))),
-    non_negative("check.impact_speed", "m/s", "0",
-                 "Largest expected impact speed for `elbow check`; 0 takes the largest "
-                 "initial particle speed."),
+    restart_safe(non_negative("check.impact_speed", "m/s", "0",
+                              "Largest expected impact speed for `elbow check`; 0 takes the "
+                              "largest initial particle speed.")),
 };
 #undef ELBOW_MATERIAL_KEYS
 
@@ -219,8 +229,9 @@ std::string scene_keys_markdown() {
   for (const auto& k : keys) {
     std::string def(k.default_value);
     if (def.empty()) def = k.optional ? "(optional)" : (k.type == KeyType::table_array ? "" : "(required)");
-    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name, key_type_name(k.type),
-                       k.unit, def, describe_range(k), k.description);
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {}{} |\n", k.name, key_type_name(k.type),
+                       k.unit, def, describe_range(k), k.description,
+                       k.restart_safe ? " May change on `--restart`." : "");
   }
   return out;
 }

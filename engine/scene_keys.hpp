@@ -24,6 +24,7 @@ struct KeySpec {
   std::string_view description;
   bool optional = false;    // no default and not required
   bool nonzero = false;     // vec3 that must not be the zero vector
+  bool restart_safe = false; // may differ on restart (changes no physics of the state)
 };
 
 std::span<const KeySpec> scene_keys();

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
+#include "engine/checkpoint.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/particle_file.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
@@ -44,6 +46,18 @@ Simulation::Simulation(const Params& params) {
   build_world(params);
   build_stages();
   resolved_config_ = params.resolved_toml();
+  restart_config_ = restart_config(params);
+  restart_overrides_ = given_overrides(params);
+}
+
+std::uint64_t Simulation::ticks_done() const {
+  const auto& clock = world_.get<SimClock>();
+  return info_.gas ? clock.gas_step : clock.step;
+}
+
+void Simulation::restore(World&& world, bool set_up) {
+  world_ = std::move(world); // element-wise: the stages' component references stay valid
+  set_up_ = set_up;
 }
 
 void Simulation::build_world(const Params& p) {
@@ -123,6 +137,7 @@ void Simulation::build_world(const Params& p) {
   settings.skin_ratio = p.real("dem.skin_ratio");
   settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
+  settings.parallel.serial_below = std::size_t(p.integer("dem.serial_below"));
 
   auto& monitor = world_.get<ImpactMonitor>();
   monitor.enabled = info_.monitor;
@@ -402,65 +417,112 @@ RunResult Simulation::run(const RunOptions& options) {
   auto& diagnostics = world_.get<Diagnostics>();
   const double tick = tick_seconds();
   const std::uint64_t steps = std::uint64_t(std::llround(info_.duration / tick));
-  const std::uint64_t snapshot_every =
-      info_.snapshot_interval > 0
-          ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(info_.snapshot_interval / tick)))
-          : 0;
+  auto every = [&](double interval) -> std::uint64_t {
+    return interval > 0 ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(interval / tick)))
+                        : 0;
+  };
+  const std::uint64_t snapshot_every = every(info_.snapshot_interval);
+  const std::uint64_t checkpoint_every = every(options.checkpoint_every);
+  const std::string checkpoint_path = !options.checkpoint_path.empty() ? options.checkpoint_path
+                                      : options.out_dir.empty()
+                                          ? std::string()
+                                          : options.out_dir + "/checkpoint.h5";
+  const std::uint64_t first = ticks_done(); // > 0 on restart
   FluidOutputSeries gas_series;
   gas_series.dir = options.out_dir;
   auto write_gas = [&] {
     if (info_.gas && !options.out_dir.empty())
       write_fluid_output(world_.get<FluidGrid>(), world_.get<FluidCells>(), clock.time, gas_series);
   };
+  auto checkpoint = [&] {
+    if (checkpoint_every == 0 || checkpoint_path.empty()) return;
+    write_checkpoint(*this, checkpoint_path);
+    result.checkpoint = checkpoint_path;
+  };
   std::unique_ptr<SnapshotWriter> snapshots;
-  if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
-    std::filesystem::remove(options.out_dir + "/summary.json");
-    if (info_.dem) {
-      snapshots = std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
-      snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
-    }
-    write_gas();
-  }
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
-  for (std::uint64_t k = 1; k <= steps; ++k) {
-    const bool ok = advance_tick(options.sequential);
-    result.steps = k;
-    if (!ok) {
-      if (world_.get<GasMonitor>().non_finite > 0) {
-        result.failure = fmt::format(
-            "non-finite gas velocity at t = {:.6g} s (max CFL {:.3g}); reduce gas.dt or refine "
-            "nothing else until the CFL is below the sub-stepping limit",
-            clock.time, world_.get<GasMonitor>().max_cfl);
-      } else {
-        const auto& e = diagnostics.events.back();
-        result.failure = fmt::format(
-            "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
-            "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
-            e.particle_id, e.step, e.time);
+  try {
+    if (!options.out_dir.empty()) {
+      std::error_code ec; // the CLI checked the folder (engine/output_dir.hpp); others too
+      std::filesystem::create_directories(options.out_dir, ec);
+      if (ec)
+        throw InputError(
+            fmt::format("{}: cannot create the output folder: {}", options.out_dir, ec.message()));
+      std::filesystem::remove(options.out_dir + "/summary.json", ec);
+      if (info_.dem) {
+        snapshots =
+            std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
+        if (first > 0 && !options.continued_snapshots.empty())
+          snapshots->carry_over(options.continued_snapshots, clock.time);
+        // The first snapshot, or (on restart) the one due at the restart time.
+        if (snapshots->count() == 0 || (snapshot_every && first % snapshot_every == 0))
+          snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
+                           clock.time);
       }
-      break;
+      if (first == 0) write_gas();
     }
-    if ((snapshot_every && k % snapshot_every == 0) || k == steps) {
-      if (snapshots)
-        snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
-      write_gas();
+    for (std::uint64_t k = first + 1; k <= steps; ++k) {
+      const bool ok = advance_tick(options.sequential);
+      result.steps = k;
+      if (!ok) {
+        if (world_.get<GasMonitor>().non_finite > 0) {
+          result.failure = fmt::format(
+              "non-finite gas velocity at t = {:.6g} s (max CFL {:.3g}); reduce gas.dt or refine "
+              "nothing else until the CFL is below the sub-stepping limit",
+              clock.time, world_.get<GasMonitor>().max_cfl);
+        } else {
+          const auto& e = diagnostics.events.back();
+          result.failure = fmt::format(
+              "non-finite particle state (particle {}, step {}, t = {:.6g} s): the time step is "
+              "too large for the contact stiffness; run `elbow check` and reduce dem.dt",
+              e.particle_id, e.step, e.time);
+        }
+        break;
+      }
+      if ((snapshot_every && k % snapshot_every == 0) || k == steps) {
+        if (snapshots)
+          snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
+                           clock.time);
+        write_gas();
+      }
+      if ((checkpoint_every && k % checkpoint_every == 0) || k == steps) checkpoint();
+      progress.update(clock.time, k);
+      // Between ticks the state is consistent: stop here when asked to.
+      if (interrupt_requested() && k < steps) {
+        result.interrupted = true;
+        if (checkpoint_every && k % checkpoint_every != 0) checkpoint();
+        break;
+      }
     }
-    progress.update(clock.time, k);
-  }
-  progress.finish();
-  result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
-  result.simulated_time = clock.time;
-  result.completed = result.failure.empty();
-  result.summary = make_summary(*this, result, options);
-  if (!options.out_dir.empty()) {
-    result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
-    if (options.plots && !world_.get<ProbeSet>().probes.empty())
-      plot_probes(options.out_dir, info_.name);
-    if (result.completed && snapshots) snapshots->finish();
-    snapshots.reset(); // an unfinished file is removed
-    write_json_atomically(options.out_dir + "/summary.json", result.summary);
+    if (steps <= first) result.steps = first;
+    progress.finish();
+    result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
+    result.simulated_time = clock.time;
+    result.completed = result.failure.empty() && !result.interrupted;
+    result.summary = make_summary(*this, result, options);
+    if (!options.out_dir.empty()) {
+      result.summary["probes"] = write_probe_csv(world_.get<ProbeSet>(), options.out_dir);
+      if (options.plots && !world_.get<ProbeSet>().probes.empty())
+        plot_probes(options.out_dir, info_.name);
+      // An interrupted run keeps its snapshots so far as a complete file.
+      if ((result.completed || result.interrupted) && snapshots) snapshots->finish();
+      snapshots.reset(); // an unfinished file is removed
+      write_json_atomically(options.out_dir + "/summary.json", result.summary);
+    }
+  } catch (const InputError& e) { // an output could not be written (disk full, permissions)
+    snapshots.reset();
+    if (!options.out_dir.empty()) {
+      result.failure = e.what();
+      result.completed = result.interrupted = false;
+      result.simulated_time = clock.time;
+      try {
+        write_json_atomically(options.out_dir + "/summary.json",
+                              make_summary(*this, result, options));
+      } catch (const InputError&) { // nowhere to say it but stderr
+      }
+    }
+    throw;
   }
   return result;
 }

@@ -28,21 +28,30 @@ struct SceneInfo {
 };
 
 struct RunOptions {
-  std::string out_dir;       // empty: no files written
-  int threads = 0;           // recorded in the summary (the caller limits TBB)
-  bool progress = true;      // progress on stderr
+  std::string out_dir;  // empty: no files written
+  int threads = 0;      // recorded in the summary (the caller limits TBB)
+  bool progress = true; // progress on stderr
   // Run each stage's nodes in declared order (a topological order of the derived graph),
   // each system parallel inside, instead of letting independent nodes run concurrently
   // in the flow graph. Measured faster on 2 cores (README, Benchmarks); same results.
   bool sequential = true;
-  bool plots = true;         // PNG plots of probes (needs python3-matplotlib)
+  bool plots = true; // PNG plots of probes (needs python3-matplotlib)
+  // Restart files: every `checkpoint_every` s of simulated time (0: none), at the end, and on
+  // SIGINT/SIGTERM, to `checkpoint_path` (default OUT/checkpoint.h5).
+  double checkpoint_every = 0;
+  std::string checkpoint_path;
+  // A restarted run: the snapshot file of the run it continues, whose snapshots up to the
+  // restart time are carried into this run's file (empty: none).
+  std::string continued_snapshots;
 };
 
 struct RunResult {
   bool completed = false;
+  bool interrupted = false; // stopped by SIGINT/SIGTERM between ticks (state is consistent)
   std::uint64_t steps = 0;
   double simulated_time = 0, wall_seconds = 0;
-  std::string failure; // why the run stopped early
+  std::string failure;    // why the run stopped early
+  std::string checkpoint; // the last restart file written, if any
   nlohmann::json summary;
 };
 
@@ -69,11 +78,19 @@ public:
   nlohmann::json metrics() const;
   // The time-step assessment (`elbow check`); empty verdict if the scene has no particles.
   const TimestepReport& timestep_report() const { return timestep_; }
+  // Restart support (engine/checkpoint.hpp): run-loop ticks done (DEM steps, or gas steps
+  // with gas), whether the t = 0 forces were computed, the scene's physics keys, and the
+  // state taken from a restart file.
+  std::uint64_t ticks_done() const;
+  bool is_set_up() const { return set_up_; }
+  const std::string& restart_config_text() const { return restart_config_; }
+  const std::string& restart_overrides() const { return restart_overrides_; }
+  void restore(World&& world, bool set_up);
 
 private:
   SceneInfo info_;
   TimestepReport timestep_;
-  std::string resolved_config_;
+  std::string resolved_config_, restart_config_, restart_overrides_;
   World world_;
   Profiler profiler_;
   Stage setup_{"setup"}, step_{"dem_step"}, gas_{"gas_step"};

@@ -18,17 +18,30 @@ hid_t untimed(hid_t cls) {
   return p;
 }
 
-void write_dataset(hid_t loc, const char* name, hid_t type, const void* data,
+// Returns false when HDF5 could not write (disk full, ...).
+bool write_dataset(hid_t loc, const char* name, hid_t type, const void* data,
                    std::vector<hsize_t> dims) {
-  if (dims[0] == 0) dims[0] = 0;
   const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
   const hid_t dcpl = untimed(H5P_DATASET_CREATE);
   const hid_t set = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-  if (dims[0] > 0) H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  H5Dclose(set);
+  bool ok = set >= 0;
+  if (ok && dims[0] > 0) ok = H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  if (set >= 0) H5Dclose(set);
   H5Pclose(dcpl);
   H5Sclose(space);
+  return ok;
 }
+
+// HDF5 prints its own error stack by default; Elbow reports one line instead.
+struct QuietHdf5 {
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
 
 void write_string_attribute(hid_t loc, const char* name, const std::string& value) {
   const hid_t type = H5Tcopy(H5T_C_S1);
@@ -51,12 +64,15 @@ void write_double_attribute(hid_t loc, const char* name, double value) {
 
 } // namespace
 
-SnapshotWriter::SnapshotWriter(std::string dir, std::string stem, const std::string& resolved_config)
+SnapshotWriter::SnapshotWriter(std::string dir, std::string stem,
+                               const std::string& resolved_config)
     : dir_(std::move(dir)), stem_(std::move(stem)) {
+  QuietHdf5 quiet;
   const hid_t fcpl = untimed(H5P_FILE_CREATE);
   file_ = H5Fcreate((h5_path() + ".part").c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
   H5Pclose(fcpl);
-  if (file_ < 0) throw std::runtime_error("cannot create " + h5_path() + ".part");
+  if (file_ < 0)
+    throw InputError(fmt::format("{}.part: cannot create the snapshot file", h5_path()));
   write_string_attribute(hid_t(file_), "elbow_config", resolved_config);
   const hid_t gcpl = untimed(H5P_GROUP_CREATE);
   const hid_t g = H5Gcreate2(hid_t(file_), "snapshots", H5P_DEFAULT, gcpl, H5P_DEFAULT);
@@ -90,30 +106,67 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   std::vector<std::uint64_t> id(n);
   for (std::size_t k = 0; k < n; ++k) radius[k] = props.radius[order[k]], id[k] = props.id[order[k]];
 
+  QuietHdf5 quiet;
   const std::string name = fmt::format("snapshots/{:06d}", times_.size());
   const hid_t gcpl = untimed(H5P_GROUP_CREATE);
   const hid_t g = H5Gcreate2(hid_t(file_), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
+  if (g < 0)
+    throw InputError(fmt::format("{}.part: cannot write /{} (disk full?)", h5_path(), name));
   write_double_attribute(g, "time", time);
   const auto p = pack(state.position), v = pack(state.velocity), w = pack(state.angular_velocity);
-  write_dataset(g, "position", H5T_NATIVE_DOUBLE, p.data(), {n, 3});
-  write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3});
-  write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3});
-  write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n});
-  write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n});
+  const bool ok = write_dataset(g, "position", H5T_NATIVE_DOUBLE, p.data(), {n, 3}) &&
+                  write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3}) &&
+                  write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3}) &&
+                  write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n}) &&
+                  write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n}) &&
+                  H5Fflush(hid_t(file_), H5F_SCOPE_LOCAL) >= 0;
   H5Gclose(g);
+  if (!ok) throw InputError(fmt::format("{}.part: cannot write /{} (disk full?)", h5_path(), name));
   times_.push_back(time);
   sizes_.push_back(n);
 }
 
+void SnapshotWriter::carry_over(const std::string& file, double time) {
+  QuietHdf5 quiet;
+  const SnapshotData check = read_snapshot(file, 0); // refuses what is not a snapshot file
+  (void)check;
+  const hid_t src = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (src < 0) throw InputError(fmt::format("{}: not a readable HDF5 file", file));
+  struct Close {
+    hid_t f;
+    ~Close() { H5Fclose(f); }
+  } close{src};
+  for (std::size_t s = 0;; ++s) {
+    const std::string name = fmt::format("snapshots/{:06d}", s);
+    if (H5Lexists(src, "snapshots", H5P_DEFAULT) <= 0 ||
+        H5Lexists(src, name.c_str(), H5P_DEFAULT) <= 0)
+      break;
+    const SnapshotData d = read_snapshot(file, long(s));
+    // Snapshots from the restart time on belong to the continued run (which writes the one
+    // at the restart time itself if it falls on the snapshot interval).
+    if (!(d.time < time)) break;
+    if (H5Ocopy(src, name.c_str(), hid_t(file_),
+                fmt::format("snapshots/{:06d}", times_.size()).c_str(), H5P_DEFAULT,
+                H5P_DEFAULT) < 0)
+      throw InputError(fmt::format("{}.part: cannot copy /{} from {}", h5_path(), name, file));
+    times_.push_back(d.time);
+    sizes_.push_back(d.radius.size());
+  }
+}
+
 void SnapshotWriter::finish() {
   if (file_ < 0) return;
-  H5Fclose(hid_t(file_));
+  const bool closed = H5Fclose(hid_t(file_)) >= 0;
   file_ = -1;
-  std::rename((h5_path() + ".part").c_str(), h5_path().c_str());
+  if (!closed) throw InputError(fmt::format("{}.part: cannot write (disk full?)", h5_path()));
+  if (std::rename((h5_path() + ".part").c_str(), h5_path().c_str()) != 0)
+    throw InputError(
+        fmt::format("{}: cannot rename the finished snapshot file into place", h5_path()));
   const std::string h5 = stem_ + ".h5";
-  std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-                  "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  std::string x =
+      "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::size_t s = 0; s < times_.size(); ++s) {
     const std::size_t n = sizes_[s];
     const std::string g = fmt::format("{}:/snapshots/{:06d}", h5, s);
@@ -122,24 +175,33 @@ void SnapshotWriter::finish() {
                          "Format=\"HDF\">{}/{}</DataItem>",
                          n, components > 1 ? fmt::format(" {}", components) : "", type, g, dataset);
     };
-    x += fmt::format("   <Grid Name=\"step{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.9g}\"/>\n", s,
-                     times_[s]);
+    x += fmt::format(
+        "   <Grid Name=\"step{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.9g}\"/>\n", s,
+        times_[s]);
     x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
-    x += fmt::format("    <Geometry GeometryType=\"XYZ\">{}</Geometry>\n", item("position", 3, "Float"));
+    x += fmt::format("    <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
+                     item("position", 3, "Float"));
     x += fmt::format("    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">{}"
-                     "</Attribute>\n", item("velocity", 3, "Float"));
+                     "</Attribute>\n",
+                     item("velocity", 3, "Float"));
     x += fmt::format("    <Attribute Name=\"angular_velocity\" AttributeType=\"Vector\" "
-                     "Center=\"Node\">{}</Attribute>\n", item("angular_velocity", 3, "Float"));
+                     "Center=\"Node\">{}</Attribute>\n",
+                     item("angular_velocity", 3, "Float"));
     x += fmt::format("    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">{}"
-                     "</Attribute>\n", item("radius", 1, "Float"));
+                     "</Attribute>\n",
+                     item("radius", 1, "Float"));
     x += fmt::format("    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">{}"
-                     "</Attribute>\n", item("id", 1, "UInt"));
+                     "</Attribute>\n",
+                     item("id", 1, "UInt"));
     x += "   </Grid>\n";
   }
   x += "  </Grid>\n </Domain>\n</Xdmf>\n";
   const std::string xdmf = dir_ + "/" + stem_ + ".xdmf";
-  std::ofstream(xdmf + ".part") << x;
-  std::rename((xdmf + ".part").c_str(), xdmf.c_str());
+  std::ofstream out(xdmf + ".part");
+  out << x;
+  out.close();
+  if (!out || std::rename((xdmf + ".part").c_str(), xdmf.c_str()) != 0)
+    throw InputError(fmt::format("{}: cannot write (disk full?)", xdmf));
 }
 
 SnapshotData read_snapshot(const std::string& file, long index) {
@@ -195,6 +257,11 @@ SnapshotData read_snapshot(const std::string& file, long index) {
   read("angular_velocity", H5T_NATIVE_DOUBLE, d.angular_velocity, 3);
   read("radius", H5T_NATIVE_DOUBLE, d.radius, 1);
   read("id", H5T_NATIVE_UINT64, d.id, 1);
+  const hid_t time_attr = H5Aopen_by_name(f, g.c_str(), "time", H5P_DEFAULT, H5P_DEFAULT);
+  if (time_attr < 0) fail(fmt::format("/{}: no time attribute", g));
+  const bool time_read = H5Aread(time_attr, H5T_NATIVE_DOUBLE, &d.time) >= 0;
+  H5Aclose(time_attr);
+  if (!time_read) fail(fmt::format("/{}: cannot read the time attribute", g));
   const std::size_t n = d.radius.size();
   if (d.position.size() != 3 * n || d.velocity.size() != 3 * n || d.id.size() != n)
     fail(fmt::format("/{}: datasets disagree on the particle count", g));

@@ -2,7 +2,8 @@
 // Particle snapshots in one HDF5 file with an XDMF index that ParaView opens
 // (Polyvertex points with velocity, angular velocity, radius and id as point data).
 // The file is written as NAME.part and renamed on close, so an interrupted run never
-// leaves a file that looks complete.
+// leaves a file that looks complete. Every write is checked: a failure (disk full, no
+// permission) throws InputError naming the file.
 #pragma once
 #include "components/particles.hpp"
 #include <cstdint>
@@ -22,6 +23,10 @@ public:
   void write(const ParticleState& state, const ParticleProperties& props, double time);
   // Closes the HDF5 file, renames it into place and writes the XDMF index.
   void finish();
+  // A restarted run: copies the snapshots of FILE (the run it continues) before `time` into
+  // this file first, so the series reads as one run. Throws InputError if FILE is not an
+  // Elbow snapshot file.
+  void carry_over(const std::string& file, double time);
   std::size_t count() const { return times_.size(); }
   std::string h5_path() const { return dir_ + "/" + stem_ + ".h5"; }
 

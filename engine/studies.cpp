@@ -80,7 +80,12 @@ std::vector<OverlapCase> run_overlap_study(const OverlapStudyOptions& o) {
     set.push_back("dem.dt=" + g_str(dt));
     set.push_back("scene.duration=" + g_str(duration));
     Simulation sim(Params::load(o.scene, set));
-    sim.run({"", 1, false, true});
+    {
+      RunOptions quiet;
+      quiet.threads = 1;
+      quiet.progress = false;
+      sim.run(quiet);
+    }
     const auto m = sim.metrics();
     c.passed_through = sim.world().get<Diagnostics>().escapes > 0;
     c.max_overlap_percent = m.value("max_overlap_percent_of_diameter", 0.0);
@@ -143,7 +148,12 @@ TimestepStudyResult run_timestep_study(const TimestepStudyOptions& o) {
     set.push_back(fmt::format("dem.dt={:.17g}", c.dt));
     set.push_back("scene.duration=" + g_str(duration));
     Simulation sim(Params::load(o.scene, set));
-    sim.run({"", 1, false, true});
+    {
+      RunOptions quiet;
+      quiet.threads = 1;
+      quiet.progress = false;
+      sim.run(quiet);
+    }
     const auto& monitor = sim.world().get<ImpactMonitor>();
     c.collisions = monitor.collisions.size();
     c.escaped = sim.world().get<Diagnostics>().escapes > 0;

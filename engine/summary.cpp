@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "engine/summary.hpp"
+#include "engine/params.hpp"
 #include "engine/simulation.hpp"
 #include <cstdio>
+#include <unistd.h>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -115,7 +117,14 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
   return json{{"scene", info.name},
               {"scene_file", info.file},
               {"model", info.model},
-              {"status", result.completed ? "completed" : "failed"},
+              {"status", result.completed     ? "completed"
+                         : result.interrupted ? "interrupted"
+                                              : "failed"},
+              {"failure", result.failure.empty() ? json() : json(result.failure)},
+              {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
+              {"parallel_loops", w.get<DemSettings>().parallel.parallel_loops.load()},
+              {"parallel_chunks_on_helper_threads",
+               w.get<DemSettings>().parallel.helper_chunks.load()},
               {"threads", options.threads},
               {"steps", result.steps},
               {"dt", w.get<DemSettings>().dt},
@@ -145,11 +154,15 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {
-  {
-    std::ofstream out(path + ".part");
-    out << j.dump(2) << "\n";
+  std::ofstream out(path + ".part");
+  out << j.dump(2) << "\n";
+  out.close();
+  if (!out) {
+    ::unlink((path + ".part").c_str()); // a file only (never a folder in its way)
+    throw InputError(fmt::format("{}: cannot write (disk full?)", path));
   }
-  std::rename((path + ".part").c_str(), path.c_str());
+  if (std::rename((path + ".part").c_str(), path.c_str()) != 0)
+    throw InputError(fmt::format("{}: cannot rename into place", path));
 }
 
 } // namespace elbow

@@ -6,4 +6,4 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 scene="${1:-scenes/hv_bend_dry.toml}"
-./build/elbow run "$scene" --out "out/$(basename "$scene" .toml)"
+./build/elbow run "$scene" --force --out "out/$(basename "$scene" .toml)"

@@ -15,11 +15,12 @@ using SlotPair = std::pair<std::uint32_t, std::uint32_t>;
 // [hi/10, hi], hi = skin_ratio R_max / 2 (a pair's skin is the sum of two allowances).
 void assign_allowances(const ParticleState& state, const DemSettings& settings, double r_max,
                        std::size_t first, std::vector<double>& allowance) {
+  const ParallelPolicy& par = settings.parallel;
   const double hi = 0.5 * settings.skin_ratio * r_max, lo = 0.1 * hi;
   const double per_speed = settings.dt * double(settings.skin_steps);
   const std::size_t n = state.size();
   allowance.resize(n);
-  for_each_slot(n - first, [&](std::size_t k) {
+  for_each_slot(par, n - first, [&](std::size_t k) {
     const std::size_t p = first + k;
     if (settings.skin_steps == 0) {
       allowance[p] = hi;
@@ -33,8 +34,8 @@ void assign_allowances(const ParticleState& state, const DemSettings& settings, 
 
 // Rebuilds the rows with `pairs` added to both partners' rows, keeping the existing entries
 // and their history; each row ends up ordered by partner id.
-void insert_pairs(const ParticleProperties& props, const std::vector<SlotPair>& pairs,
-                  NeighbourList& list) {
+void insert_pairs(const ParallelPolicy& par, const ParticleProperties& props,
+                  const std::vector<SlotPair>& pairs, NeighbourList& list) {
   const std::size_t n = props.size();
   const std::size_t old_rows = list.offsets.empty() ? 0 : list.offsets.size() - 1;
   auto& s = list.scratch;
@@ -69,7 +70,7 @@ void insert_pairs(const ParticleProperties& props, const std::vector<SlotPair>& 
   for (const auto& [a, b] : pairs)
     add(a, b), add(b, a);
   // Order each row by partner id (insertion sort: rows are short and mostly sorted).
-  for_each_slot(n, [&](std::size_t p) {
+  for_each_slot(par, n, [&](std::size_t p) {
     for (std::size_t k = s.offsets[p] + 1; k < s.offsets[p + 1]; ++k) {
       const std::uint64_t id = s.partner_id[k];
       if (s.partner_id[k - 1] <= id) continue;
@@ -117,12 +118,12 @@ void extend_with_new_particles(const ParticleState& state, const ParticlePropert
     }
     list.reference_position.push_back(xp);
   }
-  insert_pairs(props, pairs, list);
+  insert_pairs(settings.parallel, props, pairs, list);
   ++list.extensions;
 }
 
-bool list_still_valid(const ParticleState& state, const ParticleProperties& props,
-                      const NeighbourList& list) {
+bool list_still_valid(const ParallelPolicy& par, const ParticleState& state,
+                      const ParticleProperties& props, const NeighbourList& list) {
   if (list.built_for_version != props.version || list.reference_position.size() > state.size() ||
       list.builds == 0)
     return false;
@@ -133,7 +134,7 @@ bool list_still_valid(const ParticleState& state, const ParticleProperties& prop
                *z0 = list.reference_position.z.data(), *a = list.allowance.data();
   // A count is the same whatever the split: deterministic.
   const std::size_t moved = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), std::size_t(0),
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(par, n)), std::size_t(0),
       [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) {
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
           const double dx = x[p] - x0[p], dy = y[p] - y0[p], dz = z[p] - z0[p];
@@ -154,14 +155,14 @@ struct CellGrid {
   std::uint64_t ny, nz, count;
 };
 
-CellGrid cell_grid(const ParticleState& state, double h) {
+CellGrid cell_grid(const ParallelPolicy& par, const ParticleState& state, double h) {
   const std::size_t n = state.size();
   struct Box {
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   };
   const Vec3Array& x = state.position;
   const Box box = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), Box{},
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(par, n)), Box{},
       [&](const tbb::blocked_range<std::size_t>& r, Box b) {
         for (std::size_t p = r.begin(); p != r.end(); ++p) {
           const double c[3] = {x.x[p], x.y[p], x.z[p]};
@@ -227,13 +228,14 @@ void radix_sort(std::vector<std::uint64_t>& key, std::vector<std::uint32_t>& ord
 
 // Pairs whose gap is below a_p + a_q, each found once, in an order fixed by the slots and
 // positions alone.
-void find_pairs(const ParticleState& state, const ParticleProperties& props, NeighbourList& list,
-                const CellGrid& grid, std::vector<SlotPair>& pairs) {
+void find_pairs(const ParallelPolicy& par, const ParticleState& state,
+                const ParticleProperties& props, NeighbourList& list, const CellGrid& grid,
+                std::vector<SlotPair>& pairs) {
   const std::size_t n = state.size();
   auto& s = list.scratch;
   s.key.resize(n);
   s.order.resize(n);
-  for_each_slot(n, [&](std::size_t p) {
+  for_each_slot(par, n, [&](std::size_t p) {
     const double c[3] = {state.position.x[p], state.position.y[p], state.position.z[p]};
     std::uint64_t k = 0;
     if (std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) {
@@ -250,7 +252,7 @@ void find_pairs(const ParticleState& state, const ParticleProperties& props, Nei
   s.y.resize(n);
   s.z.resize(n);
   s.reach.resize(n);
-  for_each_slot(n, [&](std::size_t k) {
+  for_each_slot(par, n, [&](std::size_t k) {
     const std::uint32_t p = s.order[k];
     s.x[k] = state.position.x[p];
     s.y[k] = state.position.y[p];
@@ -272,7 +274,7 @@ void find_pairs(const ParticleState& state, const ParticleProperties& props, Nei
   const std::uint64_t* key = s.key.data();
   const double *x = s.x.data(), *y = s.y.data(), *z = s.z.data(), *reach = s.reach.data();
   for_each_slot(
-      chunks,
+      par, chunks,
       [&](std::size_t c) {
         auto& out = s.found[c];
         out.clear();
@@ -331,8 +333,8 @@ std::vector<TouchingEntry> entries_in_contact(const NeighbourList& list) {
 
 // Puts each touching entry's history into its entry of the new rows (the owner's row is
 // ordered by partner id).
-void carry_history(const ParticleProperties& props, const std::vector<TouchingEntry>& old,
-                   bool same_slots, NeighbourList& list) {
+void carry_history(const ParallelPolicy& par, const ParticleProperties& props,
+                   const std::vector<TouchingEntry>& old, bool same_slots, NeighbourList& list) {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> slot_of_id; // sorted by id
   if (!same_slots) {
     slot_of_id.resize(props.size());
@@ -340,7 +342,7 @@ void carry_history(const ParticleProperties& props, const std::vector<TouchingEn
       slot_of_id[p] = {props.id[p], std::uint32_t(p)};
     std::sort(slot_of_id.begin(), slot_of_id.end());
   }
-  for_each_slot(old.size(), [&](std::size_t k) {
+  for_each_slot(par, old.size(), [&](std::size_t k) {
     const TouchingEntry& t = old[k];
     std::uint32_t a = t.owner_slot;
     if (!same_slots) {
@@ -373,23 +375,24 @@ void rebuild(const ParticleState& state, const ParticleProperties& props,
 
   std::vector<SlotPair> pairs;
   if (n >= 2) {
-    const CellGrid grid = cell_grid(state, std::max(2.0 * (r_max + a_max), 1e-300));
-    find_pairs(state, props, list, grid, pairs);
+    const CellGrid grid =
+        cell_grid(settings.parallel, state, std::max(2.0 * (r_max + a_max), 1e-300));
+    find_pairs(settings.parallel, state, props, list, grid, pairs);
   }
   list.offsets.clear();
   list.partner.clear();
   list.partner_id.clear();
   list.tangential.clear();
   list.overlap.clear();
-  insert_pairs(props, pairs, list);
-  carry_history(props, old, same_slots, list);
+  insert_pairs(settings.parallel, props, pairs, list);
+  carry_history(settings.parallel, props, old, same_slots, list);
 }
 
 } // namespace
 
 void broadphase(const ParticleState& state, const ParticleProperties& props,
                 const DemSettings& settings, NeighbourList& list) {
-  if (list_still_valid(state, props, list)) {
+  if (list_still_valid(settings.parallel, state, props, list)) {
     if (list.reference_position.size() < state.size())
       extend_with_new_particles(state, props, settings, list);
     return;

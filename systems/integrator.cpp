@@ -62,7 +62,7 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
   double* __restrict y = state.position.y.data();
   double* __restrict z = state.position.z.data();
   const double *mass = props.mass.data(), *inertia = props.inertia.data();
-  for_each_range(state.size(), [&](std::size_t begin, std::size_t end) {
+  for_each_range(settings.parallel, state.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t b = begin; b < end; b += kick_block_size) {
       const std::size_t e = std::min(end, b + kick_block_size);
       double f[6][kick_block_size] = {}; // force and torque sums of this block

@@ -15,10 +15,10 @@ bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_
 
 } // namespace
 
-void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& state,
-                    ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
-                    ContactForces& contact, FluidForces& fluid, ParticleCounts& counts,
-                    Diagnostics& diagnostics) {
+void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                    ParticleState& state, ParticleProperties& props, WallContacts& wall_contacts,
+                    WallForces& wall, ContactForces& contact, FluidForces& fluid,
+                    ParticleCounts& counts, Diagnostics& diagnostics) {
   if (!walls.pipe) return;
   const PipeSystem& pipe = *walls.pipe;
   const std::size_t n = state.size();
@@ -26,7 +26,7 @@ void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& st
   // flagged outside by the wall contacts; the exact tests only for those.
   std::vector<char> reason(n, 0);
   const std::size_t flagged_walls = std::min(n, wall_contacts.particles());
-  for_each_range(n, [&](std::size_t begin, std::size_t end) {
+  for_each_range(settings.parallel, n, [&](std::size_t begin, std::size_t end) {
     const double *x = state.position.x.data(), *y = state.position.y.data(),
                  *z = state.position.z.data();
     const Vec3 &po = pipe.outlet_point, &ao = pipe.outlet_axis, &pi = pipe.inlet_point,

@@ -12,9 +12,9 @@ namespace elbow {
 // Removes particles whose centre has passed the outlet face (or fallen back out of the
 // open inlet face), and particles outside the pipe by more than their radius (escaped:
 // recorded with id, place and step). Every per-particle component is compacted alike.
-void outlet_removal(const Walls& walls, const SimClock& clock, ParticleState& state,
-                    ParticleProperties& props, WallContacts& wall_contacts, WallForces& wall,
-                    ContactForces& contact, FluidForces& fluid, ParticleCounts& counts,
-                    Diagnostics& diagnostics);
+void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                    ParticleState& state, ParticleProperties& props, WallContacts& wall_contacts,
+                    WallForces& wall, ContactForces& contact, FluidForces& fluid,
+                    ParticleCounts& counts, Diagnostics& diagnostics);
 
 } // namespace elbow

@@ -26,7 +26,7 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
   // Rows of a range of particles. Entries that touch are packed into the lanes of a block
   // (in entry order), the vectorised kernel runs over runs of one material pair, and each
   // owner's forces are summed in row order (partner-id order, whatever the blocks).
-  for_each_range(n, [&](std::size_t p_begin, std::size_t p_end) {
+  for_each_range(settings.parallel, n, [&](std::size_t p_begin, std::size_t p_end) {
     PairBlock b;
     std::uint32_t owner[pair_block], entry[pair_block];
     std::size_t lanes = 0;

@@ -48,7 +48,7 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
   const std::size_t n = state.size();
   const double limit = settings.overlap_warning;
   const Scan particles = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), Scan{},
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(settings.parallel, n)), Scan{},
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.

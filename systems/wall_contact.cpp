@@ -119,7 +119,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
   const bool pipe = walls.pipe.has_value();
   const std::size_t chunks = (n + chunk - 1) / chunk;
   for_each_slot(
-      chunks,
+      settings.parallel, chunks,
       [&](std::size_t c) {
         const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
         // Screening, branch-free over the chunk: the largest signed overlap over the planes

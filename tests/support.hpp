@@ -30,4 +30,10 @@ CliResult run_elbow(const std::string& args);
 
 std::string read_file(const std::string& path);
 
+// Starts the elbow binary with these arguments (no shell), its output into `log`; returns
+// the child's pid (for sending it a signal). wait_exit() returns its exit code, or
+// 128 + the signal that killed it.
+int spawn_elbow(const std::vector<std::string>& args, const std::string& log);
+int wait_exit(int pid);
+
 } // namespace elbow::test

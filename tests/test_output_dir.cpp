@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// Output folders (engine/output_dir.hpp): an earlier run's outputs are not overwritten
+// without --force; every filesystem failure is one line and exit 2, with nothing left
+// half-written; a run that fails on the way says so in summary.json.
+#include "engine/exit_codes.hpp"
+#include "tests/support.hpp"
+#include <algorithm>
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+using namespace elbow;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string impact = test::source_path("scenes/wall_impact.toml");
+
+// One line on stderr (the error), exit 2.
+void check_one_line_error(const test::CliResult& r, const std::string& expected) {
+  CAPTURE(r.output);
+  CHECK(r.exit_code == exit_bad_input);
+  CHECK(r.output.find(expected) != std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+}
+} // namespace
+
+TEST_CASE("--out naming an existing file is refused, and the file is left alone") {
+  const std::string file = test::write_temp_file("not_a_folder", "precious\n");
+  const auto r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}'", impact, file));
+  check_one_line_error(r, fmt::format("--out {}: exists and is not a folder", file));
+  CHECK(test::read_file(file) == "precious\n");
+}
+
+TEST_CASE("--out where no folder can be created (under /proc) is refused") {
+  const auto r = test::run_elbow(fmt::format("run '{}' --quiet --out /proc/elbow_out/run", impact));
+  check_one_line_error(r, "--out /proc/elbow_out/run: cannot create the folder");
+}
+
+TEST_CASE("an earlier run's folder is not overwritten unless --force") {
+  const std::string out = test::temp_dir("force") + "/run";
+  auto r = test::run_elbow(
+      fmt::format("run '{}' --quiet --out '{}' --set scene.duration=1e-5", impact, out));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  const std::string before = test::read_file(out + "/summary.json");
+  r = test::run_elbow(
+      fmt::format("run '{}' --quiet --out '{}' --set scene.duration=2e-5", impact, out));
+  check_one_line_error(r, "the folder already holds files (an earlier run?); use --force");
+  CHECK(test::read_file(out + "/summary.json") == before);
+  r = test::run_elbow(
+      fmt::format("run '{}' --quiet --force --out '{}' --set scene.duration=2e-5", impact, out));
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(nlohmann::json::parse(test::read_file(out + "/summary.json"))["steps"] == 200);
+  // An empty existing folder is fine without --force.
+  const std::string empty = test::temp_dir("empty_out");
+  r = test::run_elbow(
+      fmt::format("run '{}' --quiet --out '{}' --set scene.duration=1e-5", impact, empty));
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+}
+
+TEST_CASE(
+    "a snapshot file that cannot be written fails the run in one line, and the summary says why") {
+  // A folder squatting on the snapshot file's temporary name: HDF5 cannot create it.
+  const std::string out = test::temp_dir("unwritable");
+  fs::create_directories(out + "/particles.h5.part");
+  const auto r = test::run_elbow(fmt::format("run '{}' --quiet --force --out '{}'", impact, out));
+  check_one_line_error(r, "particles.h5.part: cannot create the snapshot file");
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  CHECK(s["status"] == "failed");
+  CHECK(s["failure"].get<std::string>().find("cannot create the snapshot file") !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(out + "/particles.h5"));
+}
+
+TEST_CASE("a summary that cannot be written is one line and exit 2, never a crash") {
+  const std::string out = test::temp_dir("nosummary");
+  fs::create_directories(out + "/summary.json.part");
+  const auto r = test::run_elbow(
+      fmt::format("run '{}' --quiet --force --out '{}' --set scene.duration=1e-5", impact, out));
+  check_one_line_error(r, "summary.json: cannot write");
+  CHECK_FALSE(fs::exists(out + "/summary.json"));
+}
