@@ -13,11 +13,13 @@ namespace elbow {
 // are the same whatever the order of the increments).
 struct ParallelPolicy {
   std::size_t serial_below = 8192; // particles: smaller loops run serially (dem.serial_below)
+  std::size_t grain = 1024;        // particles per task (dem.parallel_grain)
   mutable std::atomic<std::uint64_t> parallel_loops{0}, helper_chunks{0};
   ParallelPolicy() = default;
   ParallelPolicy(const ParallelPolicy& o) { *this = o; }
   ParallelPolicy& operator=(const ParallelPolicy& o) {
     serial_below = o.serial_below;
+    grain = o.grain;
     parallel_loops.store(o.parallel_loops.load());
     helper_chunks.store(o.helper_chunks.load());
     return *this;

@@ -89,6 +89,9 @@ const std::array keys{
     restart_safe(integer("dem.serial_below", "8192", 0, 1e12,
                          "Particle loops over fewer particles run serially (waking a second "
                          "thread costs more below this); results do not depend on it.")),
+    restart_safe(integer("dem.parallel_grain", "1024", 1, 1e12,
+                         "Particles per task of a parallel particle loop; results do not "
+                         "depend on it.")),
     real("dem.skin_ratio", "-", "1.0", 0.0, 10.0, false, false,
          "Largest neighbour-list skin as a fraction of the largest radius. Each particle may "
          "move an allowance of up to half of it before the list is rebuilt."),

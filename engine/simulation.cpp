@@ -138,6 +138,7 @@ void Simulation::build_world(const Params& p) {
   settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
   settings.parallel.serial_below = std::size_t(p.integer("dem.serial_below"));
+  settings.parallel.grain = std::size_t(p.integer("dem.parallel_grain"));
 
   auto& monitor = world_.get<ImpactMonitor>();
   monitor.enabled = info_.monitor;

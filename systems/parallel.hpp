@@ -2,9 +2,10 @@
 // Parallel loops over particle slots (or over chunks of them) with a fixed grain, and
 // serial below a size where waking a second thread costs more than it saves (measured in
 // bench/README.md: on the 2-core machine a parallel loop over ~5,000 particles is slower
-// than a serial one; the size is dem.serial_below, which tests lower to run the parallel
-// path on small scenes). Every body writes only to its own slots, and the static partition
-// gives each thread the same slots in every loop: deterministic, cache-friendly.
+// than a serial one; the size is dem.serial_below, and the particles per task
+// dem.parallel_grain, which tests lower to run the parallel path on small scenes). Every body
+// writes only to its own slots, and the static partition gives each thread the same slots in every
+// loop: deterministic, cache-friendly.
 #pragma once
 #include "components/settings.hpp"
 #include <cstddef>
@@ -13,8 +14,6 @@
 #include <thread>
 
 namespace elbow {
-
-inline constexpr std::size_t particle_grain = 1024; // particles per task
 
 // `particles_per_item` > 1 when each item is a chunk of that many particles.
 template <class Body>
@@ -25,7 +24,7 @@ void for_each_range(const ParallelPolicy& policy, std::size_t n, Body&& body,
     body(std::size_t(0), n);
     return;
   }
-  const std::size_t grain = std::max<std::size_t>(1, particle_grain / particles_per_item);
+  const std::size_t grain = std::max<std::size_t>(1, policy.grain / particles_per_item);
   policy.parallel_loops.fetch_add(1, std::memory_order_relaxed);
   const std::thread::id caller = std::this_thread::get_id();
   tbb::parallel_for(
@@ -52,7 +51,8 @@ void for_each_slot(const ParallelPolicy& policy, std::size_t n, Body&& body,
 
 // Grain of a parallel_reduce over particles (one range below `serial_below`).
 inline std::size_t reduce_grain(const ParallelPolicy& policy, std::size_t n) {
-  return n < policy.serial_below ? std::max<std::size_t>(1, policy.serial_below) : particle_grain;
+  return n < policy.serial_below ? std::max<std::size_t>(1, policy.serial_below)
+                                 : std::max<std::size_t>(1, policy.grain);
 }
 
 } // namespace elbow
