@@ -30,6 +30,15 @@ if(ELBOW_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything (scripts/run_tests.sh
+# builds it in build-asan and runs the fast tests and the broken-input corpus in it).
+option(ELBOW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ELBOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 file(GLOB_RECURSE ELBOW_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/engine/*.cpp ${CMAKE_SOURCE_DIR}/systems/*.cpp
   ${CMAKE_SOURCE_DIR}/components/*.cpp)

@@ -42,6 +42,7 @@ std::vector<InitialParticle> read_csv(const std::string& path) {
     }
     break;
   }
+  if (column.empty()) throw InputError(fmt::format("{}: empty particle file (no header)", path));
   static const std::set<std::string> known = {"x", "y", "z", "vx", "vy", "vz", "radius",
                                               "wx", "wy", "wz", "id"};
   for (const auto& [name, c] : column)

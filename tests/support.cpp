@@ -29,14 +29,16 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-CliResult run_elbow(const std::string& args) {
+CliResult run_elbow(const std::string& args, double timeout_s) {
   CliResult r;
-  const std::string cmd = fmt::format("'{}' {} 2>&1", ELBOW_BINARY, args);
+  const std::string limit = timeout_s > 0 ? fmt::format("timeout -s KILL {} ", timeout_s) : "";
+  const std::string cmd = fmt::format("{}'{}' {} 2>&1", limit, ELBOW_BINARY, args);
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};
   std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
+    r.output.append(buf.data(), n);
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;

@@ -25,8 +25,9 @@ struct CliResult {
   int exit_code = -1;
   std::string output; // stdout and stderr together
 };
-// Runs the elbow binary with the given argument string (shell syntax).
-CliResult run_elbow(const std::string& args);
+// Runs the elbow binary with the given argument string (shell syntax); with a timeout, a
+// run that takes longer is killed (exit code 137).
+CliResult run_elbow(const std::string& args, double timeout_s = 0);
 
 std::string read_file(const std::string& path);
 
