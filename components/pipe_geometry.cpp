@@ -51,10 +51,10 @@ std::string vec_str(const Vec3& v) {
   return os.str();
 }
 
-[[noreturn]] void fail_piece(std::size_t i, const std::string& what) {
+[[noreturn]] void fail_piece(std::size_t i, const char* field, const std::string& what) {
   std::ostringstream os;
-  os << "geometry.segment[" << i << "]: " << what;
-  throw std::invalid_argument(os.str());
+  os << "geometry.segment[" << i << "]";
+  throw PipeSpecError(os.str() + "." + field, what);
 }
 
 // Which surface a wall answer comes from.
@@ -246,17 +246,16 @@ PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inle
                       const std::vector<PipeSegmentSpec>& pieces, std::uint16_t material) {
   if (!(std::isfinite(diameter) && diameter > 0.0)) {
     std::ostringstream os;
-    os << "geometry.diameter: " << diameter << " m must be positive and finite";
-    throw std::invalid_argument(os.str());
+    os << diameter << " m must be positive and finite";
+    throw PipeSpecError("geometry.diameter", os.str());
   }
   if (!inlet_point.allFinite())
-    throw std::invalid_argument("geometry.inlet_point: " + vec_str(inlet_point) +
-                                " must be finite");
+    throw PipeSpecError("geometry.inlet_point", vec_str(inlet_point) + " must be finite");
   const double axis_norm = inlet_axis.norm();
   if (!(std::isfinite(axis_norm) && axis_norm > 0.0))
-    throw std::invalid_argument("geometry.inlet_axis: " + vec_str(inlet_axis) +
-                                " must be a non-zero finite vector");
-  if (pieces.empty()) throw std::invalid_argument("geometry.segment: the pipe needs a segment");
+    throw PipeSpecError("geometry.inlet_axis",
+                        vec_str(inlet_axis) + " must be a non-zero finite vector");
+  if (pieces.empty()) throw PipeSpecError("geometry.segment", "the pipe needs a segment");
 
   PipeSystem pipe;
   pipe.radius = 0.5 * diameter;
@@ -276,7 +275,7 @@ PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inle
     if (spec.kind == PipeSegmentSpec::Kind::straight) {
       if (!(std::isfinite(spec.length) && spec.length > 0.0)) {
         os << "straight length " << spec.length << " m must be positive and finite";
-        fail_piece(i, os.str());
+        fail_piece(i, "length", os.str());
       }
       g.length = spec.length;
       g.end = point + spec.length * axis;
@@ -286,21 +285,21 @@ PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inle
       const double R = spec.bend_radius;
       if (!(std::isfinite(R) && R > r)) {
         os << "bend radius " << R << " m must exceed pipe radius " << r << " m";
-        fail_piece(i, os.str());
+        fail_piece(i, "bend_radius", os.str());
       }
       if (!(std::isfinite(spec.angle) && spec.angle > 0.0 && spec.angle <= kPi)) {
         os << "bend angle " << spec.angle << " rad must be in (0, pi]";
-        fail_piece(i, os.str());
+        fail_piece(i, "angle", os.str());
       }
       const double turn_norm = spec.turn.norm();
       if (!(std::isfinite(turn_norm) && turn_norm > 0.0))
-        fail_piece(i, "bend turn " + vec_str(spec.turn) + " must be a non-zero finite vector");
+        fail_piece(i, "turn", "bend turn " + vec_str(spec.turn) + " must be a non-zero finite vector");
       Vec3 turn = spec.turn / turn_norm;
       const double cos_ta = turn.dot(axis);
       if (std::abs(cos_ta) > kPerpendicularTolerance) {
         os << "bend turn " << vec_str(spec.turn) << " must be perpendicular to the axis "
            << vec_str(axis) << " (cosine " << cos_ta << ")";
-        fail_piece(i, os.str());
+        fail_piece(i, "turn", os.str());
       }
       if (cos_ta != 0.0) turn = (turn - cos_ta * axis).normalized();
       g.bend_radius = R;

@@ -3,6 +3,8 @@
 // end to end along a centreline. This one description serves DEM walls, gas cells,
 // particle insertion and probes. No triangulation: every query is exact.
 #pragma once
+#include <stdexcept>
+#include <string>
 #include "components/vec3.hpp"
 #include <cstdint>
 #include <vector>
@@ -67,9 +69,17 @@ struct PipeSystem {
   Vec3 outlet_point{0, 0, 0}, outlet_axis{1, 0, 0}; // outlet face centre, outward axis
 };
 
+// A pipe description that cannot be built: the scene key at fault (e.g.
+// "geometry.segment[2].bend_radius") and what is wrong with it; what() is "key: detail".
+struct PipeSpecError : std::invalid_argument {
+  std::string key, detail;
+  PipeSpecError(std::string k, std::string d)
+      : std::invalid_argument(k + ": " + d), key(std::move(k)), detail(std::move(d)) {}
+};
+
 // Builds the resolved pipe from the inlet face centre, inlet axis and the piece list.
-// Throws std::invalid_argument with a message naming the offending piece, e.g.
-// "geometry.segment[2]: bend radius 0.02 m must exceed pipe radius 0.025 m" (0-based index).
+// Throws PipeSpecError naming the offending key, e.g. "geometry.segment[2].bend_radius:
+// bend radius 0.02 m must exceed pipe radius 0.025 m" (0-based index).
 // Rules: diameter > 0; a leg's length > 0; a bend's R > D/2, angle in (0, pi], turn non-zero
 // and perpendicular to the current axis (repaired if |cos| <= 1e-9, else an error). The inlet
 // axis is normalised. Self-intersection of the route is not checked (see docs/geometry.md).

@@ -272,6 +272,7 @@ Params Params::load(const std::string& file, const std::vector<std::string>& ove
     for (std::size_t i = 0; i < p.count(name); ++i)
       b.fill_defaults(fmt::format("{}[{}]", name, i), name + "[]");
   }
+  check_scene_rules(p);
   return p;
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/scene_keys.hpp"
+#include "engine/params.hpp"
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
@@ -181,6 +182,130 @@ const std::array keys{
 };
 #undef ELBOW_MATERIAL_KEYS
 
+// ---- Rules between keys. Each is reported at the key to change.
+bool has_dem(const Params& p) { // particles move: explicit ones, a file, or an inlet
+  return p.count("particle") > 0 || p.has("particles.file") ||
+         (p.real("inlet.mass_flux") > 0 && p.has("geometry.diameter"));
+}
+bool has_gas(const Params& p) {
+  return p.text("gas.model") != "none";
+}
+double quarter_diameter(const Params& p) {
+  return 0.25 * p.real("geometry.diameter");
+}
+
+void rule_dem_dt(const Params& p) {
+  if (p.real("dem.dt") > p.real("scene.duration"))
+    p.fail("dem.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", p.real("dem.dt"),
+                                 p.real("scene.duration")));
+}
+void rule_gas_dt(const Params& p) {
+  if (has_gas(p) && p.real("gas.dt") > p.real("scene.duration"))
+    p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", p.real("gas.dt"),
+                                 p.real("scene.duration")));
+}
+void rule_gas_dt_multiple(const Params& p) {
+  if (!has_gas(p) || !has_dem(p)) return;
+  const double ratio = p.real("gas.dt") / p.real("dem.dt");
+  const double n = std::round(ratio);
+  if (n < 1 || std::abs(ratio - n) > 1e-6 * ratio)
+    p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
+                                 p.real("gas.dt"), p.real("dem.dt")));
+}
+void rule_nothing(const Params& p) {
+  if (!has_dem(p) && !has_gas(p))
+    p.fail("scene.duration",
+           "nothing to simulate: no particles, no inlet and gas.model = \"none\"");
+}
+void rule_segments_need_diameter(const Params& p) {
+  if (p.count("geometry.segment") > 0 && !p.has("geometry.diameter"))
+    p.fail("geometry.diameter", "[[geometry.segment]] needs geometry.diameter");
+}
+void rule_pipe_needs_segment(const Params& p) {
+  if (p.has("geometry.diameter") && p.count("geometry.segment") == 0)
+    p.fail("geometry.diameter", "the pipe needs at least one [[geometry.segment]]");
+}
+void rule_segment_keys(const Params& p) {
+  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k) {
+    auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
+    const bool bend = p.text(key("kind")) == "bend";
+    const char* what = bend ? "bend" : "straight leg";
+    for (const char* f : {"length", "bend_radius", "angle", "turn"}) {
+      const bool used = bend ? std::string_view(f) != "length" : std::string_view(f) == "length";
+      if (used && !p.has(key(f))) p.fail(key("kind"), fmt::format("a {} needs {}", what, key(f)));
+      if (!used && p.has(key(f))) p.fail(key(f), fmt::format("not used by a {}", what));
+    }
+  }
+}
+void rule_inlet_needs_pipe(const Params& p) {
+  if (p.real("inlet.mass_flux") > 0 && !p.has("geometry.diameter"))
+    p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
+}
+void rule_inlet_particle_fits(const Params& p) {
+  if (p.real("inlet.mass_flux") > 0 && p.has("geometry.diameter") &&
+      p.real("inlet.particle_radius") >= quarter_diameter(p))
+    p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
+}
+void rule_probes_need_bend(const Params& p) {
+  if (p.count("probe") == 0) return;
+  if (!p.has("geometry.diameter")) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
+  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k)
+    if (p.text(Params::element("geometry.segment", k, "kind")) == "bend") return;
+  p.fail("probe[0].station", "probes are placed downstream of a bend; the pipe has none");
+}
+void rule_monitor_needs_particle(const Params& p) {
+  if (p.boolean("output.monitor") && p.count("particle") == 0 && !p.has("particles.file"))
+    p.fail("output.monitor", "needs at least one [[particle]] to follow");
+}
+void rule_monitor_plane(const Params& p) {
+  const bool point = p.has("output.monitor_plane_point");
+  if (point != p.has("output.monitor_plane_normal"))
+    p.fail(point ? "output.monitor_plane_point" : "output.monitor_plane_normal",
+           "output.monitor_plane_point and output.monitor_plane_normal go together");
+}
+void rule_gas_needs_pipe(const Params& p) {
+  if (has_gas(p) && !p.has("geometry.diameter"))
+    p.fail("gas.model", "a gas phase needs a pipe (geometry.*)");
+}
+void rule_gas_cell_fits(const Params& p) {
+  if (has_gas(p) && p.has("geometry.diameter") && p.real("gas.cell_size") > quarter_diameter(p))
+    p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m",
+                                        p.real("gas.cell_size"), quarter_diameter(p)));
+}
+
+const std::array rules{
+    SceneRule{"dem_dt", "dem.dt <= scene.duration.", &rule_dem_dt},
+    SceneRule{"segments_need_diameter", "[[geometry.segment]] needs geometry.diameter.",
+              &rule_segments_need_diameter},
+    SceneRule{"pipe_needs_segment", "geometry.diameter needs at least one [[geometry.segment]].",
+              &rule_pipe_needs_segment},
+    SceneRule{"segment_keys",
+              "A bend needs bend_radius, angle and turn and no length; a straight leg needs "
+              "length and none of the bend keys.",
+              &rule_segment_keys},
+    SceneRule{"inlet_needs_pipe", "inlet.mass_flux > 0 needs a pipe (geometry.*).",
+              &rule_inlet_needs_pipe},
+    SceneRule{"inlet_particle_fits",
+              "With an inlet, inlet.particle_radius < geometry.diameter / 4.",
+              &rule_inlet_particle_fits},
+    SceneRule{"probes_need_bend",
+              "[[probe]] needs a pipe with a bend (stations are measured from its exit).",
+              &rule_probes_need_bend},
+    SceneRule{"gas_needs_pipe", "gas.model other than \"none\" needs a pipe.",
+              &rule_gas_needs_pipe},
+    SceneRule{"gas_cell_fits", "gas.cell_size <= geometry.diameter / 4.", &rule_gas_cell_fits},
+    SceneRule{"gas_dt", "gas.dt <= scene.duration (with gas).", &rule_gas_dt},
+    SceneRule{"nothing_to_simulate", "A scene needs particles, an inlet or a gas phase.",
+              &rule_nothing},
+    SceneRule{"gas_dt_multiple", "With gas and particles, gas.dt is a whole multiple of dem.dt.",
+              &rule_gas_dt_multiple},
+    SceneRule{"monitor_needs_particle", "output.monitor needs a particle to follow.",
+              &rule_monitor_needs_particle},
+    SceneRule{"monitor_plane",
+              "output.monitor_plane_point and output.monitor_plane_normal go together.",
+              &rule_monitor_plane},
+};
+
 std::string format_number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return fmt::format("{:g}", v);
@@ -189,6 +314,11 @@ std::string format_number(double v) {
 } // namespace
 
 std::span<const KeySpec> scene_keys() { return keys; }
+std::span<const SceneRule> scene_rules() { return rules; }
+void check_scene_rules(const Params& params) {
+  for (const auto& r : rules)
+    r.check(params);
+}
 
 const KeySpec* find_key(std::string_view name) {
   for (const auto& k : keys)
@@ -236,6 +366,10 @@ std::string scene_keys_markdown() {
                        k.unit, def, describe_range(k), k.description,
                        k.restart_safe ? " May change on `--restart`." : "");
   }
+  out += "\n## Rules between keys\n\nChecked after the keys themselves; each is reported at the "
+         "key to change.\n\n";
+  for (const auto& r : rules)
+    out += fmt::format("- {}\n", r.description);
   return out;
 }
 

@@ -28,6 +28,18 @@ struct KeySpec {
 };
 
 std::span<const KeySpec> scene_keys();
+
+// A rule linking keys to one another (declared once, beside the keys in scene_keys.cpp):
+// `check` throws the InputError (Params::fail at the key to change) when the rule is broken.
+class Params;
+struct SceneRule {
+  std::string_view name;        // short id, used by the tests
+  std::string_view description; // for the generated reference
+  void (*check)(const Params&);
+};
+std::span<const SceneRule> scene_rules();
+// Checks every rule in declared order (Params::load does, after the per-key checks).
+void check_scene_rules(const Params& params);
 const KeySpec* find_key(std::string_view name);
 std::string_view key_type_name(KeyType t);
 std::string describe_range(const KeySpec& k);

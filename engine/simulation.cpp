@@ -72,8 +72,6 @@ void Simulation::build_world(const Params& p) {
   settings.dt = p.real("dem.dt");
   settings.gravity = p.vec3("scene.gravity");
   settings.overlap_warning = p.real("dem.overlap_warning");
-  if (settings.dt > info_.duration)
-    p.fail("dem.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", settings.dt, info_.duration));
 
   auto& materials = world_.get<MaterialTable>();
   const std::uint16_t particle_material = materials.add(material_from(p, "material.particle", "particle"));
@@ -125,15 +123,11 @@ void Simulation::build_world(const Params& p) {
   info_.inlet = inlet.enabled;
   info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
   info_.dem = state.size() > 0 || inlet.enabled;
-  if (!info_.dem && !info_.gas)
-    p.fail("scene.duration", "nothing to simulate: no particles, no inlet and gas.model = \"none\"");
-  if (info_.gas && info_.dem) {
-    const double ratio = world_.get<GasSolverSettings>().dt / settings.dt;
-    info_.dem_steps_per_gas_step = std::uint64_t(std::llround(ratio));
-    if (info_.dem_steps_per_gas_step == 0 || std::abs(ratio - double(info_.dem_steps_per_gas_step)) > 1e-6 * ratio)
-      p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
-                                   world_.get<GasSolverSettings>().dt, settings.dt));
-  }
+  if (!info_.dem && !info_.gas) // an empty particle file (scene rules cover the rest)
+    p.fail("particles.file", "nothing to simulate: the file holds no particles");
+  if (info_.gas && info_.dem) // a whole multiple (scene rule gas_dt_multiple)
+    info_.dem_steps_per_gas_step =
+        std::uint64_t(std::llround(world_.get<GasSolverSettings>().dt / settings.dt));
   settings.skin_ratio = p.real("dem.skin_ratio");
   settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
@@ -142,15 +136,12 @@ void Simulation::build_world(const Params& p) {
 
   auto& monitor = world_.get<ImpactMonitor>();
   monitor.enabled = info_.monitor;
-  if (info_.monitor && state.size() == 0)
+  if (info_.monitor && state.size() == 0) // an empty particle file
     p.fail("output.monitor", "needs at least one [[particle]] to follow");
   if (monitor.enabled) {
     monitor.last_velocity = state.velocity.get(0);
     monitor.initial_speed = monitor.last_velocity.norm();
-    monitor.plane_enabled = p.has("output.monitor_plane_point");
-    if (monitor.plane_enabled != p.has("output.monitor_plane_normal"))
-      p.fail(monitor.plane_enabled ? "output.monitor_plane_point" : "output.monitor_plane_normal",
-             "output.monitor_plane_point and output.monitor_plane_normal go together");
+    monitor.plane_enabled = p.has("output.monitor_plane_point"); // with its normal (rule)
     if (monitor.plane_enabled) {
       monitor.plane_point = p.vec3("output.monitor_plane_point");
       monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
@@ -175,32 +166,18 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
                                       std::uint16_t particle_material) {
   auto& walls = world_.get<Walls>();
   const std::size_t segments = p.count("geometry.segment");
-  if (!p.has("geometry.diameter")) {
-    if (segments > 0) p.fail("geometry.diameter", "[[geometry.segment]] needs geometry.diameter");
-    if (p.real("inlet.mass_flux") > 0) p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
-    if (p.count("probe") > 0) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
-    return;
-  }
-  if (segments == 0) p.fail("geometry.diameter", "the pipe needs at least one [[geometry.segment]]");
+  if (!p.has("geometry.diameter")) return; // no pipe: no inlet, no probes (scene rules)
   std::vector<PipeSegmentSpec> pieces;
   for (std::size_t k = 0; k < segments; ++k) {
     auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
     PipeSegmentSpec spec;
     const bool bend = p.text(key("kind")) == "bend";
     spec.kind = bend ? PipeSegmentSpec::Kind::bend : PipeSegmentSpec::Kind::straight;
-    auto need = [&](const char* f) {
-      if (!p.has(key(f))) p.fail(key("kind"), fmt::format("a {} needs {}", bend ? "bend" : "straight leg", key(f)));
-    };
-    auto forbid = [&](const char* f) {
-      if (p.has(key(f))) p.fail(key(f), fmt::format("not used by a {}", bend ? "bend" : "straight leg"));
-    };
-    if (bend) {
-      need("bend_radius"), need("angle"), need("turn"), forbid("length");
+    if (bend) { // the keys each kind needs are checked by the scene rule segment_keys
       spec.bend_radius = p.real(key("bend_radius"));
       spec.angle = p.real(key("angle")) * std::numbers::pi / 180.0;
       spec.turn = p.vec3(key("turn"));
     } else {
-      need("length"), forbid("bend_radius"), forbid("angle"), forbid("turn");
       spec.length = p.real(key("length"));
     }
     pieces.push_back(spec);
@@ -208,13 +185,8 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   try {
     walls.pipe = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"),
                             p.vec3("geometry.inlet_axis"), pieces, wall_material);
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    const auto colon = msg.find(": ");
-    const std::string key = msg.rfind("geometry.segment[", 0) == 0 && colon != std::string::npos
-                                ? msg.substr(0, colon) + ".kind"
-                                : "geometry.diameter";
-    p.fail(key, colon != std::string::npos ? msg.substr(colon + 2) : msg);
+  } catch (const PipeSpecError& e) {
+    p.fail(p.has(e.key) ? e.key : "geometry.diameter", e.detail);
   }
   const PipeSystem& pipe = *walls.pipe;
 
@@ -228,8 +200,6 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   inlet.material = particle_material;
   inlet.density = world_.get<MaterialTable>().materials[particle_material].density;
   inlet.rng.seed(std::uint64_t(p.integer("scene.seed")));
-  if (inlet.enabled && inlet.particle_radius >= 0.5 * pipe.radius)
-    p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
 
   // Probes: stations along the outlet leg, measured from the end of the last bend.
   auto& probes = world_.get<ProbeSet>();
@@ -239,7 +209,6 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) last_bend = int(k);
   for (std::size_t k = 0; k < p.count("probe"); ++k) {
     auto key = [&](const char* f) { return Params::element("probe", k, f); };
-    if (last_bend < 0) p.fail(key("station"), "probes are placed downstream of a bend; the pipe has none");
     const PipeSegment& bend = pipe.segments[std::size_t(last_bend)];
     Probe probe;
     probe.station = p.real(key("station"));
@@ -271,8 +240,7 @@ void Simulation::build_gas(const Params& p) {
   info_.gas = model != "none";
   info_.model = model == "none" ? "dem" : model;
   if (!info_.gas) return;
-  const auto& walls = world_.get<Walls>();
-  if (!walls.pipe) p.fail("gas.model", "a gas phase needs a pipe (geometry.*)");
+  const auto& walls = world_.get<Walls>(); // a gas phase has a pipe (scene rule gas_needs_pipe)
   GasSolverSettings& s = world_.get<GasSolverSettings>();
   s.model = model == "traditional" ? GasModel::traditional : GasModel::simplified;
   s.density = p.real("gas.density");
@@ -287,11 +255,6 @@ void Simulation::build_gas(const Params& p) {
   s.tolerance = p.real("gas.tolerance");
   s.max_iterations = int(p.integer("gas.max_iterations"));
   s.gravity = p.vec3("scene.gravity");
-  if (s.cell_size > 0.5 * walls.pipe->radius)
-    p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m", s.cell_size,
-                                        0.5 * walls.pipe->radius));
-  if (s.dt > info_.duration)
-    p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dt, info_.duration));
   try {
     GasPhase phase = make_gas_phase(*walls.pipe, s);
     world_.get<FluidGrid>() = std::move(phase.grid);

@@ -460,19 +460,19 @@ TEST_CASE("build_pipe rejects bad input with a message naming the piece") {
     return [=] { build_pipe(d, Vec3::Zero(), axis, pieces, 0); };
   };
   CHECK(error_of(build({leg(0.5), leg(0.1), bend(0.02, kPi / 2, z)})) ==
-        "geometry.segment[2]: bend radius 0.02 m must exceed pipe radius 0.025 m");
+        "geometry.segment[2].bend_radius: bend radius 0.02 m must exceed pipe radius 0.025 m");
   // R must exceed r strictly (R = r pinches the torus to a point on its axis).
-  CHECK(error_of(build({bend(kRadius, kPi / 2, z)})).find("segment[0]: bend radius") !=
+  CHECK(error_of(build({bend(kRadius, kPi / 2, z)})).find("segment[0].bend_radius: bend radius") !=
         std::string::npos);
   for (double angle : {0.0, -0.1, kPi * (1 + 1e-12), std::nan("")}) {
     CAPTURE(angle);
-    CHECK(error_of(build({leg(0.5), bend(0.05, angle, z)})).find("segment[1]: bend angle") !=
+    CHECK(error_of(build({leg(0.5), bend(0.05, angle, z)})).find("segment[1].angle: bend angle") !=
           std::string::npos);
   }
   CHECK_NOTHROW(build({leg(0.5), bend(0.05, kPi, z)})());
   // The turn direction: zero, parallel and visibly skew are errors; rounding-level skew is
   // repaired (within 1e-9 of perpendicular).
-  CHECK(error_of(build({bend(0.05, 1.0, Vec3::Zero())})).find("segment[0]: bend turn") !=
+  CHECK(error_of(build({bend(0.05, 1.0, Vec3::Zero())})).find("segment[0].turn: bend turn") !=
         std::string::npos);
   CHECK(error_of(build({bend(0.05, 1.0, x)})).find("perpendicular") != std::string::npos);
   CHECK(error_of(build({leg(1), bend(0.05, 1.0, z + 1e-6 * x)})).find("segment[1]") !=
@@ -484,7 +484,7 @@ TEST_CASE("build_pipe rejects bad input with a message naming the piece") {
   CHECK(max_abs_diff(repaired.outlet_axis, z) <= 1e-15);
   for (double len : {0.0, -1.0, kInf, std::nan("")}) {
     CAPTURE(len);
-    CHECK(error_of(build({leg(0.5), leg(len)})).find("segment[1]: straight length") !=
+    CHECK(error_of(build({leg(0.5), leg(len)})).find("segment[1].length: straight length") !=
           std::string::npos);
   }
   for (double d : {0.0, -0.05, std::nan("")})
