@@ -34,7 +34,10 @@ endif()
 # builds it in build-asan and runs the fast tests and the broken-input corpus in it).
 option(ELBOW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ELBOW_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+  # -fno-sanitize=vptr: oneTBB 2021.8's flow graph (graph_task::destruct_and_deallocate, in
+  # its headers) downcasts a task after its destructor ran, which the vptr check flags in
+  # every graph run; the other undefined-behaviour checks stay on and stop the test.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
