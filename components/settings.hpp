@@ -2,9 +2,33 @@
 // Run-wide constants and the clock, as components so systems declare that they read them.
 #pragma once
 #include "components/vec3.hpp"
+#include <atomic>
 #include <cstdint>
 
 namespace elbow {
+
+// How particle loops run (systems/parallel.hpp); results do not depend on it. The counters
+// are evidence for tests and the summary that the parallel path ran: loops that took it, and
+// chunks of them run on a thread other than the caller's (integer counts commute, so they
+// are the same whatever the order of the increments).
+// Defaults of the particle-loop policy (measured, bench/README.md).
+inline constexpr std::size_t default_serial_below = 8192;
+inline constexpr std::size_t default_particle_grain = 1024;
+
+struct ParallelPolicy {
+  std::size_t serial_below = default_serial_below; // smaller loops run serially (dem.serial_below)
+  std::size_t grain = default_particle_grain;      // particles per task (dem.parallel_grain)
+  mutable std::atomic<std::uint64_t> parallel_loops{0}, helper_chunks{0};
+  ParallelPolicy() = default;
+  ParallelPolicy(const ParallelPolicy& o) { *this = o; }
+  ParallelPolicy& operator=(const ParallelPolicy& o) {
+    serial_below = o.serial_below;
+    grain = o.grain;
+    parallel_loops.store(o.parallel_loops.load());
+    helper_chunks.store(o.helper_chunks.load());
+    return *this;
+  }
+};
 
 struct DemSettings {
   double dt = 5e-6;                   // s
@@ -19,6 +43,7 @@ struct DemSettings {
   // No inlet, no open pipe, no gas and restitution 1 everywhere: energy must not grow.
   bool closed_elastic = false;
   double energy_growth_limit = 0.01;       // relative growth that the guard reports
+  ParallelPolicy parallel;
 };
 
 struct SimClock {

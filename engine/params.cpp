@@ -295,6 +295,7 @@ Params Params::load(const std::string& file, const std::vector<std::string>& ove
     for (std::size_t i = 0; i < p.count(name); ++i)
       b.fill_defaults(fmt::format("{}[{}]", name, i), name + "[]");
   }
+  check_scene_rules(p);
   return p;
 }
 
@@ -361,6 +362,10 @@ std::string toml_literal(const ParamValue& v) {
       v);
 }
 } // namespace
+
+std::string Params::literal(const std::string& key) const {
+  return toml_literal(at(key).value);
+}
 
 std::string Params::resolved_toml() const {
   std::string out;

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
+#include "engine/checkpoint.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/particle_file.hpp"
 #include "engine/bend_turn_check.hpp"
 #include "engine/pipe_surface.hpp"
@@ -47,6 +49,18 @@ Simulation::Simulation(const Params& params) {
   build_world(params);
   build_stages();
   resolved_config_ = params.resolved_toml();
+  restart_config_ = restart_config(params);
+  restart_overrides_ = given_overrides(params);
+}
+
+std::uint64_t Simulation::ticks_done() const {
+  const auto& clock = world_.get<SimClock>();
+  return info_.gas ? clock.gas_step : clock.step;
+}
+
+void Simulation::restore(World&& world, bool set_up) {
+  world_ = std::move(world); // element-wise: the stages' component references stay valid
+  set_up_ = set_up;
 }
 
 void Simulation::build_world(const Params& p) {
@@ -61,8 +75,6 @@ void Simulation::build_world(const Params& p) {
   settings.dt = p.real("dem.dt");
   settings.gravity = p.vec3("scene.gravity");
   settings.overlap_warning = p.real("dem.overlap_warning");
-  if (settings.dt > info_.duration)
-    p.fail("dem.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", settings.dt, info_.duration));
 
   auto& materials = world_.get<MaterialTable>();
   const std::uint16_t particle_material = materials.add(material_from(p, "material.particle", "particle"));
@@ -127,30 +139,25 @@ void Simulation::build_world(const Params& p) {
   info_.inlet = inlet.enabled;
   info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
   info_.dem = state.size() > 0 || inlet.enabled;
-  if (!info_.dem && !info_.gas)
-    p.fail("scene.duration", "nothing to simulate: no particles, no inlet and gas.model = \"none\"");
-  if (info_.gas && info_.dem) {
-    const double ratio = world_.get<GasSolverSettings>().dt / settings.dt;
-    info_.dem_steps_per_gas_step = std::uint64_t(std::llround(ratio));
-    if (info_.dem_steps_per_gas_step == 0 || std::abs(ratio - double(info_.dem_steps_per_gas_step)) > 1e-6 * ratio)
-      p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
-                                   world_.get<GasSolverSettings>().dt, settings.dt));
-  }
+  if (!info_.dem && !info_.gas) // an empty particle file (scene rules cover the rest)
+    p.fail("particles.file", "nothing to simulate: the file holds no particles");
+  if (info_.gas && info_.dem) // a whole multiple (scene rule gas_dt_multiple)
+    info_.dem_steps_per_gas_step =
+        std::uint64_t(std::llround(world_.get<GasSolverSettings>().dt / settings.dt));
   settings.skin_ratio = p.real("dem.skin_ratio");
   settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
+  settings.parallel.serial_below = std::size_t(p.integer("dem.serial_below"));
+  settings.parallel.grain = std::size_t(p.integer("dem.parallel_grain"));
 
   auto& monitor = world_.get<ImpactMonitor>();
   monitor.enabled = info_.monitor;
-  if (info_.monitor && state.size() == 0)
+  if (info_.monitor && state.size() == 0) // an empty particle file
     p.fail("output.monitor", "needs at least one [[particle]] to follow");
   if (monitor.enabled) {
     monitor.last_velocity = state.velocity.get(0);
     monitor.initial_speed = monitor.last_velocity.norm();
-    monitor.plane_enabled = p.has("output.monitor_plane_point");
-    if (monitor.plane_enabled != p.has("output.monitor_plane_normal"))
-      p.fail(monitor.plane_enabled ? "output.monitor_plane_point" : "output.monitor_plane_normal",
-             "output.monitor_plane_point and output.monitor_plane_normal go together");
+    monitor.plane_enabled = p.has("output.monitor_plane_point"); // with its normal (rule)
     if (monitor.plane_enabled) {
       monitor.plane_point = p.vec3("output.monitor_plane_point");
       monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
@@ -212,32 +219,18 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
                                       std::uint16_t particle_material) {
   auto& walls = world_.get<Walls>();
   const std::size_t segments = p.count("geometry.segment");
-  if (!p.has("geometry.diameter")) {
-    if (segments > 0) p.fail("geometry.diameter", "[[geometry.segment]] needs geometry.diameter");
-    if (p.real("inlet.mass_flux") > 0) p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
-    if (p.count("probe") > 0) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
-    return;
-  }
-  if (segments == 0) p.fail("geometry.diameter", "the pipe needs at least one [[geometry.segment]]");
+  if (!p.has("geometry.diameter")) return; // no pipe: no inlet, no probes (scene rules)
   std::vector<PipeSegmentSpec> pieces;
   for (std::size_t k = 0; k < segments; ++k) {
     auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
     PipeSegmentSpec spec;
     const bool bend = p.text(key("kind")) == "bend";
     spec.kind = bend ? PipeSegmentSpec::Kind::bend : PipeSegmentSpec::Kind::straight;
-    auto need = [&](const char* f) {
-      if (!p.has(key(f))) p.fail(key("kind"), fmt::format("a {} needs {}", bend ? "bend" : "straight leg", key(f)));
-    };
-    auto forbid = [&](const char* f) {
-      if (p.has(key(f))) p.fail(key(f), fmt::format("not used by a {}", bend ? "bend" : "straight leg"));
-    };
-    if (bend) {
-      need("bend_radius"), need("angle"), need("turn"), forbid("length");
+    if (bend) { // the keys each kind needs are checked by the scene rule segment_keys
       spec.bend_radius = p.real(key("bend_radius"));
       spec.angle = p.real(key("angle")) * std::numbers::pi / 180.0;
       spec.turn = p.vec3(key("turn"));
     } else {
-      need("length"), forbid("bend_radius"), forbid("angle"), forbid("turn");
       spec.length = p.real(key("length"));
     }
     pieces.push_back(spec);
@@ -246,13 +239,8 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   try {
     walls.pipe = build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"),
                             p.vec3("geometry.inlet_axis"), pieces, wall_material);
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    const auto colon = msg.find(": ");
-    const std::string key = msg.rfind("geometry.segment[", 0) == 0 && colon != std::string::npos
-                                ? msg.substr(0, colon) + ".kind"
-                                : "geometry.diameter";
-    p.fail(key, colon != std::string::npos ? msg.substr(colon + 2) : msg);
+  } catch (const PipeSpecError& e) {
+    p.fail(p.has(e.key) ? e.key : "geometry.diameter", e.detail);
   }
   const PipeSystem& pipe = *walls.pipe;
 
@@ -266,8 +254,6 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   inlet.material = particle_material;
   inlet.density = world_.get<MaterialTable>().materials[particle_material].density;
   inlet.rng.seed(std::uint64_t(p.integer("scene.seed")));
-  if (inlet.enabled && inlet.particle_radius >= 0.5 * pipe.radius)
-    p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
   const double fraction = inlet_solids_fraction(inlet.mass_flux, inlet.density, inlet.velocity);
   if (inlet.enabled && fraction > random_close_packing)
     p.fail("inlet.mass_flux",
@@ -286,7 +272,6 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) last_bend = int(k);
   for (std::size_t k = 0; k < p.count("probe"); ++k) {
     auto key = [&](const char* f) { return Params::element("probe", k, f); };
-    if (last_bend < 0) p.fail(key("station"), "probes are placed downstream of a bend; the pipe has none");
     const PipeSegment& bend = pipe.segments[std::size_t(last_bend)];
     Probe probe;
     probe.station = p.real(key("station"));
@@ -319,8 +304,7 @@ void Simulation::build_gas(const Params& p) {
   info_.gas = model != "none";
   info_.model = model == "none" ? "dem" : model;
   if (!info_.gas) return;
-  const auto& walls = world_.get<Walls>();
-  if (!walls.pipe) p.fail("gas.model", "a gas phase needs a pipe (geometry.*)");
+  const auto& walls = world_.get<Walls>(); // a gas phase has a pipe (scene rule gas_needs_pipe)
   GasSolverSettings& s = world_.get<GasSolverSettings>();
   s.model = model == "traditional" ? GasModel::traditional : GasModel::simplified;
   s.density = p.real("gas.density");
@@ -335,11 +319,6 @@ void Simulation::build_gas(const Params& p) {
   s.tolerance = p.real("gas.tolerance");
   s.max_iterations = int(p.integer("gas.max_iterations"));
   s.gravity = p.vec3("scene.gravity");
-  if (s.cell_size > 0.5 * walls.pipe->radius)
-    p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m", s.cell_size,
-                                        0.5 * walls.pipe->radius));
-  if (s.dt > info_.duration)
-    p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dt, info_.duration));
   gas_cfl_ = check_gas_cfl(s.inlet_velocity, s.dt, s.cell_size, s.max_substep_cfl);
   try {
     init_gas_world(world_, *walls.pipe, s, FluidGridOptions{});
@@ -460,10 +439,17 @@ RunResult Simulation::run(const RunOptions& options) {
   auto& diagnostics = world_.get<Diagnostics>();
   const double tick = tick_seconds();
   const std::uint64_t steps = std::uint64_t(std::llround(info_.duration / tick));
-  const std::uint64_t snapshot_every =
-      info_.snapshot_interval > 0
-          ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(info_.snapshot_interval / tick)))
-          : 0;
+  auto every = [&](double interval) -> std::uint64_t {
+    return interval > 0 ? std::max<std::uint64_t>(1, std::uint64_t(std::llround(interval / tick)))
+                        : 0;
+  };
+  const std::uint64_t snapshot_every = every(info_.snapshot_interval);
+  const std::uint64_t checkpoint_every = every(options.checkpoint_every);
+  const std::string checkpoint_path = !options.checkpoint_path.empty() ? options.checkpoint_path
+                                      : options.out_dir.empty()
+                                          ? std::string()
+                                          : options.out_dir + "/checkpoint.h5";
+  const std::uint64_t first = ticks_done(); // > 0 on restart
   FluidOutputSeries gas_series;
   gas_series.dir = options.out_dir;
   auto write_gas = [&] {
@@ -471,73 +457,115 @@ RunResult Simulation::run(const RunOptions& options) {
       write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), clock.time,
                          gas_series);
   };
+  auto checkpoint = [&] {
+    if (checkpoint_every == 0 || checkpoint_path.empty()) return;
+    write_checkpoint(*this, checkpoint_path);
+    result.checkpoint = checkpoint_path;
+  };
   std::unique_ptr<SnapshotWriter> snapshots;
-  if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
-    std::filesystem::remove(options.out_dir + "/summary.json");
-    if (info_.dem) {
-      snapshots = std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
-      snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), 0.0);
-    }
-    write_gas();
-    if (const auto& pipe = world_.get<Walls>().pipe)
-      write_pipe_surface(pipe_surface(*pipe), options.out_dir);
-  }
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
-  for (std::uint64_t k = 1; k <= steps; ++k) {
-    const bool ok = advance_tick(options.sequential);
-    result.steps = k;
-    if (!ok) {
-      if (world_.get<GasMonitor>().non_finite > 0) {
-        result.failure = fmt::format(
-            "non-finite gas velocity at t = {:.6g} s (max CFL {:.3g}); reduce gas.dt or refine "
-            "nothing else until the CFL is below the sub-stepping limit",
-            clock.time, world_.get<GasMonitor>().max_cfl);
-      } else {
-        result.unstable = true;
-        result.failure = fmt::format(
-            "{}: the time step is too large for the contact stiffness; run `elbow check` and "
-            "reduce dem.dt{}",
-            diagnostics.fatal_reason,
-            snapshots ? " (particles.h5 keeps the snapshots before the blow-up)" : "");
+  try {
+    if (!options.out_dir.empty()) {
+      std::error_code ec; // the CLI checked the folder (engine/output_dir.hpp); others too
+      std::filesystem::create_directories(options.out_dir, ec);
+      if (ec)
+        throw InputError(
+            fmt::format("{}: cannot create the output folder: {}", options.out_dir, ec.message()));
+      std::filesystem::remove(options.out_dir + "/summary.json", ec);
+      if (info_.dem) {
+        snapshots =
+            std::make_unique<SnapshotWriter>(options.out_dir, "particles", resolved_config_);
+        if (first > 0 && !options.continued_snapshots.empty())
+          snapshots->carry_over(options.continued_snapshots, clock.time);
+        // The first snapshot, or (on restart) the one due at the restart time.
+        if (snapshots->count() == 0 || (snapshot_every && first % snapshot_every == 0))
+          snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
+                           clock.time);
       }
-      break;
+      if (first == 0) write_gas();
+      if (const auto& pipe = world_.get<Walls>().pipe)
+        write_pipe_surface(pipe_surface(*pipe), options.out_dir);
     }
-    if ((snapshot_every && k % snapshot_every == 0) || k == steps) {
-      if (snapshots)
-        snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock.time);
-      write_gas();
+    for (std::uint64_t k = first + 1; k <= steps; ++k) {
+      const bool ok = advance_tick(options.sequential);
+      result.steps = k;
+      if (!ok) {
+        if (world_.get<GasMonitor>().non_finite > 0) {
+          result.failure = fmt::format(
+              "non-finite gas velocity at t = {:.6g} s (max CFL {:.3g}); reduce gas.dt or refine "
+              "nothing else until the CFL is below the sub-stepping limit",
+              clock.time, world_.get<GasMonitor>().max_cfl);
+        } else {
+          result.unstable = true;
+          result.failure = fmt::format(
+              "{}: the time step is too large for the contact stiffness; run `elbow check` and "
+              "reduce dem.dt{}",
+              diagnostics.fatal_reason,
+              snapshots ? " (particles.h5 keeps the snapshots before the blow-up)" : "");
+        }
+        break;
+      }
+      if ((snapshot_every && k % snapshot_every == 0) || k == steps) {
+        if (snapshots)
+          snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
+                           clock.time);
+        write_gas();
+      }
+      if ((checkpoint_every && k % checkpoint_every == 0) || k == steps) checkpoint();
+      progress.update(clock.time, k, [&] { return progress_status(); });
+      // Between ticks the state is consistent: stop here when asked to.
+      if (interrupt_requested() && k < steps) {
+        result.interrupted = true;
+        if (checkpoint_every && k % checkpoint_every != 0) checkpoint();
+        break;
+      }
     }
-    progress.update(clock.time, k, [&] { return progress_status(); });
-  }
-  progress.finish();
-  result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
-  result.simulated_time = clock.time;
-  result.completed = result.failure.empty();
-  result.summary = make_summary(*this, result, options);
-  const ProbeSet& probes = world_.get<ProbeSet>();
-  for (const auto& w : probe_window_warnings(probes, result.simulated_time))
-    result.summary["stability"]["warnings"].push_back(w);
-  if (!options.out_dir.empty()) {
-    std::vector<std::string> files;
-    auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
-    wrote("summary.json");
-    // a run the guard stopped keeps its snapshots: all were written before the blow-up
-    const bool keep_snapshots = snapshots && (result.completed || result.unstable);
-    if (keep_snapshots) wrote("particles.h5"), wrote("particles.xdmf");
-    if (info_.gas) {
-      wrote("gas.xdmf"), wrote("gas_grid.h5");
-      for (const auto& f : gas_series.files) wrote(f);
+    if (steps <= first) result.steps = first;
+    progress.finish();
+    result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
+    result.simulated_time = clock.time;
+    result.completed = result.failure.empty() && !result.interrupted;
+    result.summary = make_summary(*this, result, options);
+    const ProbeSet& probes = world_.get<ProbeSet>();
+    for (const auto& w : probe_window_warnings(probes, result.simulated_time))
+      result.summary["stability"]["warnings"].push_back(w);
+    if (!options.out_dir.empty()) {
+      std::vector<std::string> files;
+      auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
+      wrote("summary.json");
+      // An interrupted run keeps its snapshots so far as a complete file, and a run the guard
+      // stopped keeps the ones written before the blow-up.
+      const bool keep_snapshots =
+          snapshots && (result.completed || result.interrupted || result.unstable);
+      if (keep_snapshots) wrote("particles.h5"), wrote("particles.xdmf");
+      if (info_.gas) {
+        wrote("gas.xdmf"), wrote("gas_grid.h5");
+        for (const auto& f : gas_series.files)
+          wrote(f);
+      }
+      if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
+      if (!result.checkpoint.empty()) files.push_back(result.checkpoint);
+      result.summary["probes"] = write_probe_outputs(probes, options.out_dir, info_.name,
+                                                     options.plots, result.simulated_time, files);
+      result.summary["files"] = files;
+      if (keep_snapshots) snapshots->finish();
+      snapshots.reset(); // an unfinished file is removed
+      write_json_atomically(options.out_dir + "/summary.json", result.summary);
     }
-    if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
-    result.summary["probes"] =
-        write_probe_outputs(probes, options.out_dir, info_.name, options.plots,
-                            result.simulated_time, files);
-    result.summary["files"] = files;
-    if (keep_snapshots) snapshots->finish();
-    snapshots.reset(); // an unfinished file is removed
-    write_json_atomically(options.out_dir + "/summary.json", result.summary);
+  } catch (const InputError& e) { // an output could not be written (disk full, permissions)
+    snapshots.reset();
+    if (!options.out_dir.empty()) {
+      result.failure = e.what();
+      result.completed = result.interrupted = false;
+      result.simulated_time = clock.time;
+      try {
+        write_json_atomically(options.out_dir + "/summary.json",
+                              make_summary(*this, result, options));
+      } catch (const InputError&) { // nowhere to say it but stderr
+      }
+    }
+    throw;
   }
   return result;
 }

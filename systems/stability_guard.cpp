@@ -78,7 +78,7 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
   const double limit = settings.overlap_warning;
   const double runaway2 = settings.runaway_speed * settings.runaway_speed;
   const Scan particles = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(n)), Scan{},
+      tbb::blocked_range<std::size_t>(0, n, reduce_grain(settings.parallel, n)), Scan{},
       [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.

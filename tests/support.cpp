@@ -3,9 +3,11 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <spawn.h>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,14 +29,16 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-CliResult run_elbow(const std::string& args) {
+CliResult run_elbow(const std::string& args, double timeout_s) {
   CliResult r;
-  const std::string cmd = fmt::format("'{}' {} 2>&1", ELBOW_BINARY, args);
+  const std::string limit = timeout_s > 0 ? fmt::format("timeout -s KILL {} ", timeout_s) : "";
+  const std::string cmd = fmt::format("{}'{}' {} 2>&1", limit, ELBOW_BINARY, args);
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};
   std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
+    r.output.append(buf.data(), n);
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
@@ -45,6 +49,30 @@ std::string read_file(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+int spawn_elbow(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv_s{ELBOW_BINARY};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, ELBOW_BINARY, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? int(pid) : -1;
+}
+
+int wait_exit(int pid) {
+  int status = 0;
+  if (waitpid(pid_t(pid), &status, 0) != pid_t(pid)) return -1;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
 }
 
 } // namespace elbow::test

@@ -25,9 +25,16 @@ struct CliResult {
   int exit_code = -1;
   std::string output; // stdout and stderr together
 };
-// Runs the elbow binary with the given argument string (shell syntax).
-CliResult run_elbow(const std::string& args);
+// Runs the elbow binary with the given argument string (shell syntax); with a timeout, a
+// run that takes longer is killed (exit code 137).
+CliResult run_elbow(const std::string& args, double timeout_s = 0);
 
 std::string read_file(const std::string& path);
+
+// Starts the elbow binary with these arguments (no shell), its output into `log`; returns
+// the child's pid (for sending it a signal). wait_exit() returns its exit code, or
+// 128 + the signal that killed it.
+int spawn_elbow(const std::vector<std::string>& args, const std::string& log);
+int wait_exit(int pid);
 
 } // namespace elbow::test

@@ -158,7 +158,7 @@ void build_cell_stencils(const FluidGrid& grid, const Vec3Array& position, CellS
   };
   if (st.parallel)
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, n, particle_grain),
+        tbb::blocked_range<std::size_t>(0, n, default_particle_grain),
         [&](const tbb::blocked_range<std::size_t>& r) { stencil_range(r.begin(), r.end()); });
   else
     stencil_range(0, n);

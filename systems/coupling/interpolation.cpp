@@ -36,7 +36,7 @@ void particle_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
     if (n > 0) body(std::size_t(0), n);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, particle_grain),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, default_particle_grain),
                     [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
 }
 
