@@ -12,9 +12,10 @@ if [[ "${ELBOW_SKIP_SANITIZERS:-0}" == 1 ]]; then exit 0; fi
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DELBOW_SANITIZE=ON > /dev/null
 cmake --build build-asan -j"$(nproc)" --target elbow elbow_tests
-# The long physics runs (gas solver and bends, pipe DEM, restart, determinism) are left to
+# The long physics runs (gas solver, bends and scenes, pipe DEM, restart, determinism, the
+# harness) are left to
 # the Release pass: under the sanitizers they take minutes each.
-slow='test_gas_solver|test_gas_bend|test_pipe_dem|test_checkpoint|test_determinism'
+slow='test_gas_solver|test_gas_bend|test_gas_scene|test_pipe_dem|test_checkpoint|test_determinism|bench_harness_quick'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -j"$(nproc)" --output-on-failure -E "$slow"
