@@ -62,6 +62,8 @@ hid_t native_type() {
     return H5T_NATIVE_INT64;
   else if constexpr (std::is_same_v<T, std::uint32_t>)
     return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return H5T_NATIVE_INT32;
   else if constexpr (std::is_same_v<T, std::uint16_t>)
     return H5T_NATIVE_UINT16;
   else if constexpr (std::is_same_v<T, std::int16_t>)
@@ -370,7 +372,68 @@ void io(Archive& a, ProbeSet& set) { // the probe layout comes from the scene
   }
 }
 
-// ---- The component table. Gas components are not in it yet (restart refuses gas scenes).
+// The gas state a step reads before it writes it (the other gas components are recomputed
+// every step: forcing, face viscosity, advecting and predicted velocity, reports, the
+// Poisson work vectors; the grid and the multigrid hierarchy come from the scene).
+void io(Archive& a, GasVelocity& v) {
+  a.field("u", v.u);
+}
+void io(Archive& a, GasCellVelocity& v) {
+  a.field("uc", v.uc);
+}
+void io(Archive& a, GasPressure& p) {
+  a.field("p", p.p);
+  a.field("increment", p.increment);
+}
+void io(Archive& a, GasTurbulence& t) {
+  a.field("nu_t", t.nu_t);
+  a.field("u_tau", t.u_tau);
+}
+void io(Archive& a, GasVolumeFraction& f) {
+  a.field("eps_g", f.eps_g);
+  a.field("eps_g_prev", f.eps_g_prev);
+}
+void io(Archive& a, GasMomentumSource& s) {
+  a.field("S", s.S);
+}
+void io(Archive& a, GasLimiterCounts& c, const std::string& prefix) {
+  a.field((prefix + "nu_t_cap").c_str(), c.nu_t_cap);
+  a.field((prefix + "wall_distance_floor").c_str(), c.wall_distance_floor);
+  a.field((prefix + "log_law_floor").c_str(), c.log_law_floor);
+}
+void io(Archive& a, GasMonitor& m) {
+  a.field("steps", m.steps);
+  GasStepReport& r = m.last;
+  a.field("last.poisson_iterations", r.poisson_iterations);
+  a.field("last.poisson_residual", r.poisson_residual);
+  a.field("last.max_cfl", r.max_cfl);
+  a.field("last.max_cfl_sum", r.max_cfl_sum);
+  a.field("last.convective_substeps", r.convective_substeps);
+  a.field("last.convective_passes", r.convective_passes);
+  a.field("last.diffusive_substeps", r.diffusive_substeps);
+  a.field("last.inlet_flux", r.inlet_flux);
+  a.field("last.outlet_flux", r.outlet_flux);
+  a.field("last.max_divergence", r.max_divergence);
+  io(a, r.limiters, "last.");
+  a.field("poisson_iterations", m.poisson_iterations);
+  a.field("max_poisson_iterations", m.max_poisson_iterations);
+  a.field("max_poisson_residual", m.max_poisson_residual);
+  a.field("max_cfl", m.max_cfl);
+  a.field("max_convective_substeps", m.max_convective_substeps);
+  a.field("max_mass_imbalance", m.max_mass_imbalance);
+  a.field("max_divergence", m.max_divergence);
+  a.field("non_finite", m.non_finite);
+  io(a, m.limiters, "");
+  a.field("time", m.time);
+  a.field("pressure_drop", m.pressure_drop);
+  a.field("inlet_flux", m.inlet_flux);
+  a.field("outlet_flux", m.outlet_flux);
+  const std::size_t n = m.time.size();
+  a.expect(m.pressure_drop.size() == n && m.inlet_flux.size() == n && m.outlet_flux.size() == n,
+           a.group(), "histories of different lengths");
+}
+
+// ---- The component table.
 using ComponentIo = void (*)(Archive&, World&);
 template <class C>
 void component(Archive& a, World& w) {
@@ -384,7 +447,10 @@ constexpr ComponentIo component_table[] = {
     &component<NeighbourList>, &component<SimClock>,
     &component<Diagnostics>,   &component<ImpactMonitor>,
     &component<Inlet>,         &component<ParticleCounts>,
-    &component<ProbeSet>,
+    &component<ProbeSet>,      &component<GasVelocity>,
+    &component<GasCellVelocity>, &component<GasPressure>,
+    &component<GasTurbulence>, &component<GasVolumeFraction>,
+    &component<GasMomentumSource>, &component<GasMonitor>,
 };
 
 void archive_world(Archive& a, World& w, bool& set_up) {

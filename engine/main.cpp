@@ -211,10 +211,6 @@ int run_main(int argc, char** argv) {
     return dem.verdict == "unstable" || gas.verdict == "unstable" ? exit_check_unstable : exit_ok;
   }
   // run
-  if (sim.info().gas && (checkpoint_every > 0 || !restart.empty()))
-    throw InputError(fmt::format("{}: --checkpoint-every and --restart are not yet supported for "
-                                 "gas scenes (gas.model = \"{}\")",
-                                 scene, sim.info().model));
   RunOptions options;
   bool continuing = false;
   if (!restart.empty()) {

@@ -483,7 +483,10 @@ RunResult Simulation::run(const RunOptions& options) {
           snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
                            clock.time);
       }
-      if (first == 0) write_gas();
+      if (first == 0)
+        write_gas();
+      else if (info_.gas) // a restart: continue the gas series already in the folder
+        resume_fluid_output(gas_series, clock.time);
       if (const auto& pipe = world_.get<Walls>().pipe)
         write_pipe_surface(pipe_surface(*pipe), options.out_dir);
     }

@@ -70,6 +70,21 @@ void check_same_results(const nlohmann::json& a, const nlohmann::json& b) {
   CHECK(a["probes"] == b["probes"]);
 }
 
+// All values of a dataset of doubles (any shape).
+std::vector<double> read_dataset(const std::string& path, const char* name) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  const hid_t space = H5Dget_space(d);
+  std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return v;
+}
+
 bool wait_for(const std::string& path, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) {
@@ -110,8 +125,10 @@ TEST_CASE("restart: a run stopped at a checkpoint and continued is bitwise ident
   check_same_snapshots(dir + "/full/particles.h5", dir + "/part/particles.h5");
   CHECK(test::read_file(dir + "/full/particles.xdmf") ==
         test::read_file(dir + "/part/particles.xdmf"));
-  CHECK(test::read_file(dir + "/full/probe_xD1.csv") ==
-        test::read_file(dir + "/part/probe_xD1.csv"));
+  REQUIRE(fs::exists(dir + "/full/probe_map_sD1.csv"));
+  CHECK(test::read_file(dir + "/full/probe_map_sD1.csv") ==
+        test::read_file(dir + "/part/probe_map_sD1.csv"));
+  CHECK(test::read_file(dir + "/full/probes.csv") == test::read_file(dir + "/part/probes.csv"));
   CHECK_FALSE(fs::exists(dir + "/part/particles.continued.h5"));
 }
 
@@ -302,10 +319,40 @@ TEST_CASE("a damaged, foreign or mismatched restart file is refused with exit 2"
   CHECK_MESSAGE(r.exit_code == 0, r.output);
 }
 
-TEST_CASE("checkpoints are refused for gas scenes, for now") {
-  const auto r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' --checkpoint-every 0.1",
-                                             test::source_path("scenes/hv_bend_gas.toml"),
-                                             test::temp_dir("gas_ck") + "/o"));
-  CHECK(r.exit_code == exit_bad_input);
-  CHECK(r.output.find("not yet supported for gas scenes") != std::string::npos);
+TEST_CASE("restart with gas: the gas fields, the monitor and the particles carry on bitwise") {
+  // The inlet pipe with a gas phase (simplified model, 11.9 m/s, gas dt 5e-4 s: 100 DEM
+  // steps per gas step), 20 ms in one go against 10 ms, a checkpoint, and 10 ms more. The
+  // particles, the summary's gas section (pressure-drop history, flux extremes, limiter
+  // counts, loss breakdown of the final field) and every gas snapshot must match bit for bit.
+  const std::string dir = test::temp_dir("restart_gas");
+  const std::string scene = test::source_path("tests/scenes/pipe_inlet.toml");
+  const std::string set =
+      "--set gas.model=simplified --set gas.inlet_velocity=11.9 --set gas.dt=5e-4 "
+      "--set output.snapshot_interval=0.005";
+  auto r = test::run_elbow(fmt::format(
+      "run '{}' --quiet --out '{}/full' {} --set scene.duration=0.02", scene, dir, set));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  r = test::run_elbow(fmt::format(
+      "run '{}' --quiet --out '{}/part' {} --set scene.duration=0.01 --checkpoint-every 0.005",
+      scene, dir, set));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(read_checkpoint_header(dir + "/part/checkpoint.h5").ticks == 20); // gas steps
+  r = test::run_elbow(fmt::format(
+      "run --restart '{}/part/checkpoint.h5' --quiet {} --set scene.duration=0.02", dir, set));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  const auto full = summary(dir + "/full"), cont = summary(dir + "/part");
+  check_same_results(full, cont);
+  CHECK(full["gas"]["steps"] == 40);
+  CHECK(full["gas"] == cont["gas"]);
+  check_same_snapshots(dir + "/full/particles.h5", dir + "/part/particles.h5");
+  for (int k = 0; k <= 4; ++k) {
+    const std::string name = fmt::format("/gas_{:05d}.h5", k);
+    CAPTURE(name);
+    REQUIRE(fs::exists(dir + "/part" + name));
+    for (const char* field : {"velocity", "pressure", "nu_t", "u_tau", "time"}) {
+      CAPTURE(field);
+      CHECK(read_dataset(dir + "/full" + name, field) == read_dataset(dir + "/part" + name, field));
+    }
+  }
+  CHECK(test::read_file(dir + "/full/gas.xdmf") == test::read_file(dir + "/part/gas.xdmf"));
 }

@@ -139,4 +139,51 @@ void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double tim
     throw std::runtime_error("gas output: cannot write " + xdmf);
 }
 
+namespace {
+
+// Rows of a dataset's first dimension, or -1 when the file or dataset cannot be read.
+long dataset_rows(const std::string& path, const char* name, double* first_value = nullptr) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return -1;
+  long rows = -1;
+  const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  if (d >= 0) {
+    const hid_t space = H5Dget_space(d);
+    hsize_t dims[2] = {0, 0};
+    if (space >= 0 && H5Sget_simple_extent_dims(space, dims, nullptr) >= 1) rows = long(dims[0]);
+    if (space >= 0) H5Sclose(space);
+    if (first_value && rows >= 1) {
+      std::vector<double> v(static_cast<std::size_t>(rows));
+      if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+        rows = -1;
+      else
+        *first_value = v[0];
+    }
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return rows;
+}
+
+} // namespace
+
+void resume_fluid_output(FluidOutputSeries& s, double time) {
+  const std::string grid = s.dir + "/" + s.stem + "_grid.h5";
+  const long nodes = dataset_rows(grid, "nodes");
+  if (nodes < 0) throw std::runtime_error("gas output: cannot continue the series: no " + grid);
+  s.grid_written = true;
+  s.n_nodes = std::size_t(nodes);
+  s.times.clear();
+  s.files.clear();
+  for (std::size_t k = 0;; ++k) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s_%05zu.h5", s.stem.c_str(), k);
+    double t = 0;
+    if (dataset_rows(s.dir + "/" + buf, "time", &t) < 1) break;
+    if (t > time * (1 + 1e-12) + 1e-15) break; // written after the restart time
+    s.times.push_back(t);
+    s.files.push_back(buf);
+  }
+}
+
 } // namespace elbow

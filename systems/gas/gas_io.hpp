@@ -37,4 +37,9 @@ struct GasOutputFields {
 void write_fluid_output(const FluidGrid& grid, const GasOutputFields& fields, double time,
                         FluidOutputSeries& series);
 
+// Continues the series already in series.dir (a restarted run): its grid file and the
+// snapshots up to `time` are taken over, so the next snapshot gets the next number and the
+// XDMF lists them all. Throws std::runtime_error when the files cannot be read.
+void resume_fluid_output(FluidOutputSeries& series, double time);
+
 } // namespace elbow
