@@ -145,6 +145,12 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
 
   if (!result.failure.empty()) warnings.push_back(result.failure);
   const auto& info = sim.info();
+  // Until the CFD-DEM coupling lands, a scene with gas and particles runs both phases side by
+  // side on one clock but uncoupled: say so rather than let it look like a CFD-DEM result.
+  if (info.gas && info.dem)
+    warnings.push_back("the gas and the particles are not coupled in this version (no drag, no "
+                       "pressure-gradient force, no reaction on the gas): the particles move as "
+                       "in the dry scene");
   json gas;
   if (info.gas) {
     const auto& m = w.get<GasMonitor>();

@@ -85,4 +85,9 @@ TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share on
   CHECK(int(result.summary["particles"]["inserted"]) > 0);
   CHECK(gas.contains("limiters"));
   CHECK(gas.contains("loss_breakdown"));
+  // the phases are not coupled yet, and the run says so instead of passing for CFD-DEM
+  bool said = false;
+  for (const auto& w : result.summary["stability"]["warnings"])
+    said = said || w.get<std::string>().find("not coupled") != std::string::npos;
+  CHECK(said);
 }
