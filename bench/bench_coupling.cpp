@@ -21,14 +21,7 @@ using namespace elbow;
 namespace {
 
 PipeSystem hv_bend() {
-  std::vector<PipeSegmentSpec> p(3);
-  p[0].length = 0.5;
-  p[1].kind = PipeSegmentSpec::Kind::bend;
-  p[1].bend_radius = 0.05;
-  p[1].angle = M_PI / 2;
-  p[1].turn = Vec3(0, 0, 1);
-  p[2].length = 1.0;
-  return build_pipe(0.05, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  return build_single_bend_pipe(0.05, 0.5, 0.05, 1.0);
 }
 
 Vec3Array particles(const PipeSystem& pipe, std::size_t n, double r) {

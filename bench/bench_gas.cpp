@@ -78,16 +78,7 @@ bool same_fields(const GasRig& a, const GasRig& b) {
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 100;
   const int warmup = argc > 2 ? std::atoi(argv[2]) : 300;
-  std::vector<PipeSegmentSpec> pieces(3);
-  pieces[0].kind = PipeSegmentSpec::Kind::straight;
-  pieces[0].length = 0.5;
-  pieces[1].kind = PipeSegmentSpec::Kind::bend;
-  pieces[1].bend_radius = 0.05;
-  pieces[1].angle = M_PI / 2;
-  pieces[1].turn = Vec3(0, 0, 1);
-  pieces[2].kind = PipeSegmentSpec::Kind::straight;
-  pieces[2].length = 1.0;
-  const PipeSystem pipe = build_pipe(0.05, Vec3(0, 0, 0), Vec3(1, 0, 0), pieces, 0);
+  const PipeSystem pipe = build_single_bend_pipe(0.05, 0.5, 0.05, 1.0);
   GasSolverSettings s;
   s.inlet_velocity = 16.0;
   s.dt = 5e-4;

@@ -292,7 +292,8 @@ PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inle
       }
       const double turn_norm = spec.turn.norm();
       if (!(std::isfinite(turn_norm) && turn_norm > 0.0))
-        fail_piece(i, "turn", "bend turn " + vec_str(spec.turn) + " must be a non-zero finite vector");
+        fail_piece(i, "turn",
+                   "bend turn " + vec_str(spec.turn) + " must be a non-zero finite vector");
       Vec3 turn = spec.turn / turn_norm;
       const double cos_ta = turn.dot(axis);
       if (std::abs(cos_ta) > kPerpendicularTolerance) {
@@ -440,6 +441,19 @@ Aabb pipe_bounds(const PipeSystem& pipe) {
     }
   }
   return box;
+}
+
+PipeSystem build_single_bend_pipe(double diameter, double inlet_leg, double bend_radius,
+                                  double outlet_leg, const Vec3& inlet_axis, const Vec3& turn,
+                                  std::uint16_t material) {
+  std::vector<PipeSegmentSpec> pieces(3);
+  pieces[0].length = inlet_leg;
+  pieces[1].kind = PipeSegmentSpec::Kind::bend;
+  pieces[1].bend_radius = bend_radius;
+  pieces[1].angle = 0.5 * M_PI;
+  pieces[1].turn = turn;
+  pieces[2].length = outlet_leg;
+  return build_pipe(diameter, Vec3(0, 0, 0), inlet_axis, pieces, material);
 }
 
 } // namespace elbow

@@ -3,10 +3,10 @@
 // end to end along a centreline. This one description serves DEM walls, gas cells,
 // particle insertion and probes. No triangulation: every query is exact.
 #pragma once
-#include <stdexcept>
-#include <string>
 #include "components/vec3.hpp"
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace elbow {
@@ -89,6 +89,13 @@ struct PipeSpecError : std::invalid_argument {
 // axis is normalised. Self-intersection of the route is not checked (see docs/geometry.md).
 PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inlet_axis,
                       const std::vector<PipeSegmentSpec>& pieces, std::uint16_t material);
+
+// The paper's layout (and that of the tests and benches): a straight leg of `inlet_leg`
+// from the origin along `inlet_axis`, a 90 degree bend of centreline radius `bend_radius`
+// turning towards `turn`, and a straight leg of `outlet_leg`.
+PipeSystem build_single_bend_pipe(double diameter, double inlet_leg, double bend_radius,
+                                  double outlet_leg, const Vec3& inlet_axis = Vec3(1, 0, 0),
+                                  const Vec3& turn = Vec3(0, 0, 1), std::uint16_t material = 0);
 
 // Exact closest point on the pipe wall (the union of all pieces' lateral surfaces; the
 // open inlet and outlet faces are not walls). At seams the nearest piece wins, so a

@@ -23,16 +23,7 @@ namespace {
 constexpr double kD = 0.05, kNu = 1.8e-5 / 1.225;
 
 PipeSystem short_hv_bend() {
-  std::vector<PipeSegmentSpec> p(3);
-  p[0].kind = PipeSegmentSpec::Kind::straight;
-  p[0].length = 0.1;
-  p[1].kind = PipeSegmentSpec::Kind::bend;
-  p[1].bend_radius = 0.05;
-  p[1].angle = M_PI / 2;
-  p[1].turn = Vec3(0, 0, 1);
-  p[2].kind = PipeSegmentSpec::Kind::straight;
-  p[2].length = 0.2;
-  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  return build_single_bend_pipe(kD, 0.1, 0.05, 0.2);
 }
 
 struct Bend {

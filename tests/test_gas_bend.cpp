@@ -14,14 +14,7 @@
 using namespace elbow;
 
 TEST_CASE("gas: bend flow has the outer-wall velocity peak and symmetric Dean vortices") {
-  std::vector<PipeSegmentSpec> p(3);
-  p[0].length = 0.1;
-  p[1].kind = PipeSegmentSpec::Kind::bend;
-  p[1].bend_radius = 0.05;
-  p[1].angle = M_PI / 2;
-  p[1].turn = Vec3(0, 0, 1);
-  p[2].length = 0.2;
-  const PipeSystem pipe = build_pipe(0.05, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  const PipeSystem pipe = build_single_bend_pipe(0.05, 0.1, 0.05, 0.2);
   GasSolverSettings s;
   s.inlet_velocity = 11.9;
   s.inlet_profile = InletProfile::developed;

@@ -32,14 +32,7 @@ std::vector<double> read_doubles(const std::string& file, const char* name, hsiz
 } // namespace
 
 TEST_CASE("gas output: HDF5 fields and XDMF on the hexahedral cut-cell grid") {
-  std::vector<PipeSegmentSpec> p(3);
-  p[0].length = 0.05;
-  p[1].kind = PipeSegmentSpec::Kind::bend;
-  p[1].bend_radius = 0.05;
-  p[1].angle = M_PI / 2;
-  p[1].turn = Vec3(0, 0, 1);
-  p[2].length = 0.05;
-  const PipeSystem pipe = build_pipe(0.05, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  const PipeSystem pipe = build_single_bend_pipe(0.05, 0.05, 0.05, 0.05);
   GasSolverSettings s;
   GasRig gas(pipe, s);
   gas.steps(3);

@@ -29,16 +29,7 @@ PipeSystem straight_pipe(double length) {
 }
 
 PipeSystem short_hv_bend() {
-  std::vector<PipeSegmentSpec> p(3);
-  p[0].kind = PipeSegmentSpec::Kind::straight;
-  p[0].length = 0.1;
-  p[1].kind = PipeSegmentSpec::Kind::bend;
-  p[1].bend_radius = 0.05;
-  p[1].angle = M_PI / 2;
-  p[1].turn = Vec3(0, 0, 1);
-  p[2].kind = PipeSegmentSpec::Kind::straight;
-  p[2].length = 0.2;
-  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  return build_single_bend_pipe(kD, 0.1, 0.05, 0.2);
 }
 
 // Periodic straight pipe along x driven by a uniform body force G (Pa/m) through the
@@ -78,14 +69,7 @@ double blasius_gradient(double U, const GasSolverSettings& s) {
 } // namespace
 
 TEST_CASE("gas grid: cut cells of the H-V bend from the shared geometry") {
-  std::vector<PipeSegmentSpec> p(3);
-  p[0].length = 0.5;
-  p[1].kind = PipeSegmentSpec::Kind::bend;
-  p[1].bend_radius = 0.05;
-  p[1].angle = M_PI / 2;
-  p[1].turn = Vec3(0, 0, 1);
-  p[2].length = 1.0;
-  const PipeSystem pipe = build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), p, 0);
+  const PipeSystem pipe = build_single_bend_pipe(kD, 0.5, 0.05, 1.0);
   FluidGridOptions o;
   const FluidGrid g = build_fluid_grid(pipe, o);
   // Only cells in or cut by the pipe are stored: about 10 % of the bounding box.
@@ -107,14 +91,7 @@ TEST_CASE("gas grid: V-H and H-H bends (other axis pairs) and a rejected oblique
     Vec3 axis, turn;
   };
   for (const Case& k : {Case{Vec3(0, 0, 1), Vec3(1, 0, 0)}, Case{Vec3(1, 0, 0), Vec3(0, 1, 0)}}) {
-    std::vector<PipeSegmentSpec> p(3);
-    p[0].length = 0.1;
-    p[1].kind = PipeSegmentSpec::Kind::bend;
-    p[1].bend_radius = 0.05;
-    p[1].angle = M_PI / 2;
-    p[1].turn = k.turn;
-    p[2].length = 0.2;
-    const PipeSystem pipe = build_pipe(kD, Vec3(0, 0, 0), k.axis, p, 0);
+    const PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.2, k.axis, k.turn);
     const FluidGrid g = build_fluid_grid(pipe, FluidGridOptions{});
     CHECK(g.inlet_axis == (k.axis.z() != 0 ? 2 : 0));
     CHECK(g.outlet_axis == (k.turn.x() != 0 ? 0 : 1));
