@@ -8,20 +8,27 @@
 namespace elbow {
 
 void RateEstimator::add(double wall, double sim) {
-  if (started_ && wall > last_wall_) {
-    const double recent = (sim - last_sim_) / (wall - last_wall_);
-    // Weight of the newest interval: 1 - exp(-dt/tau), so an interval longer than tau
-    // (a log line per tenth of a long run) all but replaces the estimate.
-    const double w = has_rate_ ? 1.0 - std::exp(-(wall - last_wall_) / tau_) : 1.0;
-    rate_ += w * (recent - rate_);
-    has_rate_ = true;
+  last_sim_ = sim;
+  if (!started_) {
+    seg_wall_ = wall, seg_sim_ = sim, started_ = true;
+    return;
   }
-  if (!started_ || wall > last_wall_) last_wall_ = wall, last_sim_ = sim;
-  started_ = true;
+  if (wall - seg_wall_ < min_segment_ || !(sim > seg_sim_)) return;
+  prev_cost_ = cost_, prev_mid_ = mid_;
+  cost_ = (wall - seg_wall_) / (sim - seg_sim_);
+  mid_ = 0.5 * (sim + seg_sim_);
+  ++segments_;
+  seg_wall_ = wall, seg_sim_ = sim;
 }
 
 double RateEstimator::eta(double end_time) const {
-  return rate_ > 0 ? std::max(0.0, end_time - last_sim_) / rate_ : -1.0;
+  if (segments_ == 0) return -1.0;
+  const double left = std::max(0.0, end_time - last_sim_);
+  // cost(s) = cost_ + slope (s - mid_), slope from the last two segments, never negative
+  const double slope = segments_ >= 2 && mid_ > prev_mid_
+                           ? std::max(0.0, (cost_ - prev_cost_) / (mid_ - prev_mid_))
+                           : 0.0;
+  return left * (cost_ + slope * (0.5 * (end_time + last_sim_) - mid_));
 }
 
 namespace {

@@ -19,17 +19,28 @@ struct ProgressStatus {
 // Simulated seconds per wall second, exponentially weighted over the last `time_constant`
 // wall seconds: after a change of pace the estimate follows within a few time constants,
 // unlike the average since the start.
+// The ETA from the recent cost of simulated time and its trend. Samples (wall seconds,
+// simulated time) are grouped into segments of at least `min_segment` wall seconds; each
+// segment's cost is wall seconds per simulated second. The ETA extrapolates the last cost
+// along the trend of the last two segments (a pipe that fills up gets steadily slower, so
+// the recent rate alone is still optimistic); a falling cost is not extrapolated.
 class RateEstimator {
 public:
-  explicit RateEstimator(double time_constant = 10.0) : tau_(time_constant) {}
+  explicit RateEstimator(double min_segment = 1.0) : min_segment_(min_segment) {}
   void add(double wall_seconds, double simulated_time);
-  double rate() const { return rate_; } // 0 until two samples
-  // Wall seconds to reach `end_time` at the recent rate (-1: no rate yet).
+  // Simulated seconds per wall second of the last segment (0 until one is complete).
+  double rate() const { return cost_ > 0 ? 1.0 / cost_ : 0.0; }
+  // Wall seconds to reach `end_time` (-1: no rate yet).
   double eta(double end_time) const;
 
 private:
-  double tau_, rate_ = 0, last_wall_ = 0, last_sim_ = 0;
-  bool started_ = false, has_rate_ = false;
+  double min_segment_;
+  double seg_wall_ = 0, seg_sim_ = 0; // start of the open segment
+  double last_sim_ = 0;               // latest sample
+  double cost_ = 0, mid_ = 0;         // last complete segment: cost and centre (sim time)
+  double prev_cost_ = 0, prev_mid_ = 0;
+  bool started_ = false;
+  int segments_ = 0;
 };
 
 class Progress {

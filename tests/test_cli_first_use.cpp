@@ -163,11 +163,10 @@ TEST_CASE("elbow keys PREFIX prints one key or one section") {
             "elbow: keys inlet.mass_flx: no such key or section (did you mean inlet.mass_flux?)"));
 }
 
-TEST_CASE("the ETA follows the recent rate, not the average since the start") {
-  // 10 s of wall time at 1 simulated s per wall s, then 40 s at 0.1: the average since the
-  // start is 14 / 50 = 0.28, the recent rate 0.1. With a 10 s time constant, 40 s after the
-  // change the estimate is within exp(-4) of the new rate.
-  RateEstimator rate(10.0);
+TEST_CASE("the ETA follows the recent rate and the trend, not the average since the start") {
+  // A step change: 10 s of wall time at 1 simulated s per wall s, then 40 s at 0.1. The
+  // average since the start is 14 / 50 = 0.28; the ETA must use the recent 0.1.
+  RateEstimator rate(1.0);
   double wall = 0, sim = 0;
   rate.add(wall, sim);
   for (int k = 0; k < 10; ++k)
@@ -175,11 +174,25 @@ TEST_CASE("the ETA follows the recent rate, not the average since the start") {
   CHECK(rate.rate() == doctest::Approx(1.0));
   for (int k = 0; k < 40; ++k)
     rate.add(wall += 1.0, sim += 0.1);
-  CHECK(rate.rate() == doctest::Approx(0.1).epsilon(0.9 * std::exp(-4.0) * 10));
+  CHECK(rate.rate() == doctest::Approx(0.1));
   // 36 simulated seconds left of a 50 s run: 360 s at the recent rate (129 s at the average).
-  CHECK(rate.eta(50.0) == doctest::Approx(36.0 / rate.rate()));
-  CHECK(rate.eta(50.0) > 300.0);
+  CHECK(rate.eta(50.0) == doctest::Approx(360.0));
   CHECK(RateEstimator().eta(1.0) < 0); // no rate yet: "ETA ?"
+
+  // A pipe that fills up: the wall cost of a simulated second grows linearly, c(s) = 1 + 30 s,
+  // sampled once per 0.1 simulated s (the log lines of a 1 s run). At s = 0.3 the true
+  // remaining time is the integral of c from 0.3 to 1: 0.7 + 15 (1 - 0.09) = 14.35 s. The
+  // recent rate alone would say 0.7 c(0.25) = 5.95 s (the issue: "ETA 2 s" at 0.3 s of a 35 s
+  // run); the trend must get within 5 % (exact for a linear cost but for the segment means).
+  RateEstimator filling(0.5);
+  double w = 0;
+  filling.add(0.0, 0.0);
+  for (int k = 1; k <= 3; ++k) {
+    const double s0 = 0.1 * (k - 1), s1 = 0.1 * k;
+    w += (s1 - s0) + 15.0 * (s1 * s1 - s0 * s0); // integral of c over the interval
+    filling.add(w, s1);
+  }
+  CHECK(filling.eta(1.0) == doctest::Approx(14.35).epsilon(0.05));
   ProgressStatus status;
   status.particles = 812;
   status.pressure_drop = 41.23;
