@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/checkpoint.hpp"
+#include "engine/quiet_hdf5.hpp"
 #include "engine/params.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
@@ -14,17 +15,6 @@
 
 namespace elbow {
 namespace {
-
-// HDF5 prints its own error stack by default; Elbow reports one line instead.
-struct QuietHdf5 {
-  H5E_auto2_t func = nullptr;
-  void* data = nullptr;
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
-};
 
 struct Handle { // closes an HDF5 identifier with its own close function
   hid_t id = -1;

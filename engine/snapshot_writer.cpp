@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/snapshot_writer.hpp"
+#include "engine/quiet_hdf5.hpp"
 #include "engine/params.hpp"
 #include <algorithm>
 #include <cstdio>
@@ -31,17 +32,6 @@ bool write_dataset(hid_t loc, const char* name, hid_t type, const void* data,
   H5Sclose(space);
   return ok;
 }
-
-// HDF5 prints its own error stack by default; Elbow reports one line instead.
-struct QuietHdf5 {
-  H5E_auto2_t func = nullptr;
-  void* data = nullptr;
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
-};
 
 void write_string_attribute(hid_t loc, const char* name, const std::string& value) {
   const hid_t type = H5Tcopy(H5T_C_S1);
