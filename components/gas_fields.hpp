@@ -54,6 +54,13 @@ struct GasMomentumSource {
   Vec3Array S;
 };
 
+// Drag coefficient of the particles per unit volume, kg/(m^3 s): the mean over the DEM
+// sub-steps of sum_p beta_p W_pc / V_c, deposited with S. The gas step treats the drag
+// point-implicitly with it (DESIGN 3): S(u) ~ S + B (u^{n+1} - u^n).
+struct GasDragCoefficient {
+  std::vector<double> B;
+};
+
 // Effective viscosity at each face, eps_f (nu + nu_t), m^2/s (predictor input).
 struct GasFaceViscosity {
   Vec3Array nu_face;

@@ -10,6 +10,7 @@
 // listed: it is rebuilt when ParticleProperties::version changes.
 #pragma once
 #include "components/contacts.hpp"
+#include "components/coupling.hpp"
 #include "components/particles.hpp"
 #include <cstdint>
 #include <tuple>
@@ -34,7 +35,7 @@ struct ComponentRefs {
 
 // Every component with one row per particle.
 using ParticleRows = ComponentRefs<ParticleState, ParticleProperties, WallContacts, WallForces,
-                                   ContactForces, FluidForces>;
+                                   ContactForces, FluidForces, ParticleGasState>;
 
 // The columns of each: f(column, entries per particle, value of a new entry).
 template <class F>
@@ -67,6 +68,16 @@ template <class F>
 void for_each_column(ForceBuffer& b, F&& f) {
   f(b.force, 1, 0.0); // a new particle has felt no force yet
   f(b.torque, 1, 0.0);
+}
+
+template <class F>
+void for_each_column(ParticleGasState& g, F&& f) {
+  f(g.gas_velocity, 1, 0.0);
+  f(g.pressure_force, 1, 0.0);
+  f(g.eps_g, 1, 1.0);
+  f(g.pending_force, 1, 0.0); // a new particle owes the gas nothing yet
+  f(g.pending_beta, 1, 0.0);
+  f(g.evaluated, 1, std::uint8_t(0)); // evaluated at the next DEM step
 }
 
 // Sizes every column to the particle count (new entries take their column's new value):

@@ -130,6 +130,17 @@ public:
     if (v.size() != 3) fail(group_ + "/" + name, "expected 3 values");
     x = Vec3(v[0], v[1], v[2]);
   }
+  void field(const char* name, std::vector<Vec3>& list) {
+    Vec3Array a;
+    a.resize(list.size());
+    for (std::size_t k = 0; k < list.size(); ++k)
+      a.set(k, list[k]);
+    field(name, a);
+    if (writing_) return;
+    list.resize(a.size());
+    for (std::size_t k = 0; k < list.size(); ++k)
+      list[k] = a.get(k);
+  }
   void field(const char* name, std::string& s) {
     std::vector<char> v(s.begin(), s.end());
     field(name, v);
@@ -423,6 +434,59 @@ void io(Archive& a, GasMonitor& m) {
            a.group(), "histories of different lengths");
 }
 
+// The coupling's state between ticks: each particle's gas state (its pending sums are zero
+// at a tick boundary but kept for exactness), the accumulators, the drag coefficient and S
+// the next gas step takes (with overlap, the last closed interval's), the frozen field the
+// next DEM sub-steps read, and the report with its history. CellStencils are rebuilt at
+// each refresh.
+void io(Archive& a, ParticleGasState& g) {
+  a.field("gas_velocity", g.gas_velocity);
+  a.field("pressure_force", g.pressure_force);
+  a.field("eps_g", g.eps_g);
+  a.field("pending_force", g.pending_force);
+  a.field("pending_beta", g.pending_beta);
+  a.field("evaluated", g.evaluated);
+}
+void io(Archive& a, CouplingAccumulator& c) {
+  a.field("S_sum", c.S_sum);
+  a.field("B_sum", c.B_sum);
+  a.field("deposited", c.deposited);
+  a.field("felt", c.felt);
+  a.field("felt_drag", c.felt_drag);
+}
+void io(Archive& a, GasDragCoefficient& d) {
+  a.field("B", d.B);
+}
+void io(Archive& a, FrozenGasField& f) {
+  a.field("u", f.u);
+  a.field("u_tau", f.u_tau);
+  a.field("grad_p", f.grad_p);
+  a.field("eps_g", f.eps_g);
+  a.field("time", f.time);
+}
+void io(Archive& a, CouplingReport& r) {
+  a.field("refreshes", r.refreshes);
+  a.field("wall_function", r.wall_function);
+  a.field("no_friction_velocity", r.no_friction_velocity);
+  a.field("no_fluid_face", r.no_fluid_face);
+  a.field("unresolved", r.unresolved);
+  a.field("eps_clamped", r.eps_clamped);
+  a.field("min_eps_g", r.min_eps_g);
+  a.field("leaving_deposits", r.leaving_deposits);
+  a.field("time", r.time);
+  a.field("particles", r.particles);
+  a.field("exchange", r.exchange);
+  a.field("particle_force", r.particle_force);
+  a.field("felt_force", r.felt_force);
+  a.field("felt_drag", r.felt_drag);
+  a.field("removed_outlet", r.removed_outlet);
+  a.field("inserted", r.inserted);
+  const std::size_t n = r.time.size();
+  a.expect(r.particles.size() == n && r.exchange.size() == n && r.particle_force.size() == n &&
+               r.felt_force.size() == n && r.felt_drag.size() == n && r.removed_outlet.size() == n && r.inserted.size() == n,
+           a.group(), "histories of different lengths");
+}
+
 // ---- The component table.
 using ComponentIo = void (*)(Archive&, World&);
 template <class C>
@@ -441,6 +505,9 @@ constexpr ComponentIo component_table[] = {
     &component<GasCellVelocity>, &component<GasPressure>,
     &component<GasTurbulence>, &component<GasVolumeFraction>,
     &component<GasMomentumSource>, &component<GasMonitor>,
+    &component<ParticleGasState>, &component<CouplingAccumulator>,
+    &component<GasDragCoefficient>, &component<FrozenGasField>,
+    &component<CouplingReport>,
 };
 
 void archive_world(Archive& a, World& w, bool& set_up) {

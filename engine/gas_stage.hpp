@@ -13,7 +13,8 @@
 namespace elbow {
 
 // Adds the gas step's systems to `stage`, in order. The simplified model schedules no
-// volume-fraction system.
+// volume-fraction system. (The coupling's interval systems are stages of their own:
+// engine/simulation.cpp.)
 void add_gas_systems(Stage& stage, const GasSolverSettings& settings);
 
 // Builds the grid from the pipe, sizes every gas component in `world`, sets the initial

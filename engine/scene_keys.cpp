@@ -166,6 +166,22 @@ const std::array keys{
     positive("gas.tolerance", "-", "1e-4",
              "Pressure solve tolerance: max |div u| h / U_inlet per cell."),
     integer("gas.max_iterations", "200", 1, 100000, "Most conjugate-gradient iterations per step."),
+    choice("coupling.drag_law", "\"schiller_naumann\"", "schiller_naumann|di_felice",
+           "Gas-particle drag: Schiller-Naumann with the 0.44 plateau (DESIGN 3), or Di Felice "
+           "(1994) with its voidage function."),
+    real("coupling.eps_floor", "-", "0.3", 0.0, 1.0, true, true,
+         "Traditional model: the gas volume fraction is clamped to at least this (each clamp "
+         "is counted in the summary)."),
+    integer("coupling.refresh_steps", "10", 1, 1e6,
+            "DEM sub-steps between evaluations of the gas state at the particles (1: every "
+            "sub-step); the drag is recomputed every sub-step. Divides the sub-steps per gas "
+            "step."),
+    typed("coupling.overlap", KeyType::boolean, "-", "false",
+          "Run the gas step beside the DEM sub-steps on a second core, with the particle "
+          "reaction one gas step old (docs/coupling.md gives its measured effect)."),
+    restart_safe(integer("coupling.serial_below", "256", 0, 1e12,
+                         "The coupling's particle loops over fewer particles run serially; "
+                         "results do not depend on it.")),
     typed("wall", KeyType::table_array, "-", "",
           "Flat two-sided walls (infinite planes), one [[wall]] table each."),
     typed("wall[].point", KeyType::vec3, "m", "", "A point on the plane."),
@@ -215,6 +231,15 @@ void rule_gas_dt_multiple(const Params& p) {
   if (n < 1 || std::abs(ratio - n) > 1e-6 * ratio)
     p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
                                  p.real("gas.dt"), p.real("dem.dt")));
+}
+void rule_refresh_divides(const Params& p) {
+  if (!has_gas(p) || !has_dem(p)) return;
+  const auto substeps = std::llround(p.real("gas.dt") / p.real("dem.dt"));
+  const auto k = p.integer("coupling.refresh_steps");
+  if (substeps % k != 0)
+    p.fail("coupling.refresh_steps",
+           fmt::format("{} must divide the {} DEM sub-steps per gas step (gas.dt / dem.dt)", k,
+                       substeps));
 }
 void rule_nothing(const Params& p) {
   if (!has_dem(p) && !has_gas(p))
@@ -303,6 +328,9 @@ const std::array rules{
               &rule_nothing},
     SceneRule{"gas_dt_multiple", "With gas and particles, gas.dt is a whole multiple of dem.dt.",
               &rule_gas_dt_multiple},
+    SceneRule{"refresh_divides",
+              "With gas and particles, coupling.refresh_steps divides gas.dt / dem.dt.",
+              &rule_refresh_divides},
     SceneRule{"monitor_needs_particle", "output.monitor needs a particle to follow.",
               &rule_monitor_needs_particle},
     SceneRule{"monitor_plane",

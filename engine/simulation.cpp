@@ -13,6 +13,7 @@
 #include "engine/snapshot_writer.hpp"
 #include "engine/summary.hpp"
 #include "systems/broadphase.hpp"
+#include "systems/coupling/coupling_systems.hpp"
 #include "systems/impact_monitor.hpp"
 #include "systems/inlet.hpp"
 #include "systems/integrator.hpp"
@@ -23,6 +24,7 @@
 #include "systems/stability_guard.hpp"
 #include "systems/wall_contact.hpp"
 #include <cmath>
+#include <tbb/parallel_invoke.h>
 #include <filesystem>
 #include <numbers>
 #include <fmt/format.h>
@@ -141,9 +143,22 @@ void Simulation::build_world(const Params& p) {
   info_.dem = state.size() > 0 || inlet.enabled;
   if (!info_.dem && !info_.gas) // an empty particle file (scene rules cover the rest)
     p.fail("particles.file", "nothing to simulate: the file holds no particles");
-  if (info_.gas && info_.dem) // a whole multiple (scene rule gas_dt_multiple)
+  if (info_.gas && info_.dem) { // a whole multiple (scene rule gas_dt_multiple)
     info_.dem_steps_per_gas_step =
         std::uint64_t(std::llround(world_.get<GasSolverSettings>().dt / settings.dt));
+    const GasSolverSettings& gas = world_.get<GasSolverSettings>();
+    CouplingSettings& c = world_.get<CouplingSettings>();
+    c.enabled = true;
+    c.model = gas.model;
+    c.drag_law = p.text("coupling.drag_law") == "di_felice" ? DragLaw::di_felice
+                                                             : DragLaw::schiller_naumann;
+    c.gas = GasProperties{gas.density, gas.viscosity};
+    c.eps_floor = p.real("coupling.eps_floor");
+    c.refresh_steps = std::uint64_t(p.integer("coupling.refresh_steps")); // divides (rule)
+    c.substeps = info_.dem_steps_per_gas_step;
+    c.serial_below = std::size_t(p.integer("coupling.serial_below"));
+    c.overlap = p.boolean("coupling.overlap");
+  }
   settings.skin_ratio = p.real("dem.skin_ratio");
   settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
@@ -329,9 +344,22 @@ void Simulation::build_gas(const Params& p) {
 }
 
 void Simulation::build_stages() {
+  const bool coupled = world_.get<CouplingSettings>().enabled;
   if (info_.gas) {
     add_gas_systems(gas_, world_.get<GasSolverSettings>());
     gas_.build(world_, profiler_);
+  }
+  if (coupled) {
+    close_.add(system_node<&coupling_close_interval>("coupling_close_interval"));
+    freeze_.add(system_node<&coupling_freeze_gas_field>("coupling_freeze_gas_field"));
+    close_.build(world_, profiler_);
+    freeze_.build(world_, profiler_);
+    World& w = world_;
+    coupling_initial_state(w.get<FluidGrid>(), w.get<CouplingSettings>(), w.get<ParticleState>(),
+                           w.get<ParticleProperties>(), w.get<CellStencils>(),
+                           w.get<CouplingAccumulator>(), w.get<GasDragCoefficient>(),
+                           w.get<GasVolumeFraction>(), w.get<CouplingReport>());
+    freeze_.run_sequential(); // the field of t = 0
   }
   if (!info_.dem) return; // gas-only scene: no DEM systems at all
   // Contact forces at t = 0, so the first half kick sees them.
@@ -348,10 +376,15 @@ void Simulation::build_stages() {
     step_.add(system_node<&broadphase>("broadphase"));
     step_.add(system_node<&pair_contact>("pair_contact"));
   }
+  if (coupled) { // on the frozen gas field of the interval's start (DESIGN 3)
+    step_.add(system_node<&coupling_refresh>("coupling_refresh"));
+    step_.add(system_node<&fluid_force>("fluid_force"));
+  }
   step_.add(system_node<&integrate_kick>("integrate_kick"));
   step_.add(system_node<&stability_guard>("stability_guard"));
   if (info_.monitor) step_.add(system_node<&impact_monitor>("impact_monitor"));
   // Population changes last: forces of this step stay aligned with their particles.
+  if (coupled) step_.add(system_node<&coupling_pay_leaving>("coupling_pay_leaving"));
   if (world_.get<Walls>().pipe) step_.add(system_node<&outlet_removal>("outlet_removal"));
   if (info_.inlet) step_.add(system_node<&inlet_insertion>("inlet_insertion"));
   if (info_.pair_contacts && world_.get<DemSettings>().reorder_interval > 0)
@@ -411,14 +444,42 @@ bool Simulation::advance(std::uint64_t steps, bool sequential) {
 bool Simulation::advance_tick(bool sequential) {
   if (!info_.gas) return advance(1, sequential);
   auto& clock = world_.get<SimClock>();
-  clock.gas_step += 1;
-  clock.time = double(clock.gas_step) * world_.get<GasSolverSettings>().dt;
-  sequential ? gas_.run_sequential() : gas_.run();
-  if (world_.get<GasMonitor>().non_finite > 0) {
+  const double gas_dt = world_.get<GasSolverSettings>().dt;
+  auto gas_step = [&] { sequential ? gas_.run_sequential() : gas_.run(); };
+  auto gas_failed = [&] {
+    if (world_.get<GasMonitor>().non_finite == 0) return false;
     world_.get<Diagnostics>().fatal = true;
-    return false;
+    return true;
+  };
+  if (!info_.dem) {
+    clock.gas_step += 1;
+    clock.time = double(clock.gas_step) * gas_dt;
+    gas_step();
+    return !gas_failed();
   }
-  return info_.dem ? advance(info_.dem_steps_per_gas_step, sequential) : true;
+  auto run = [&](Stage& s) { sequential ? s.run_sequential() : s.run(); };
+  // Time contract (DESIGN 3): the DEM sub-steps of [t_k, t_k+1] run on the frozen gas
+  // field of t_k. Without overlap the gas step to t_k+1 then takes their mean reaction;
+  // with overlap it runs beside them (the DEM only reads the frozen copy and writes the
+  // particle components; the gas stage reads the clock's gas_step only) and takes the
+  // reaction of [t_k-1, t_k].
+  bool dem_ok = true;
+  if (world_.get<CouplingSettings>().overlap) {
+    clock.gas_step += 1;
+    tbb::parallel_invoke([&] { dem_ok = advance(info_.dem_steps_per_gas_step, sequential); },
+                         [&] { gas_step(); });
+    if (!dem_ok || gas_failed()) return false;
+    run(close_);
+  } else {
+    if (!advance(info_.dem_steps_per_gas_step, sequential)) return false;
+    run(close_);
+    clock.gas_step += 1;
+    gas_step();
+    if (gas_failed()) return false;
+  }
+  clock.time = double(clock.gas_step) * gas_dt;
+  run(freeze_);
+  return true;
 }
 
 ProgressStatus Simulation::progress_status() const {

@@ -81,6 +81,8 @@ public:
   const Profiler& profiler() const { return profiler_; }
   const Stage& setup_stage() const { return setup_; }
   const Stage& step_stage() const { return step_; }
+  const Stage& coupling_close_stage() const { return close_; }
+  const Stage& coupling_freeze_stage() const { return freeze_; }
   // Scene metrics (collisions, restitution, energy error, ...), also in summary.json.
   nlohmann::json metrics() const;
   // The time-step assessment (`elbow check`); empty verdict if the scene has no particles.
@@ -104,6 +106,8 @@ private:
   World world_;
   Profiler profiler_;
   Stage setup_{"setup"}, step_{"dem_step"}, gas_{"gas_step"};
+  // The coupling's interval ends (engine/simulation.cpp advance_tick).
+  Stage close_{"coupling_close"}, freeze_{"coupling_freeze"};
   bool set_up_ = false;
   void build_world(const Params& params);
   void build_stages();

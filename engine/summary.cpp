@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/summary.hpp"
+#include "engine/coupling_summary.hpp"
 #include "engine/particle_fit.hpp"
 #include "engine/params.hpp"
 #include "engine/simulation.hpp"
@@ -145,12 +146,6 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
 
   if (!result.failure.empty()) warnings.push_back(result.failure);
   const auto& info = sim.info();
-  // Until the CFD-DEM coupling lands, a scene with gas and particles runs both phases side by
-  // side on one clock but uncoupled: say so rather than let it look like a CFD-DEM result.
-  if (info.gas && info.dem)
-    warnings.push_back("the gas and the particles are not coupled in this version (no drag, no "
-                       "pressure-gradient force, no reaction on the gas): the particles move as "
-                       "in the dry scene");
   json gas;
   if (info.gas) {
     const auto& m = w.get<GasMonitor>();
@@ -201,6 +196,20 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
                                      "some step; tighten gas.tolerance",
                                      100.0 * m.max_mass_imbalance));
   }
+  json coupling;
+  if (w.get<CouplingSettings>().enabled) {
+    double window = 0.5 * result.simulated_time;
+    const auto& probes = w.get<ProbeSet>().probes;
+    if (!probes.empty()) {
+      window = probes.front().t_start;
+      for (const Probe& p : probes)
+        window = std::min(window, p.t_start);
+    }
+    std::vector<std::string> said;
+    coupling = coupling_summary(w, window, said);
+    for (auto& x : said)
+      warnings.push_back(x);
+  }
   return json{{"scene", info.name},
               {"scene_file", info.file},
               {"command", options.command_line},
@@ -245,6 +254,7 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
                 {"notes", notes}}},
               {"metrics", sim.metrics()},
               {"gas", gas},
+              {"coupling", coupling},
               {"timestep",
                ts.verdict.empty()
                    ? nlohmann::json()

@@ -3,6 +3,8 @@
 // scheduler hands each system exactly the components its signature names.
 #pragma once
 #include "components/contacts.hpp"
+#include "components/coupling.hpp"
+#include "components/coupling_stencils.hpp"
 #include "components/diagnostics.hpp"
 #include "components/fluid_grid.hpp"
 #include "components/gas_fields.hpp"
@@ -29,7 +31,8 @@ using ComponentTypes =
                GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasFaceForcing,
                GasAdvectingVelocity, GasPredictedVelocity, PressureSolverState, GasTurbulenceReport,
                GasConvectionReport, GasDiffusionReport, GasPressureReport, GasFluxReport,
-               GasMonitor>;
+               GasMonitor, GasDragCoefficient, CouplingSettings, ParticleGasState, CellStencils,
+               CouplingAccumulator, FrozenGasField, CouplingReport>;
 
 inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
     "ParticleState",
@@ -66,7 +69,14 @@ inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>>
     "GasDiffusionReport",
     "GasPressureReport",
     "GasFluxReport",
-    "GasMonitor"};
+    "GasMonitor",
+    "GasDragCoefficient",
+    "CouplingSettings",
+    "ParticleGasState",
+    "CellStencils",
+    "CouplingAccumulator",
+    "FrozenGasField",
+    "CouplingReport"};
 
 template <class T, class Tuple>
 struct tuple_index;

@@ -15,20 +15,14 @@ bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_
 
 } // namespace
 
-void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
-                    ParticleRows rows,
-                    ParticleCounts& counts, Diagnostics& diagnostics) {
-  if (!walls.pipe) return;
-  const ParticleState& state = rows.get<ParticleState>();
-  const ParticleProperties& props = rows.get<ParticleProperties>();
-  const WallContacts& wall_contacts = rows.get<WallContacts>();
-  const PipeSystem& pipe = *walls.pipe;
+std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,
+                                  const ParticleState& state, const WallContacts& wall_contacts) {
   const std::size_t n = state.size();
   // 1 outlet, 2 inlet, 3 escaped. A branch-free screen first: past either face plane, or
   // flagged outside by the wall contacts; the exact tests only for those.
   std::vector<char> reason(n, 0);
   const std::size_t flagged_walls = std::min(n, wall_contacts.particles());
-  for_each_range(settings.parallel, n, [&](std::size_t begin, std::size_t end) {
+  for_each_range(parallel, n, [&](std::size_t begin, std::size_t end) {
     const double *x = state.position.x.data(), *y = state.position.y.data(),
                  *z = state.position.z.data();
     const Vec3 &po = pipe.outlet_point, &ao = pipe.outlet_axis, &pi = pipe.inlet_point,
@@ -55,6 +49,18 @@ void outlet_removal(const Walls& walls, const DemSettings& settings, const SimCl
         reason[i] = 0;
     }
   });
+  return reason;
+}
+
+void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                    ParticleRows rows,
+                    ParticleCounts& counts, Diagnostics& diagnostics) {
+  if (!walls.pipe) return;
+  const ParticleState& state = rows.get<ParticleState>();
+  const ParticleProperties& props = rows.get<ParticleProperties>();
+  const std::size_t n = state.size();
+  const std::vector<char> reason =
+      leaving_reasons(*walls.pipe, settings.parallel, state, rows.get<WallContacts>());
   std::size_t removed = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!reason[i]) continue;

@@ -9,6 +9,11 @@
 
 namespace elbow {
 
+// Why each particle leaves the pipe at the end of this step: 0 stays, 1 past the outlet
+// face, 2 back out of the open inlet face, 3 outside the pipe by more than its radius.
+std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,
+                                  const ParticleState& state, const WallContacts& wall_contacts);
+
 // Removes particles whose centre has passed the outlet face (or fallen back out of the
 // open inlet face), and particles outside the pipe by more than their radius (escaped:
 // recorded with id, place and step). Every per-particle component is compacted alike.

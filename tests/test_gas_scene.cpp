@@ -85,9 +85,17 @@ TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share on
   CHECK(int(result.summary["particles"]["inserted"]) > 0);
   CHECK(gas.contains("limiters"));
   CHECK(gas.contains("loss_breakdown"));
-  // the phases are not coupled yet, and the run says so instead of passing for CFD-DEM
-  bool said = false;
-  for (const auto& w : result.summary["stability"]["warnings"])
-    said = said || w.get<std::string>().find("not coupled") != std::string::npos;
-  CHECK(said);
+  // the phases are coupled: one closed interval per gas step, the gas received what the
+  // particles owed it (to round-off), and the particles felt the gas
+  const auto& coupling = result.summary["coupling"];
+  REQUIRE(coupling.is_object());
+  CHECK(sim.world().get<CouplingReport>().time.size() == 20);
+  CHECK(double(coupling["exchange_mismatch_relative"]) < 1e-12);
+  // every 10th DEM step refreshes, once particles are in the pipe (the first step has none)
+  CHECK(int(coupling["refreshes"]) <= 2000 / 10);
+  CHECK(int(coupling["refreshes"]) >= 2000 / 10 - 5);
+  double felt = 0;
+  for (std::size_t p = 0; p < sim.world().get<ParticleState>().size(); ++p)
+    felt = std::max(felt, sim.world().get<FluidForces>().force.get(p).norm());
+  CHECK(felt > 0);
 }

@@ -15,7 +15,7 @@ namespace {
 // The per-particle components on their own (a World holds them the same way).
 struct Bag {
   std::tuple<ParticleState, ParticleProperties, WallContacts, WallForces, ContactForces,
-             FluidForces>
+             FluidForces, ParticleGasState>
       parts;
   template <class T>
   T& get() {
@@ -42,6 +42,10 @@ void mark(Bag& b, std::size_t p) {
   b.get<WallForces>().force.set(p, Vec3(id, 0, 0));
   b.get<ContactForces>().torque.set(p, Vec3(0, id, 0));
   b.get<FluidForces>().force.set(p, Vec3(0, 0, id));
+  auto& g = b.get<ParticleGasState>();
+  g.pending_force.set(p, Vec3(-id, id, 0));
+  g.eps_g[p] = 0.5 + 0.01 * id;
+  g.evaluated[p] = 1;
 }
 
 // Every column of slot p carries the marks of particle `id`.
@@ -60,6 +64,9 @@ bool carries(Bag& b, std::size_t p, double id) {
   ok = ok && b.get<WallForces>().force.get(p) == Vec3(id, 0, 0);
   ok = ok && b.get<ContactForces>().torque.get(p) == Vec3(0, id, 0);
   ok = ok && b.get<FluidForces>().force.get(p) == Vec3(0, 0, id);
+  const auto& g = b.get<ParticleGasState>();
+  ok = ok && g.pending_force.get(p) == Vec3(-id, id, 0) && g.eps_g[p] == 0.5 + 0.01 * id &&
+       g.evaluated[p] == 1;
   return ok;
 }
 
@@ -116,12 +123,13 @@ TEST_CASE("a system taking ParticleRows writes every per-particle component") {
   const std::size_t expected[] = {
       component_index<ParticleState>(), component_index<ParticleProperties>(),
       component_index<WallContacts>(),  component_index<WallForces>(),
-      component_index<ContactForces>(), component_index<FluidForces>()};
-  for (std::size_t k = 0; k < 6; ++k) {
+      component_index<ContactForces>(), component_index<FluidForces>(),
+      component_index<ParticleGasState>()};
+  for (std::size_t k = 0; k < 7; ++k) {
     CHECK(node.access[1 + k].component == expected[k]);
     CHECK(node.access[1 + k].write);
   }
-  CHECK(node.access[7].component == component_index<ParticleCounts>());
+  CHECK(node.access[8].component == component_index<ParticleCounts>());
   // Two population changes are ordered (each writes what the other touches).
   std::vector<SystemNode> nodes = {node, system_node<&system_changing_the_population>("again")};
   CHECK(derive_dependencies(nodes)[1] == std::vector<std::size_t>{0});

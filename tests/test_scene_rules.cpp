@@ -69,6 +69,10 @@ TEST_CASE("each rule between keys gives its message at the key to change") {
       {"gas_dt_multiple",
        pipe_scene + "[gas]\nmodel = \"simplified\"\ndt = 5e-4\n[dem]\ndt = 3e-6\n" + particle,
        "{file}:16: gas.dt: 0.0005 s must be a whole multiple of dem.dt = 3e-06 s"},
+      {"refresh_divides",
+       pipe_scene + "[gas]\nmodel = \"simplified\"\ndt = 5e-4\n[dem]\ndt = 5e-6\n[coupling]\n"
+                    "refresh_steps = 7\n" + particle,
+       "{file}:20: coupling.refresh_steps: 7 must divide the 100 DEM sub-steps per gas step"},
       {"monitor_needs_particle",
        pipe_scene + "[inlet]\nmass_flux = 30.0\n[output]\nmonitor = true\n",
        "{file}:17: output.monitor: needs at least one [[particle]] to follow"},

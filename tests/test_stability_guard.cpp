@@ -131,7 +131,8 @@ TEST_CASE("guard: NaN or Inf in any particle component is fatal and located") {
     WallForces wf;
     ContactForces cf;
     FluidForces ff;
-    fit_particle_rows(ParticleRows{std::tie(state, props, wc, wf, cf, ff)});
+    ParticleGasState gs;
+    fit_particle_rows(ParticleRows{std::tie(state, props, wc, wf, cf, ff, gs)});
     NeighbourList nl;
     Walls walls;
     DemSettings settings;

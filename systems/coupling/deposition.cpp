@@ -195,6 +195,21 @@ GasFractionReport gas_volume_fraction(const FluidGrid& grid, const CellStencils&
   return report;
 }
 
+bool cell_stencil(const FluidGrid& grid, const Vec3& x, std::int32_t* cell, double* weight) {
+  CellStencils layout; // only the slab layout matters for the (unused) group key
+  layout.slabs = 1;
+  bool resolved = false;
+  particle_stencil(grid, layout, x, cell, weight, resolved);
+  return resolved;
+}
+
+DepositionReport deposit_force_and_coefficient(const CellStencils& stencils, const Vec3Array& force,
+                                               const std::vector<double>& beta, double scale,
+                                               Vec3Array& S, std::vector<double>& B) {
+  return deposit<4>(stencils, {force.x.data(), force.y.data(), force.z.data(), beta.data()}, scale,
+                    {S.x.data(), S.y.data(), S.z.data(), B.data()});
+}
+
 DepositionReport deposit_force(const CellStencils& stencils, const Vec3Array& force, double scale,
                                Vec3Array& S) {
   return deposit<3>(stencils, {force.x.data(), force.y.data(), force.z.data()}, scale,

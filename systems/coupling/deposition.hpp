@@ -44,4 +44,14 @@ GasFractionReport gas_volume_fraction(const FluidGrid& grid, const CellStencils&
 DepositionReport deposit_force(const CellStencils& stencils, const Vec3Array& force, double scale,
                                Vec3Array& S);
 
+// The same for a force and a scalar coefficient in one pass: S_c += scale sum_p f_p W_pc / V_c
+// and B_c += scale sum_p beta_p W_pc / V_c (the drag coefficient per unit volume).
+DepositionReport deposit_force_and_coefficient(const CellStencils& stencils, const Vec3Array& force,
+                                               const std::vector<double>& beta, double scale,
+                                               Vec3Array& S, std::vector<double>& B);
+
+// One particle's stencil at x (27 entries, packed, -1 after the last), as
+// build_cell_stencils makes it; false when the kernel touches no fluid cell.
+bool cell_stencil(const FluidGrid& grid, const Vec3& x, std::int32_t* cell, double* weight);
+
 } // namespace elbow

@@ -4,6 +4,7 @@
 // coefficient in kg/s (what a point-implicit gas step puts on its diagonal), evaluated
 // through C_D Re so that it stays finite at zero slip.
 #pragma once
+#include "components/coupling.hpp"
 #include "components/gas_settings.hpp"
 #include "components/vec3.hpp"
 #include <cmath>
@@ -11,16 +12,6 @@
 #include <numbers>
 
 namespace elbow {
-
-enum class DragLaw : std::uint8_t {
-  schiller_naumann, // C_D of DESIGN 3 with the 0.44 plateau above Re = 1000
-  di_felice,        // Di Felice (1994): Dallavalle C_D times the voidage function eps^(2-chi)
-};
-
-struct GasProperties {
-  double density = 1.225;    // rho_g, kg/m^3
-  double viscosity = 1.8e-5; // mu_g, Pa s
-};
 
 // Particle Reynolds number Re = eps_g rho_g d |u - v| / mu_g (eps_g = 1 in the simplified model).
 inline double particle_reynolds(const GasProperties& gas, double diameter, double eps_g,

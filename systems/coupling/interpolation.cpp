@@ -109,14 +109,52 @@ bool block_component(const FluidGrid& g, int a, const std::vector<double>& face,
 }
 
 // Interpolates all three components of a face field at x; counts missing components.
+Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3Array* second_face,
+                       const Vec3& x, const CellBlock& block, Vec3* second, std::uint64_t& missing);
 Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
                        const CellBlock& block, std::uint64_t& missing) {
+  return interpolate_faces(g, face, nullptr, x, block, nullptr, missing);
+}
+
+// Both fields share the lattices, the usable masks and so the weight sums: one pass each
+// component, sum w_f u_f / sum w_f and sum w_f v_f / sum w_f.
+Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3Array* second_face,
+                       const Vec3& x, const CellBlock& block, Vec3* second, std::uint64_t& missing) {
   Vec3 out = Vec3::Zero();
-  const std::vector<double>* comp[3] = {&face.x, &face.y, &face.z};
+  if (second) *second = Vec3::Zero();
   for (int a = 0; a < 3; ++a) {
-    double v = 0.0;
-    if (!block_component(g, a, *comp[a], x, block, v)) ++missing, v = 0.0;
-    out[a] = v;
+    SplineWeights s[3];
+    face_weights(g, a, x, s);
+    const int di = s[0].first - block.lo[0], dj = s[1].first - block.lo[1],
+              dk = s[2].first - block.lo[2];
+    const std::uint8_t* usable = g.usable[a].data();
+    const double* u = face.component(a);
+    const double* v = second_face ? second_face->component(a) : u;
+    double num = 0.0, num2 = 0.0, den = 0.0;
+    for (int c = 0; c < 3; ++c)
+      for (int b = 0; b < 3; ++b) {
+        const std::int32_t* row = block.q[dk + c][dj + b] + di;
+        double rn = 0.0, rn2 = 0.0, rd = 0.0;
+        for (int i = 0; i < 3; ++i) {
+          const std::int32_t q = row[i];
+          if (q < 0 || !usable[q]) continue;
+          const double w = s[0].w[i];
+          rn += w * u[q];
+          rn2 += w * v[q];
+          rd += w;
+        }
+        const double wyz = s[1].w[b] * s[2].w[c];
+        num += wyz * rn;
+        num2 += wyz * rn2;
+        den += wyz * rd;
+      }
+    if (!(den > 0.0)) {
+      ++missing;
+      if (second_face) ++missing;
+      continue;
+    }
+    out[a] = num / den;
+    if (second) (*second)[a] = num2 / den;
   }
   return out;
 }
@@ -135,8 +173,52 @@ bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<dou
 }
 
 namespace {
-// The gas velocity at each particle and, when `second` is given, a second face field from
-// the same block of cell lookups.
+// The gas velocity at x (wall-law profile in the first cell off the wall) and, when
+// `second` is given, a second face field from the same block of cell lookups.
+Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                     const Vec3Array* second, const std::vector<double>& u_tau, double nu,
+                     const Vec3& x, Vec3* second_out, InterpolationReport& counts) {
+  CellBlock block;
+  gather_block(g, x, block);
+  Vec3 v = interpolate_faces(g, u, second, x, block, second ? second_out : nullptr,
+                             counts.no_fluid_face);
+  // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
+  // bound is below h does the exact wall query run.
+  const std::int32_t q = containing_cell(g, x);
+  PipeWallPoint w;
+  bool near = q < 0;
+  if (!near) {
+    const Vec3 centre = g.origin + g.h * Vec3(g.ci[q] + 0.5, g.cj[q] + 0.5, g.ck[q] + 0.5);
+    near = g.wall_distance[q] - (x - centre).norm() < g.h;
+  }
+  if (near && pipe_wall_query_within(pipe, x, g.h, w)) {
+    const double y = -w.signed_distance;
+    if (y > 0.0 && y < g.h) {
+      double ut = q >= 0 ? u_tau[q] : 0.0;
+      if (!(ut > 0.0) && q >= 0) { // the neighbour towards the wall (-normal)
+        int axis = 0;
+        for (int b = 1; b < 3; ++b)
+          if (std::abs(w.normal[b]) > std::abs(w.normal[axis])) axis = b;
+        const std::int32_t r = g.nb[w.normal[axis] > 0 ? dir_minus(axis) : dir_plus(axis)][q];
+        ut = r >= 0 ? u_tau[r] : 0.0;
+      }
+      if (ut > 0.0) {
+        const Vec3& nrm = w.normal;
+        const double normal_part = v.dot(nrm);
+        const Vec3 along = v - normal_part * nrm;
+        const double speed = along.norm();
+        v = (y / g.h) * normal_part * nrm;
+        if (speed > 0.0) v += (wall_law_speed(y, ut, nu) / speed) * along;
+        ++counts.wall_function;
+      } else {
+        ++counts.no_friction_velocity;
+      }
+    }
+  }
+  return v;
+}
+
+// The gas velocity at each particle and, when `second` is given, a second face field.
 InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
                                      const Vec3Array* second, const std::vector<double>& u_tau,
                                      double nu, const Vec3Array& position, Vec3Array& gas_velocity,
@@ -145,56 +227,29 @@ InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe,
   gas_velocity.resize(n);
   if (second_out) second_out->resize(n);
   std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
-  // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
-  // bound is below h does the exact wall query run.
   particle_ranges(n, serial_below, [&](std::size_t begin, std::size_t end) {
-    std::uint64_t wall_n = 0, no_tau_n = 0, missing_n = 0;
+    InterpolationReport c;
     for (std::size_t p = begin; p < end; ++p) {
-      const Vec3 x = position.get(p);
-      CellBlock block;
-      gather_block(g, x, block);
-      Vec3 v = interpolate_faces(g, u, x, block, missing_n);
-      if (second) second_out->set(p, interpolate_faces(g, *second, x, block, missing_n));
-      const std::int32_t q = containing_cell(g, x);
-      PipeWallPoint w;
-      bool near = q < 0;
-      if (!near) {
-        const Vec3 centre = g.origin + g.h * Vec3(g.ci[q] + 0.5, g.cj[q] + 0.5, g.ck[q] + 0.5);
-        near = g.wall_distance[q] - (x - centre).norm() < g.h;
-      }
-      if (near && pipe_wall_query_within(pipe, x, g.h, w)) {
-        const double y = -w.signed_distance;
-        if (y > 0.0 && y < g.h) {
-          double ut = q >= 0 ? u_tau[q] : 0.0;
-          if (!(ut > 0.0) && q >= 0) { // the neighbour towards the wall (-normal)
-            int axis = 0;
-            for (int b = 1; b < 3; ++b)
-              if (std::abs(w.normal[b]) > std::abs(w.normal[axis])) axis = b;
-            const std::int32_t r = g.nb[w.normal[axis] > 0 ? dir_minus(axis) : dir_plus(axis)][q];
-            ut = r >= 0 ? u_tau[r] : 0.0;
-          }
-          if (ut > 0.0) {
-            const Vec3& nrm = w.normal;
-            const double normal_part = v.dot(nrm);
-            const Vec3 along = v - normal_part * nrm;
-            const double speed = along.norm();
-            v = (y / g.h) * normal_part * nrm;
-            if (speed > 0.0) v += (wall_law_speed(y, ut, nu) / speed) * along;
-            ++wall_n;
-          } else {
-            ++no_tau_n;
-          }
-        }
-      }
-      gas_velocity.set(p, v);
+      Vec3 other = Vec3::Zero();
+      gas_velocity.set(p, gas_velocity_at(g, pipe, u, second, u_tau, nu, position.get(p),
+                                          &other, c));
+      if (second) second_out->set(p, other);
     }
-    wall.fetch_add(wall_n, std::memory_order_relaxed);
-    no_tau.fetch_add(no_tau_n, std::memory_order_relaxed);
-    missing.fetch_add(missing_n, std::memory_order_relaxed);
+    wall.fetch_add(c.wall_function, std::memory_order_relaxed);
+    no_tau.fetch_add(c.no_friction_velocity, std::memory_order_relaxed);
+    missing.fetch_add(c.no_fluid_face, std::memory_order_relaxed);
   });
   return {wall.load(), no_tau.load(), missing.load()};
 }
 } // namespace
+
+GasAtPoint gas_state_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                        const Vec3Array& face_grad_p, const std::vector<double>& u_tau,
+                        double nu, const Vec3& x, InterpolationReport& counts) {
+  GasAtPoint out;
+  out.velocity = gas_velocity_at(g, pipe, u, &face_grad_p, u_tau, nu, x, &out.grad_p, counts);
+  return out;
+}
 
 InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
                                              const Vec3Array& u, const std::vector<double>& u_tau,

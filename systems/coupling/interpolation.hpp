@@ -24,6 +24,16 @@ struct InterpolationReport {
   std::uint64_t no_fluid_face = 0;        // components with no usable face in reach (set 0)
 };
 
+// The gas velocity at one point, as interpolate_gas_velocity, and the face pressure
+// gradient there; adds to the counts.
+struct GasAtPoint {
+  Vec3 velocity = Vec3::Zero();
+  Vec3 grad_p = Vec3::Zero();
+};
+GasAtPoint gas_state_at(const FluidGrid& grid, const PipeSystem& pipe, const Vec3Array& u,
+                        const Vec3Array& face_grad_p, const std::vector<double>& u_tau,
+                        double kinematic_viscosity, const Vec3& x, InterpolationReport& counts);
+
 // Component a of a face field (values on the cells' minus faces normal to a) at x: the
 // kernel-weighted mean over the usable faces, sum w_f u_f / sum w_f. False when no usable
 // face is in reach (value left alone).

@@ -160,7 +160,8 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
                            const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
                            const GasFaceViscosity& face_viscosity, const GasTurbulence& turbulence,
                            const GasVolumeFraction& vf, const GasFaceForcing& forcing,
-                           GasPredictedVelocity& predicted, GasDiffusionReport& report) {
+                           const GasDragCoefficient& drag, GasPredictedVelocity& predicted,
+                           GasDiffusionReport& report) {
   const std::size_t n = grid.n_cells;
   const double h = grid.h, dt = s.dt;
   const double nu_mol = s.viscosity / s.density;
@@ -282,6 +283,27 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
     std::swap(cur, nxt);
   }
   if (cur != &predicted.u_star) std::swap(predicted.u_star, predicted.scratch);
+  // Point-implicit drag (DESIGN 3): with the particle reaction linearised in the gas
+  // velocity, S(u) ~ S + B (u^{n+1} - u^n), the step's increment is divided by
+  // 1 + dt B_f / (eps_f rho), so a rope cell cannot overshoot the particles' speed.
+  if (drag.B.size() == grid.n_cells) {
+    const double k = dt / s.density;
+    gas::parallel_blocks(n, [&](std::size_t b, std::size_t e) {
+      for (int a = 0; a < 3; ++a) {
+        double* us = predicted.u_star.component(a);
+        const double* un = velocity.u.component(a);
+        for (std::size_t c = b; c < e; ++c) {
+          const auto fk = FaceKind(grid.face[a][c]);
+          if (!grid.active[a][c] || (fk != FaceKind::interior && fk != FaceKind::outlet)) continue;
+          const std::int32_t m = grid.nb[dir_minus(a)][c];
+          const double bf = 0.5 * (drag.B[c] + drag.B[std::size_t(m)]);
+          if (bf <= 0.0) continue;
+          const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
+          us[c] = un[c] + (us[c] - un[c]) / (1.0 + k * bf / ef);
+        }
+      }
+    });
+  }
 }
 
 } // namespace elbow

@@ -61,13 +61,15 @@ void gas_convection(const FluidGrid& grid, const GasSolverSettings& settings,
                     GasConvectionReport& report);
 
 // Diffusion (explicit, sub-stepped; wall terms point-implicit) and the second half of the
-// forcing on u*. Cut-cell walls: laminar model Shortley-Weller at the exact wall
+// forcing on u*; then the particles' drag point-implicitly with their coefficient B (none
+// when B is empty: no particles). Cut-cell walls: laminar model Shortley-Weller at the exact wall
 // crossing; mixing-length model the finite-volume wall stress of the law of the wall.
 void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& settings,
                            const GasVelocity& velocity, const GasAdvectingVelocity& advecting,
                            const GasFaceViscosity& face_viscosity, const GasTurbulence& turbulence,
                            const GasVolumeFraction& volume_fraction, const GasFaceForcing& forcing,
-                           GasPredictedVelocity& predicted, GasDiffusionReport& report);
+                           const GasDragCoefficient& drag, GasPredictedVelocity& predicted,
+                           GasDiffusionReport& report);
 
 // The weighted Poisson equation for the pressure increment that makes u* divergence free
 // through the open face areas (traditional model: face weights times face eps_g, with the
@@ -99,7 +101,8 @@ void gas_flux_diagnostics(const FluidGrid& grid, const GasSolverSettings& settin
 void gas_volume_fraction_advance(GasVolumeFraction& volume_fraction);
 
 // Collects the step's reports into the run-long monitor (and the pressure-drop history).
-void gas_monitor_update(const FluidGrid& grid, const SimClock& clock, const GasPressure& pressure,
+void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
+                        const GasSolverSettings& settings, const GasPressure& pressure,
                         const GasTurbulenceReport& turbulence,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
                         const GasPressureReport& solve, const GasFluxReport& fluxes,

@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: MIT
+#include "systems/coupling/coupling_systems.hpp"
+#include "systems/coupling/deposition.hpp"
+#include "systems/coupling/drag.hpp"
+#include "systems/coupling/interpolation.hpp"
+#include "systems/outlet.hpp"
+#include "systems/parallel.hpp"
+#include <algorithm>
+#include <atomic>
+#include <numbers>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace elbow {
+namespace {
+
+constexpr std::size_t refresh_grain = 64; // ~30 us of work per task
+
+template <class Body>
+void refresh_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
+  if (n < serial_below) {
+    if (n > 0) body(std::size_t(0), n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, refresh_grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
+// eps_g at a particle: the cell field weighted with its deposition weights W_pc (the
+// adjoint of the deposition), sum_c W_pc eps_c with W_pc = weight_c V_c.
+double eps_at(const FluidGrid& g, const std::int32_t* cell, const double* weight,
+              const std::vector<double>& eps) {
+  const double h3 = g.h * g.h * g.h;
+  double sum = 0.0, total = 0.0;
+  for (std::size_t e = 0; e < CellStencils::width && cell[e] >= 0; ++e) {
+    const double w = weight[e] * g.volume_fraction[std::size_t(cell[e])] * h3;
+    sum += w * eps[std::size_t(cell[e])];
+    total += w;
+  }
+  return total > 0.0 ? sum / total : 1.0;
+}
+
+// Pays every particle's pending sums into the accumulators with stencils at the current
+// positions (fixed-order deposition), then zeroes them.
+void pay_all(const FluidGrid& grid, const CouplingSettings& settings, const ParticleState& state,
+             ParticleGasState& gs, CellStencils& stencils, CouplingAccumulator& acc,
+             CouplingReport& report) {
+  stencils.serial_below = settings.serial_below;
+  build_cell_stencils(grid, state.position, stencils);
+  report.unresolved += stencils.unresolved;
+  const DepositionReport d =
+      deposit_force_and_coefficient(stencils, gs.pending_force, gs.pending_beta, 1.0, acc.S_sum,
+                                    acc.B_sum);
+  report.max_concurrent_groups = std::max(report.max_concurrent_groups, d.concurrent_groups);
+  report.max_threads = std::max(report.max_threads, d.threads);
+  // Only the resolved particles' sums reached the gas.
+  for (std::size_t p = 0; p < state.size(); ++p) {
+    if (stencils.cell[p * CellStencils::width] >= 0) acc.deposited += gs.pending_force.get(p);
+  }
+  gs.pending_force.assign(state.size());
+  std::fill(gs.pending_beta.begin(), gs.pending_beta.end(), 0.0);
+}
+
+} // namespace
+
+void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
+                      const SimClock& clock, const FrozenGasField& field,
+                      const ParticleState& state,
+                      const ParticleProperties& props, ParticleGasState& gs,
+                      CellStencils& stencils, CouplingAccumulator& acc, CouplingReport& report) {
+  const std::size_t n = state.size();
+  if (n == 0 || !walls.pipe) return;
+  const bool all = coupling_refresh_step(settings, clock);
+  const bool traditional = settings.model == GasModel::traditional;
+  if (all) {
+    pay_all(grid, settings, state, gs, stencils, acc, report);
+    ++report.refreshes;
+  }
+  const double nu = settings.gas.viscosity / settings.gas.density;
+  std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
+  refresh_ranges(n, all ? settings.serial_below : std::size_t(-1), [&](std::size_t b,
+                                                                        std::size_t e) {
+    InterpolationReport c;
+    std::int32_t cell[CellStencils::width];
+    double weight[CellStencils::width];
+    for (std::size_t p = b; p < e; ++p) {
+      if (!all && gs.evaluated[p]) continue;
+      const Vec3 x = state.position.get(p);
+      const GasAtPoint at =
+          gas_state_at(grid, *walls.pipe, field.u, field.grad_p, field.u_tau, nu, x, c);
+      gs.gas_velocity.set(p, at.velocity);
+      gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
+      double eps = 1.0;
+      if (traditional) {
+        if (all) {
+          eps = eps_at(grid, stencils.cell.data() + p * CellStencils::width,
+                       stencils.weight.data() + p * CellStencils::width, field.eps_g);
+        } else if (cell_stencil(grid, x, cell, weight)) {
+          eps = eps_at(grid, cell, weight, field.eps_g);
+        }
+      }
+      gs.eps_g[p] = eps;
+      gs.evaluated[p] = 1;
+    }
+    wall.fetch_add(c.wall_function, std::memory_order_relaxed);
+    no_tau.fetch_add(c.no_friction_velocity, std::memory_order_relaxed);
+    missing.fetch_add(c.no_fluid_face, std::memory_order_relaxed);
+  });
+  report.wall_function += wall.load();
+  report.no_friction_velocity += no_tau.load();
+  report.no_fluid_face += missing.load();
+}
+
+void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
+                 const ParticleState& state, const ParticleProperties& props,
+                 ParticleGasState& gs, FluidForces& fluid, CouplingAccumulator& acc) {
+  const std::size_t n = state.size();
+  fluid.resize_for_overwrite(n);
+  const bool traditional = settings.model == GasModel::traditional;
+  for_each_range(dem.parallel, n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t p = b; p < e; ++p) {
+      const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
+      const double beta = drag_coefficient(settings.drag_law, settings.gas, 2.0 * props.radius[p],
+                                           gs.eps_g[p], slip.norm());
+      const Vec3 drag = beta * slip;
+      const GasForceSplit f =
+          split_gas_force(traditional ? GasModel::traditional : GasModel::simplified, drag,
+                          gs.pressure_force.get(p));
+      fluid.force.set(p, f.on_particle);
+      fluid.torque.set(p, Vec3::Zero());
+      gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
+      gs.pending_beta[p] += beta;
+    }
+  });
+  Vec3 felt = Vec3::Zero(), felt_drag = Vec3::Zero(); // slot order, any thread count
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3 f = fluid.force.get(p);
+    felt += f;
+    felt_drag += f - gs.pressure_force.get(p);
+  }
+  acc.felt += felt;
+  acc.felt_drag += felt_drag;
+}
+
+void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const DemSettings& dem,
+                          const ParticleState& state, const WallContacts& wall_contacts,
+                          ParticleGasState& gs, CouplingAccumulator& acc,
+                          CouplingReport& report) {
+  if (!walls.pipe || state.size() == 0) return;
+  const std::vector<char> leaving = leaving_reasons(*walls.pipe, dem.parallel, state, wall_contacts);
+  std::int32_t cell[CellStencils::width];
+  double weight[CellStencils::width];
+  for (std::size_t p = 0; p < state.size(); ++p) {
+    if (!leaving[p]) continue;
+    ++report.leaving_deposits;
+    if (!cell_stencil(grid, state.position.get(p), cell, weight)) {
+      ++report.unresolved; // past the grid's fluid cells: nothing to receive it
+      continue;
+    }
+    const Vec3 f = gs.pending_force.get(p);
+    const double beta = gs.pending_beta[p];
+    for (std::size_t e = 0; e < CellStencils::width && cell[e] >= 0; ++e) {
+      const std::size_t c = std::size_t(cell[e]);
+      acc.S_sum.x[c] += weight[e] * f.x();
+      acc.S_sum.y[c] += weight[e] * f.y();
+      acc.S_sum.z[c] += weight[e] * f.z();
+      acc.B_sum[c] += weight[e] * beta;
+    }
+    acc.deposited += f;
+    gs.pending_force.set(p, Vec3::Zero());
+    gs.pending_beta[p] = 0.0;
+  }
+}
+
+void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
+                             const SimClock& clock, const ParticleCounts& counts,
+                             const ParticleState& state, const ParticleProperties& props,
+                             ParticleGasState& gs,
+                             CellStencils& stencils, CouplingAccumulator& acc,
+                             GasMomentumSource& source, GasDragCoefficient& drag,
+                             GasVolumeFraction& vf, CouplingReport& report) {
+  pay_all(grid, settings, state, gs, stencils, acc, report);
+  const double inv = 1.0 / double(settings.substeps);
+  const std::size_t cells = grid.n_cells;
+  source.S.resize(cells);
+  drag.B.resize(cells);
+  Vec3 exchange = Vec3::Zero();
+  const double h3 = grid.h * grid.h * grid.h;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const Vec3 s = inv * acc.S_sum.get(c);
+    source.S.set(c, s);
+    drag.B[c] = inv * acc.B_sum[c];
+    if (c < grid.n_fluid) exchange += (grid.volume_fraction[c] * h3) * s;
+  }
+  report.time.push_back(clock.time);
+  report.particles.push_back(double(state.size()));
+  report.exchange.push_back(exchange);
+  report.particle_force.push_back(inv * acc.deposited);
+  report.felt_force.push_back(inv * acc.felt);
+  report.felt_drag.push_back(inv * acc.felt_drag);
+  report.removed_outlet.push_back(double(counts.removed_outlet));
+  report.inserted.push_back(double(counts.inserted));
+  acc.S_sum.assign(cells);
+  std::fill(acc.B_sum.begin(), acc.B_sum.end(), 0.0);
+  acc.deposited = acc.felt = acc.felt_drag = Vec3::Zero();
+  if (settings.model == GasModel::traditional) {
+    const GasFractionReport r =
+        gas_volume_fraction(grid, stencils, props.radius, settings.eps_floor, vf.eps_g);
+    report.eps_clamped += r.clamped;
+    report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
+  }
+}
+
+void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
+                               const GasSolverSettings& gas, const GasVelocity& velocity,
+                               const GasTurbulence& turbulence, const GasPressure& pressure,
+                               const GasVolumeFraction& vf, FrozenGasField& field) {
+  field.u = velocity.u;
+  field.u_tau = turbulence.u_tau;
+  face_pressure_gradient(grid, pressure.p, field.grad_p);
+  field.eps_g = vf.eps_g;
+  field.time = double(clock.gas_step) * gas.dt;
+}
+
+void coupling_initial_state(const FluidGrid& grid, const CouplingSettings& settings,
+                            const ParticleState& state, const ParticleProperties& props,
+                            CellStencils& stencils, CouplingAccumulator& acc,
+                            GasDragCoefficient& drag, GasVolumeFraction& vf,
+                            CouplingReport& report) {
+  acc.S_sum.assign(grid.n_cells);
+  acc.B_sum.assign(grid.n_cells, 0.0);
+  acc.deposited = Vec3::Zero();
+  drag.B.assign(grid.n_cells, 0.0);
+  if (settings.model != GasModel::traditional || state.size() == 0) return;
+  stencils.serial_below = settings.serial_below;
+  build_cell_stencils(grid, state.position, stencils);
+  const GasFractionReport r =
+      gas_volume_fraction(grid, stencils, props.radius, settings.eps_floor, vf.eps_g);
+  report.eps_clamped += r.clamped;
+  report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
+  std::copy(vf.eps_g.begin(), vf.eps_g.end(), vf.eps_g_prev.begin());
+}
+
+} // namespace elbow
