@@ -168,7 +168,11 @@ void SnapshotWriter::finish() {
     x += fmt::format(
         "   <Grid Name=\"step{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.9g}\"/>\n", s,
         times_[s]);
-    x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
+    // One vertex cell per particle (NodesPerElement 1): ParaView shows them as points on
+    // opening, ready for a sphere glyph scaled by radius.
+    x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                     "NodesPerElement=\"1\"/>\n",
+                     n);
     x += fmt::format("    <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
                      item("position", 3, "Float"));
     x += fmt::format("    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">{}"

@@ -57,7 +57,8 @@ TEST_CASE("run writes summary.json with the profile, and HDF5 + XDMF snapshots")
   CHECK(std::filesystem::exists(out + "/particles.h5"));
   CHECK_FALSE(std::filesystem::exists(out + "/particles.h5.part"));
   const std::string xdmf = test::read_file(out + "/particles.xdmf");
-  CHECK(xdmf.find("Polyvertex") != std::string::npos);
+  CHECK(xdmf.find("TopologyType=\"Polyvertex\" NumberOfElements=\"") != std::string::npos);
+  CHECK(xdmf.find("NodesPerElement=\"1\"") != std::string::npos); // a vertex per particle
   CHECK(xdmf.find("particles.h5:/snapshots/000001/velocity") != std::string::npos);
 }
 

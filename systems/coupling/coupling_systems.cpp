@@ -115,7 +115,9 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
                  const ParticleState& state, const ParticleProperties& props,
                  ParticleGasState& gs, FluidForces& fluid, CouplingAccumulator& acc) {
   const std::size_t n = state.size();
-  fluid.resize_for_overwrite(n);
+  // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
+  // on a sphere here): only the force is written.
+  if (fluid.force.size() != n) fluid.reset(n);
   const bool traditional = settings.model == GasModel::traditional;
   for_each_range(dem.parallel, n, [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p) {
@@ -127,7 +129,6 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
           split_gas_force(traditional ? GasModel::traditional : GasModel::simplified, drag,
                           gs.pressure_force.get(p));
       fluid.force.set(p, f.on_particle);
-      fluid.torque.set(p, Vec3::Zero());
       gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
       gs.pending_beta[p] += beta;
     }
