@@ -197,8 +197,17 @@ int run_main(int argc, char** argv) {
     if (sim.info().gas) fmt::print("{}", sim.gas_stage().describe());
     if (sim.info().dem)
       fmt::print("{}{}", sim.setup_stage().describe(), sim.step_stage().describe());
-    if (sim.info().gas && sim.info().dem)
-      fmt::print("each gas step is followed by {} DEM steps\n", sim.info().dem_steps_per_gas_step);
+    if (sim.info().gas && sim.info().dem) {
+      fmt::print("{}{}", sim.coupling_close_stage().describe(),
+                 sim.coupling_freeze_stage().describe());
+      const bool overlap = sim.world().get<CouplingSettings>().overlap;
+      fmt::print("each tick: {} DEM steps on the frozen gas field {} the gas step; then "
+                 "'coupling_close' and 'coupling_freeze'\n",
+                 sim.info().dem_steps_per_gas_step,
+                 overlap ? "beside (coupling.overlap: the gas takes the previous interval's "
+                           "reaction)"
+                         : "before");
+    }
     return 0;
   }
   if (*check) {

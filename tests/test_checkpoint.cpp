@@ -319,40 +319,51 @@ TEST_CASE("a damaged, foreign or mismatched restart file is refused with exit 2"
   CHECK_MESSAGE(r.exit_code == 0, r.output);
 }
 
-TEST_CASE("restart with gas: the gas fields, the monitor and the particles carry on bitwise") {
-  // The inlet pipe with a gas phase (simplified model, 11.9 m/s, gas dt 5e-4 s: 100 DEM
-  // steps per gas step), 20 ms in one go against 10 ms, a checkpoint, and 10 ms more. The
-  // particles, the summary's gas section (pressure-drop history, flux extremes, limiter
-  // counts, loss breakdown of the final field) and every gas snapshot must match bit for bit.
-  const std::string dir = test::temp_dir("restart_gas");
-  const std::string scene = test::source_path("tests/scenes/pipe_inlet.toml");
-  const std::string set =
-      "--set gas.model=simplified --set gas.inlet_velocity=11.9 --set gas.dt=5e-4 "
-      "--set output.snapshot_interval=0.005";
-  auto r = test::run_elbow(fmt::format(
-      "run '{}' --quiet --out '{}/full' {} --set scene.duration=0.02", scene, dir, set));
-  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
-  r = test::run_elbow(fmt::format(
-      "run '{}' --quiet --out '{}/part' {} --set scene.duration=0.01 --checkpoint-every 0.005",
-      scene, dir, set));
-  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
-  CHECK(read_checkpoint_header(dir + "/part/checkpoint.h5").ticks == 20); // gas steps
-  r = test::run_elbow(fmt::format(
-      "run --restart '{}/part/checkpoint.h5' --quiet {} --set scene.duration=0.02", dir, set));
-  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
-  const auto full = summary(dir + "/full"), cont = summary(dir + "/part");
-  check_same_results(full, cont);
-  CHECK(full["gas"]["steps"] == 40);
-  CHECK(full["gas"] == cont["gas"]);
-  check_same_snapshots(dir + "/full/particles.h5", dir + "/part/particles.h5");
-  for (int k = 0; k <= 4; ++k) {
-    const std::string name = fmt::format("/gas_{:05d}.h5", k);
-    CAPTURE(name);
-    REQUIRE(fs::exists(dir + "/part" + name));
-    for (const char* field : {"velocity", "pressure", "nu_t", "u_tau", "time"}) {
-      CAPTURE(field);
-      CHECK(read_dataset(dir + "/full" + name, field) == read_dataset(dir + "/part" + name, field));
+TEST_CASE("restart with gas: the gas fields, the coupling and the particles carry on bitwise") {
+  // The inlet pipe coupled to a gas phase (11.9 m/s, gas dt 5e-4 s: 100 DEM steps per gas
+  // step), 20 ms in one go against 10 ms, a checkpoint, and 10 ms more; in the simplified
+  // model without overlap and in the traditional one with the gas step overlapped (whose next
+  // gas step takes the last closed interval's S, B and eps_g from the file). The particles,
+  // the summary's gas and coupling sections (pressure-drop history, flux extremes, limiter
+  // counts, loss breakdown, exchange history, steady-state checks) and every gas snapshot
+  // (including eps_g and S) must match bit for bit.
+  for (const std::string config : {"simplified false", "traditional true"}) {
+    CAPTURE(config);
+    const std::string model = config.substr(0, config.find(' '));
+    const std::string overlap = config.substr(config.find(' ') + 1);
+    const std::string dir = test::temp_dir("restart_gas_" + model);
+    const std::string scene = test::source_path("tests/scenes/pipe_inlet.toml");
+    const std::string set = "--set gas.model=" + model + " --set coupling.overlap=" + overlap +
+                            " --set gas.inlet_velocity=11.9 --set gas.dt=5e-4 "
+                            "--set output.snapshot_interval=0.005";
+    auto r = test::run_elbow(fmt::format(
+        "run '{}' --quiet --out '{}/full' {} --set scene.duration=0.02", scene, dir, set));
+    REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+    r = test::run_elbow(fmt::format(
+        "run '{}' --quiet --out '{}/part' {} --set scene.duration=0.01 --checkpoint-every 0.005",
+        scene, dir, set));
+    REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+    CHECK(read_checkpoint_header(dir + "/part/checkpoint.h5").ticks == 20); // gas steps
+    r = test::run_elbow(fmt::format(
+        "run --restart '{}/part/checkpoint.h5' --quiet {} --set scene.duration=0.02", dir, set));
+    REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+    const auto full = summary(dir + "/full"), cont = summary(dir + "/part");
+    check_same_results(full, cont);
+    CHECK(full["gas"]["steps"] == 40);
+    CHECK(full["gas"] == cont["gas"]);
+    CHECK(full["coupling"] == cont["coupling"]);
+    CHECK(full["coupling"]["model"] == model);
+    check_same_snapshots(dir + "/full/particles.h5", dir + "/part/particles.h5");
+    for (int k = 0; k <= 4; ++k) {
+      const std::string name = fmt::format("/gas_{:05d}.h5", k);
+      CAPTURE(name);
+      REQUIRE(fs::exists(dir + "/part" + name));
+      for (const char* field : {"velocity", "pressure", "nu_t", "u_tau", "eps_g", "S", "time"}) {
+        CAPTURE(field);
+        CHECK(read_dataset(dir + "/full" + name, field) ==
+              read_dataset(dir + "/part" + name, field));
+      }
     }
+    CHECK(test::read_file(dir + "/full/gas.xdmf") == test::read_file(dir + "/part/gas.xdmf"));
   }
-  CHECK(test::read_file(dir + "/full/gas.xdmf") == test::read_file(dir + "/part/gas.xdmf"));
 }
