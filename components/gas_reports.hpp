@@ -45,6 +45,7 @@ struct GasPressureReport {
 
 struct GasFluxReport {
   double inlet = 0, outlet = 0; // eps-weighted volume flows, m^3/s
+  double storage = 0;           // traditional: sum_c V_c d eps_g/dt, m^3/s (in = out + this)
   double max_divergence = 0;    // max over fluid cells |div| h / U_ref (with d eps/dt)
 };
 

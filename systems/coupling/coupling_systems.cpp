@@ -148,6 +148,23 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const DemSe
                           ParticleGasState& gs, CouplingAccumulator& acc,
                           CouplingReport& report) {
   if (!walls.pipe || state.size() == 0) return;
+  // Most steps nobody leaves: the screen of leaving_reasons (past either face plane moved a
+  // radius inwards, or flagged outside by the wall contacts) first, without allocating.
+  {
+    const PipeSystem& pipe = *walls.pipe;
+    const Vec3 &ao = pipe.outlet_axis, &ai = pipe.inlet_axis;
+    const double out0 = pipe.outlet_point.dot(ao) - pipe.radius;
+    const double in0 = pipe.inlet_point.dot(ai) + pipe.radius;
+    const double *x = state.position.x.data(), *y = state.position.y.data(),
+                 *z = state.position.z.data();
+    bool any = false;
+    for (std::size_t i = 0; i < state.size(); ++i)
+      any |= (x[i] * ao.x() + y[i] * ao.y() + z[i] * ao.z() > out0) |
+             (x[i] * ai.x() + y[i] * ai.y() + z[i] * ai.z() < in0);
+    for (std::size_t i = 0; i < std::min(state.size(), wall_contacts.particles()); ++i)
+      any |= (wall_contacts.flags[i] & WallContacts::outside_pipe) != 0;
+    if (!any) return;
+  }
   const std::vector<char> leaving = leaving_reasons(*walls.pipe, dem.parallel, state, wall_contacts);
   std::int32_t cell[CellStencils::width];
   double weight[CellStencils::width];

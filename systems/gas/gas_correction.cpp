@@ -55,6 +55,9 @@ void gas_flux_diagnostics(const FluidGrid& grid, const GasSolverSettings& s,
   rep.inlet = plane_flow(grid.inlet_cell, grid.inlet_axis_of, grid.inlet_sign);
   rep.outlet = plane_flow(grid.outlet_cell, grid.outlet_axis_of, grid.outlet_sign);
   const double vol = grid.h * h2;
+  if (trad) // the gas the particles displace or free: in the traditional model in - out = this
+    for (std::size_t i = 0; i < grid.n_fluid; ++i)
+      rep.storage += grid.volume_fraction[i] * vol * (vf.eps_g[i] - vf.eps_g_prev[i]) / s.dt;
   const double norm = 1.0 / (s.reference_velocity() * h2);
   rep.max_divergence = gas::deterministic_max(grid.n_fluid, [&](std::size_t b, std::size_t e) {
     double v = 0;
@@ -100,7 +103,7 @@ void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
       std::max(monitor.max_convective_substeps, r.convective_substeps);
   if (f.inlet != 0.0)
     monitor.max_mass_imbalance =
-        std::max(monitor.max_mass_imbalance, std::abs(f.outlet - f.inlet) / std::abs(f.inlet));
+        std::max(monitor.max_mass_imbalance, std::abs(f.outlet + f.storage - f.inlet) / std::abs(f.inlet));
   monitor.max_divergence = std::max(monitor.max_divergence, f.max_divergence);
   if (!std::isfinite(f.outlet) || !std::isfinite(f.max_divergence)) ++monitor.non_finite;
   if (!monitor.has_stations) return;
