@@ -26,10 +26,10 @@ struct CouplingSettings {
   GasModel model = GasModel::simplified;
   DragLaw drag_law = DragLaw::schiller_naumann;
   GasProperties gas;
-  double eps_floor = 0.3;               // traditional model: eps_g >= this (clamps counted)
-  std::uint64_t refresh_steps = 10;     // DEM sub-steps between gas-state evaluations
-  std::uint64_t substeps = 100;         // DEM steps per gas step
-  std::size_t serial_below = 256;       // particles: fewer refresh serially
+  double eps_floor = 0.3;           // traditional model: eps_g >= this (clamps counted)
+  std::uint64_t refresh_steps = 10; // DEM sub-steps between gas-state evaluations
+  std::uint64_t substeps = 100;     // DEM steps per gas step
+  std::size_t serial_below = 256;   // particles: fewer refresh serially
   // The gas step to t_k+1 runs beside the DEM sub-steps of [t_k, t_k+1] (on another core),
   // with the particle reaction of [t_k-1, t_k]: a lag of one gas step (docs/coupling.md).
   bool overlap = false;
@@ -39,11 +39,13 @@ struct CouplingSettings {
 // particle, evaluated every refresh_steps DEM steps on the frozen gas field, and the
 // particle's reaction summed over the sub-steps since its last deposit into the gas.
 struct ParticleGasState {
-  Vec3Array gas_velocity;           // u at the particle, m/s
-  Vec3Array pressure_force;         // f_B = -V_p grad p, N
-  std::vector<double> eps_g;        // gas fraction at the particle (1: simplified model)
-  Vec3Array pending_force;          // sum over sub-steps of the force owed to the gas, N
-  std::vector<double> pending_beta; // sum over sub-steps of the drag coefficient, kg/s
+  Vec3Array gas_velocity;              // u at the particle, m/s
+  Vec3Array pressure_force;            // f_B = -V_p grad p, N
+  std::vector<double> eps_g;           // gas fraction at the particle (1: simplified model)
+  Vec3Array pending_force;             // sum over sub-steps of the force owed to the gas, N
+  std::vector<double> pending_beta;    // sum over sub-steps of the drag coefficient, kg/s
+  Vec3Array pending_position;          // sum over the same sub-steps of the position, m
+  std::vector<double> pending_steps;   // the number of those sub-steps
   std::vector<std::uint8_t> evaluated; // 0: a new row with no gas state yet
 };
 
@@ -51,8 +53,8 @@ struct ParticleGasState {
 // interval (divided by the sub-step count when the interval closes), and the total force
 // deposited into them, in deposit order.
 struct CouplingAccumulator {
-  Vec3Array S_sum;           // N/m^3 x sub-steps, per cell
-  std::vector<double> B_sum; // kg/(m^3 s) x sub-steps, per cell
+  Vec3Array S_sum;               // N/m^3 x sub-steps, per cell
+  std::vector<double> B_sum;     // kg/(m^3 s) x sub-steps, per cell
   Vec3 deposited = Vec3::Zero(); // sum of every deposited particle force x sub-steps, N
   // What the particles felt, summed over the sub-steps in slot order (an independent
   // check of the bookkeeping): the whole gas force, and its drag part.
@@ -84,14 +86,14 @@ struct CouplingReport {
   std::size_t max_concurrent_groups = 0;  // most groups one deposition ran at once
   std::size_t max_threads = 0;            // most threads one deposition ran on (1: serial)
   // per closed interval
-  std::vector<double> time;               // s, end of the interval
-  std::vector<double> particles;          // in the pipe at its end
-  std::vector<Vec3> exchange;             // sum_c V_c S_c, N (what the gas receives: minus this)
-  std::vector<Vec3> particle_force;       // mean over the sub-steps of the deposited forces, N
-  std::vector<Vec3> felt_force;           // mean over the sub-steps of sum_p f_p (drag + f_B), N
-  std::vector<Vec3> felt_drag;            // the same, drag only, N
-  std::vector<double> removed_outlet;     // particles removed at the outlet so far
-  std::vector<double> inserted;           // particles inserted so far
+  std::vector<double> time;           // s, end of the interval
+  std::vector<double> particles;      // in the pipe at its end
+  std::vector<Vec3> exchange;         // sum_c V_c S_c, N (what the gas receives: minus this)
+  std::vector<Vec3> particle_force;   // mean over the sub-steps of the deposited forces, N
+  std::vector<Vec3> felt_force;       // mean over the sub-steps of sum_p f_p (drag + f_B), N
+  std::vector<Vec3> felt_drag;        // the same, drag only, N
+  std::vector<double> removed_outlet; // particles removed at the outlet so far
+  std::vector<double> inserted;       // particles inserted so far
 };
 
 } // namespace elbow

@@ -77,6 +77,8 @@ void for_each_column(ParticleGasState& g, F&& f) {
   f(g.eps_g, 1, 1.0);
   f(g.pending_force, 1, 0.0); // a new particle owes the gas nothing yet
   f(g.pending_beta, 1, 0.0);
+  f(g.pending_position, 1, 0.0);
+  f(g.pending_steps, 1, 0.0);
   f(g.evaluated, 1, std::uint8_t(0)); // evaluated at the next DEM step
 }
 

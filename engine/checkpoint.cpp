@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/checkpoint.hpp"
-#include "engine/quiet_hdf5.hpp"
 #include "engine/params.hpp"
+#include "engine/quiet_hdf5.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
 #include <fcntl.h>
@@ -445,6 +445,8 @@ void io(Archive& a, ParticleGasState& g) {
   a.field("eps_g", g.eps_g);
   a.field("pending_force", g.pending_force);
   a.field("pending_beta", g.pending_beta);
+  a.field("pending_position", g.pending_position);
+  a.field("pending_steps", g.pending_steps);
   a.field("evaluated", g.evaluated);
 }
 void io(Archive& a, CouplingAccumulator& c) {
@@ -483,7 +485,8 @@ void io(Archive& a, CouplingReport& r) {
   a.field("inserted", r.inserted);
   const std::size_t n = r.time.size();
   a.expect(r.particles.size() == n && r.exchange.size() == n && r.particle_force.size() == n &&
-               r.felt_force.size() == n && r.felt_drag.size() == n && r.removed_outlet.size() == n && r.inserted.size() == n,
+               r.felt_force.size() == n && r.felt_drag.size() == n &&
+               r.removed_outlet.size() == n && r.inserted.size() == n,
            a.group(), "histories of different lengths");
 }
 
@@ -495,18 +498,30 @@ void component(Archive& a, World& w) {
   io(a, w.get<C>());
 }
 constexpr ComponentIo component_table[] = {
-    &component<ParticleState>, &component<ParticleProperties>,
-    &component<WallForces>,    &component<ContactForces>,
-    &component<FluidForces>,   &component<WallContacts>,
-    &component<NeighbourList>, &component<SimClock>,
-    &component<Diagnostics>,   &component<ImpactMonitor>,
-    &component<Inlet>,         &component<ParticleCounts>,
-    &component<ProbeSet>,      &component<GasVelocity>,
-    &component<GasCellVelocity>, &component<GasPressure>,
-    &component<GasTurbulence>, &component<GasVolumeFraction>,
-    &component<GasMomentumSource>, &component<GasMonitor>,
-    &component<ParticleGasState>, &component<CouplingAccumulator>,
-    &component<GasDragCoefficient>, &component<FrozenGasField>,
+    &component<ParticleState>,
+    &component<ParticleProperties>,
+    &component<WallForces>,
+    &component<ContactForces>,
+    &component<FluidForces>,
+    &component<WallContacts>,
+    &component<NeighbourList>,
+    &component<SimClock>,
+    &component<Diagnostics>,
+    &component<ImpactMonitor>,
+    &component<Inlet>,
+    &component<ParticleCounts>,
+    &component<ProbeSet>,
+    &component<GasVelocity>,
+    &component<GasCellVelocity>,
+    &component<GasPressure>,
+    &component<GasTurbulence>,
+    &component<GasVolumeFraction>,
+    &component<GasMomentumSource>,
+    &component<GasMonitor>,
+    &component<ParticleGasState>,
+    &component<CouplingAccumulator>,
+    &component<GasDragCoefficient>,
+    &component<FrozenGasField>,
     &component<CouplingReport>,
 };
 

@@ -72,8 +72,8 @@ nlohmann::json coupling_summary(const World& w, double window_start,
                                                   exchange.z() / m};
     steady["momentum_exchange_magnitude_mean_N"] = magnitude / m;
     if (inlet.enabled && duration > 0) {
-      const double mass = 4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) *
-                          inlet.density;
+      const double mass =
+          4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) * inlet.density;
       const double area = std::numbers::pi * std::pow(w.get<Walls>().pipe->radius, 2);
       const double out_flux =
           (r.removed_outlet[last] - r.removed_outlet[begin]) * mass / (area * duration);

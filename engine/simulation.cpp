@@ -1,33 +1,33 @@
 // SPDX-License-Identifier: MIT
 #include "engine/simulation.hpp"
+#include "engine/bend_turn_check.hpp"
 #include "engine/checkpoint.hpp"
+#include "engine/gas_stage.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/particle_file.hpp"
-#include "engine/bend_turn_check.hpp"
-#include "engine/pipe_surface.hpp"
 #include "engine/particle_fit.hpp"
+#include "engine/pipe_surface.hpp"
 #include "engine/probe_output.hpp"
 #include "engine/progress.hpp"
-#include "systems/gas/gas_io.hpp"
-#include "engine/gas_stage.hpp"
 #include "engine/snapshot_writer.hpp"
 #include "engine/summary.hpp"
 #include "systems/broadphase.hpp"
 #include "systems/coupling/coupling_systems.hpp"
+#include "systems/gas/gas_io.hpp"
 #include "systems/impact_monitor.hpp"
 #include "systems/inlet.hpp"
 #include "systems/integrator.hpp"
 #include "systems/outlet.hpp"
+#include "systems/pair_contact.hpp"
 #include "systems/probes.hpp"
 #include "systems/reorder.hpp"
-#include "systems/pair_contact.hpp"
 #include "systems/stability_guard.hpp"
 #include "systems/wall_contact.hpp"
 #include <cmath>
-#include <tbb/parallel_invoke.h>
 #include <filesystem>
-#include <numbers>
 #include <fmt/format.h>
+#include <numbers>
+#include <tbb/parallel_invoke.h>
 
 namespace elbow {
 
@@ -79,7 +79,8 @@ void Simulation::build_world(const Params& p) {
   settings.overlap_warning = p.real("dem.overlap_warning");
 
   auto& materials = world_.get<MaterialTable>();
-  const std::uint16_t particle_material = materials.add(material_from(p, "material.particle", "particle"));
+  const std::uint16_t particle_material =
+      materials.add(material_from(p, "material.particle", "particle"));
   const std::uint16_t wall_material = materials.add(material_from(p, "material.wall", "wall"));
   materials.build_pairs();
 
@@ -104,9 +105,9 @@ void Simulation::build_world(const Params& p) {
   for (std::size_t k = 0; k < p.count("particle"); ++k) {
     const Vec3 v = p.vec3(Params::element("particle", k, "velocity"));
     if (pipe) {
-      const FitProblem why =
-          particle_fit_problem(*pipe, p.vec3(Params::element("particle", k, "position")),
-                               p.real(Params::element("particle", k, "radius")), settings.overlap_warning);
+      const FitProblem why = particle_fit_problem(
+          *pipe, p.vec3(Params::element("particle", k, "position")),
+          p.real(Params::element("particle", k, "radius")), settings.overlap_warning);
       if (!why.message.empty())
         p.fail(Params::element("particle", k, why.radius ? "radius" : "position"), why.message);
     }
@@ -122,11 +123,13 @@ void Simulation::build_world(const Params& p) {
     const std::size_t explicit_count = state.size();
     for (const auto& q : read_particle_file(file.string())) {
       const FitProblem why =
-          pipe ? particle_fit_problem(*pipe, q.position, q.radius, settings.overlap_warning) : FitProblem{};
+          pipe ? particle_fit_problem(*pipe, q.position, q.radius, settings.overlap_warning)
+               : FitProblem{};
       if (!why.message.empty())
-        throw InputError(q.line > 0 ? fmt::format("{}:{}: {}: {}", file.string(), q.line,
-                                                  why.radius ? "radius" : "x, y, z", why.message)
-                                    : fmt::format("{}: particle {}: {}", file.string(), q.id, why.message));
+        throw InputError(
+            q.line > 0 ? fmt::format("{}:{}: {}: {}", file.string(), q.line,
+                                     why.radius ? "radius" : "x, y, z", why.message)
+                       : fmt::format("{}: particle {}: {}", file.string(), q.id, why.message));
       append_particle(state, props, explicit_count + q.id, q.position, q.velocity,
                       q.angular_velocity, q.radius, density, particle_material);
       max_speed = std::max(max_speed, q.velocity.norm());
@@ -135,7 +138,8 @@ void Simulation::build_world(const Params& p) {
   build_gas(p);
   auto& inlet = world_.get<Inlet>();
   inlet.next_id = state.size();
-  for (std::uint64_t id : props.id) inlet.next_id = std::max(inlet.next_id, id + 1);
+  for (std::uint64_t id : props.id)
+    inlet.next_id = std::max(inlet.next_id, id + 1);
   set_impact_speed(p, max_speed);
   info_.wall_contacts = walls.count() > 0;
   info_.inlet = inlet.enabled;
@@ -150,8 +154,8 @@ void Simulation::build_world(const Params& p) {
     CouplingSettings& c = world_.get<CouplingSettings>();
     c.enabled = true;
     c.model = gas.model;
-    c.drag_law = p.text("coupling.drag_law") == "di_felice" ? DragLaw::di_felice
-                                                             : DragLaw::schiller_naumann;
+    c.drag_law =
+        p.text("coupling.drag_law") == "di_felice" ? DragLaw::di_felice : DragLaw::schiller_naumann;
     c.gas = GasProperties{gas.density, gas.viscosity};
     c.eps_floor = p.real("coupling.eps_floor");
     c.refresh_steps = std::uint64_t(p.integer("coupling.refresh_steps")); // divides (rule)
@@ -180,11 +184,13 @@ void Simulation::build_world(const Params& p) {
   }
   settings.runaway_speed = std::max(100.0, 10.0 * info_.impact_speed);
   bool elastic = true;
-  for (const Material& m : materials.materials) elastic = elastic && m.restitution == 1.0;
+  for (const Material& m : materials.materials)
+    elastic = elastic && m.restitution == 1.0;
   settings.closed_elastic = elastic && !walls.pipe && !info_.gas && !inlet.enabled;
   if (state.size() > 0 || inlet.enabled) {
     double r_min = props.radius.empty() ? inlet.particle_radius : props.radius[0];
-    for (double r : props.radius) r_min = std::min(r_min, r);
+    for (double r : props.radius)
+      r_min = std::min(r_min, r);
     if (inlet.enabled) r_min = std::min(r_min, inlet.particle_radius);
     TimestepCheckInput check;
     check.dt = settings.dt;
@@ -272,12 +278,14 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
   const double fraction = inlet_solids_fraction(inlet.mass_flux, inlet.density, inlet.velocity);
   if (inlet.enabled && fraction > random_close_packing)
     p.fail("inlet.mass_flux",
-           fmt::format("{:g} kg/(m^2 s) at inlet.velocity = {:g} m/s needs a solids volume fraction of "
-                       "{:.3g} at the inlet face (G_s / (rho_p v)), above random close packing {:g}; "
-                       "the random insertion reaches {:g}, i.e. at most {:.4g} kg/(m^2 s) here: lower "
-                       "inlet.mass_flux or raise inlet.velocity",
-                       inlet.mass_flux, inlet.velocity, fraction, random_close_packing,
-                       random_insertion_jamming, random_insertion_jamming * inlet.density * inlet.velocity));
+           fmt::format(
+               "{:g} kg/(m^2 s) at inlet.velocity = {:g} m/s needs a solids volume fraction of "
+               "{:.3g} at the inlet face (G_s / (rho_p v)), above random close packing {:g}; "
+               "the random insertion reaches {:g}, i.e. at most {:.4g} kg/(m^2 s) here: lower "
+               "inlet.mass_flux or raise inlet.velocity",
+               inlet.mass_flux, inlet.velocity, fraction, random_close_packing,
+               random_insertion_jamming,
+               random_insertion_jamming * inlet.density * inlet.velocity));
 
   // Probes: stations along the outlet leg, measured from the end of the last bend.
   auto& probes = world_.get<ProbeSet>();
@@ -292,9 +300,10 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
     probe.station = p.real(key("station"));
     const double s = bend.s_end + probe.station * probes.diameter;
     if (s > pipe.total_length)
-      p.fail(key("station"), fmt::format("{:g} D lies past the outlet ({:g} diameters after the "
-                                         "bend)",
-                                         probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
+      p.fail(key("station"),
+             fmt::format("{:g} D lies past the outlet ({:g} diameters after the "
+                         "bend)",
+                         probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
     const CentrelineFrame frame = centreline_at(pipe, s);
     probe.point = frame.point;
     probe.axis = frame.tangent;
@@ -328,9 +337,9 @@ void Simulation::build_gas(const Params& p) {
   s.dt = p.real("gas.dt");
   s.cell_size = p.real("gas.cell_size");
   s.turbulence = p.text("gas.turbulence") == "laminar" ? TurbulenceModel::laminar
-                                                        : TurbulenceModel::mixing_length;
-  s.inlet_profile = p.text("gas.inlet_profile") == "developed" ? InletProfile::developed
-                                                                : InletProfile::uniform;
+                                                       : TurbulenceModel::mixing_length;
+  s.inlet_profile =
+      p.text("gas.inlet_profile") == "developed" ? InletProfile::developed : InletProfile::uniform;
   s.tolerance = p.real("gas.tolerance");
   s.max_iterations = int(p.integer("gas.max_iterations"));
   s.gravity = p.vec3("scene.gravity");
@@ -405,18 +414,21 @@ nlohmann::json Simulation::metrics() const {
     if (!monitor.collisions.empty()) {
       const Collision& c = monitor.collisions.front();
       const bool ended = c.t_end > c.t_begin;
-      m["first_collision"] = {{"t_begin", c.t_begin},
-                              {"t_end", ended ? nlohmann::json(c.t_end) : nlohmann::json()},
-                              {"duration", ended ? nlohmann::json(c.t_end - c.t_begin) : nlohmann::json()},
-                              {"speed_in", c.speed_in},
-                              {"speed_out", ended ? nlohmann::json(c.speed_out) : nlohmann::json()},
-                              {"restitution", ended && c.speed_in > 0 ? nlohmann::json(c.speed_out / c.speed_in) : nlohmann::json()},
-                              {"max_overlap_m", c.max_overlap}};
+      m["first_collision"] = {
+          {"t_begin", c.t_begin},
+          {"t_end", ended ? nlohmann::json(c.t_end) : nlohmann::json()},
+          {"duration", ended ? nlohmann::json(c.t_end - c.t_begin) : nlohmann::json()},
+          {"speed_in", c.speed_in},
+          {"speed_out", ended ? nlohmann::json(c.speed_out) : nlohmann::json()},
+          {"restitution",
+           ended && c.speed_in > 0 ? nlohmann::json(c.speed_out / c.speed_in) : nlohmann::json()},
+          {"max_overlap_m", c.max_overlap}};
     }
     if (monitor.plane_enabled) {
       const double initial = monitor.initial_speed;
       double err = 0;
-      for (double v : monitor.crossing_speeds) err = std::max(err, std::abs(v - initial));
+      for (double v : monitor.crossing_speeds)
+        err = std::max(err, std::abs(v - initial));
       m["plane_crossings"] = monitor.crossing_speeds.size();
       m["energy_error_percent"] = initial > 0 ? 100.0 * err / initial : 0.0;
     }

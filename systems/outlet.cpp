@@ -15,6 +15,12 @@ bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_
 
 } // namespace
 
+char leaving_reason(const PipeSystem& pipe, const Vec3& x, bool flagged_outside) {
+  if (beyond_face(x, pipe.outlet_point, pipe.outlet_axis, pipe.radius)) return 1;
+  if (beyond_face(x, pipe.inlet_point, -pipe.inlet_axis, pipe.radius)) return 2;
+  return flagged_outside ? 3 : 0;
+}
+
 std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,
                                   const ParticleState& state, const WallContacts& wall_contacts) {
   const std::size_t n = state.size();
@@ -38,23 +44,16 @@ std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& 
       reason[i] |= char((wall_contacts.flags[i] & WallContacts::outside_pipe) != 0);
     for (std::size_t i = begin; i < end; ++i) {
       if (!reason[i]) continue;
-      const Vec3 xi = state.position.get(i);
-      if (beyond_face(xi, pipe.outlet_point, pipe.outlet_axis, pipe.radius))
-        reason[i] = 1;
-      else if (beyond_face(xi, pipe.inlet_point, -pipe.inlet_axis, pipe.radius))
-        reason[i] = 2;
-      else if (i < flagged_walls && (wall_contacts.flags[i] & WallContacts::outside_pipe))
-        reason[i] = 3;
-      else
-        reason[i] = 0;
+      reason[i] = leaving_reason(pipe, state.position.get(i),
+                                 i < flagged_walls &&
+                                     (wall_contacts.flags[i] & WallContacts::outside_pipe));
     }
   });
   return reason;
 }
 
 void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
-                    ParticleRows rows,
-                    ParticleCounts& counts, Diagnostics& diagnostics) {
+                    ParticleRows rows, ParticleCounts& counts, Diagnostics& diagnostics) {
   if (!walls.pipe) return;
   const ParticleState& state = rows.get<ParticleState>();
   const ParticleProperties& props = rows.get<ParticleProperties>();

@@ -11,6 +11,8 @@ namespace elbow {
 
 // Why each particle leaves the pipe at the end of this step: 0 stays, 1 past the outlet
 // face, 2 back out of the open inlet face, 3 outside the pipe by more than its radius.
+// The same for one particle at x (flagged_outside: its wall contacts found it outside).
+char leaving_reason(const PipeSystem& pipe, const Vec3& x, bool flagged_outside);
 std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,
                                   const ParticleState& state, const WallContacts& wall_contacts);
 
@@ -18,7 +20,6 @@ std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& 
 // open inlet face), and particles outside the pipe by more than their radius (escaped:
 // recorded with id, place and step). Every per-particle component is compacted alike.
 void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
-                    ParticleRows rows,
-                    ParticleCounts& counts, Diagnostics& diagnostics);
+                    ParticleRows rows, ParticleCounts& counts, Diagnostics& diagnostics);
 
 } // namespace elbow

@@ -23,7 +23,9 @@ RunResult run_quietly(Simulation& sim) {
   return sim.run(options);
 }
 
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+double sphere_volume(double r) {
+  return 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 } // namespace
 
@@ -67,8 +69,8 @@ TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law pr
   std::fill(gas.u.y.begin(), gas.u.y.end(), 0.0);
   std::fill(gas.u.z.begin(), gas.u.z.end(), 0.0);
   std::fill(w.get<GasPressure>().p.begin(), w.get<GasPressure>().p.end(), 0.0);
-  coupling_freeze_gas_field(w.get<FluidGrid>(), w.get<SimClock>(), w.get<GasSolverSettings>(),
-                            gas, w.get<GasTurbulence>(), w.get<GasPressure>(),
+  coupling_freeze_gas_field(w.get<FluidGrid>(), w.get<SimClock>(), w.get<GasSolverSettings>(), gas,
+                            w.get<GasTurbulence>(), w.get<GasPressure>(),
                             w.get<GasVolumeFraction>(), w.get<FrozenGasField>());
   const double r = 0.0014, m = 1123.0 * sphere_volume(r);
   const GasProperties air{1.225, 1.8e-5};
@@ -84,7 +86,8 @@ TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law pr
       v += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
       t += h;
     }
-    const std::uint64_t steps = std::uint64_t(std::llround(t_check / 5e-6)) - w.get<SimClock>().step;
+    const std::uint64_t steps =
+        std::uint64_t(std::llround(t_check / 5e-6)) - w.get<SimClock>().step;
     REQUIRE(sim.advance(steps));
     const Vec3 engine = w.get<ParticleState>().velocity.get(0);
     MESSAGE("t = ", t_check, " s: ODE ", v, " m/s, engine ", engine.x(), " m/s");
@@ -95,16 +98,17 @@ TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law pr
 
 TEST_CASE("the gas receives minus the particles' gas force, to round-off, in both models") {
   // The short H-V pipe with its dense inlet (~1000 particles, many against the wall) for
-  // 200 gas steps (particles reach the outlet from ~70 ms). Per closed interval, sum_c V_c S_c against the mean over the sub-steps of
-  // sum_p f_p as the particles felt it (simplified: drag + f_B; traditional: the drag, f_B
-  // being balanced by the gas's -eps_g grad p), summed independently in slot order; also
-  // against the pending sums the particles paid (including those that left through the
-  // outlet mid-interval). Round-off of ~1e5 terms: 1e-12 of the largest exchange.
+  // 200 gas steps (particles reach the outlet from ~70 ms). Per closed interval, sum_c V_c S_c
+  // against the mean over the sub-steps of sum_p f_p as the particles felt it (simplified: drag +
+  // f_B; traditional: the drag, f_B being balanced by the gas's -eps_g grad p), summed
+  // independently in slot order; also against the pending sums the particles paid (including those
+  // that left through the outlet mid-interval). Round-off of ~1e5 terms: 1e-12 of the largest
+  // exchange.
   for (const std::string model : {"simplified", "traditional"}) {
     CAPTURE(model);
-    Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",
-                               {"gas.model=" + model, "gas.inlet_velocity=11.9",
-                                "scene.duration=0.1", "scene.seed=5"}));
+    Simulation sim(test::scene(
+        "tests/scenes/pipe_inlet.toml",
+        {"gas.model=" + model, "gas.inlet_velocity=11.9", "scene.duration=0.1", "scene.seed=5"}));
     const RunResult result = run_quietly(sim);
     REQUIRE(result.completed);
     const CouplingReport& r = sim.world().get<CouplingReport>();
@@ -113,9 +117,8 @@ TEST_CASE("the gas receives minus the particles' gas force, to round-off, in bot
     const bool traditional = model == "traditional";
     for (std::size_t k = 0; k < r.exchange.size(); ++k) {
       scale = std::max(scale, r.exchange[k].norm());
-      worst_felt = std::max(worst_felt, (r.exchange[k] - (traditional ? r.felt_drag[k]
-                                                                      : r.felt_force[k]))
-                                            .norm());
+      worst_felt = std::max(
+          worst_felt, (r.exchange[k] - (traditional ? r.felt_drag[k] : r.felt_force[k])).norm());
       worst_paid = std::max(worst_paid, (r.exchange[k] - r.particle_force[k]).norm());
     }
     MESSAGE(model, ": largest exchange ", scale, " N, mismatch felt ", worst_felt / scale,
@@ -133,9 +136,9 @@ TEST_CASE("the deposited solids volume equals the particles' volume, wall-touchi
   // fluid cells equals sum_p V_p (no cell clamped here), to round-off; most particles have
   // a kernel reaching the wall (within 1.5 cells of it), where it is normalised over the
   // fluid part of the cells, and some touch the wall itself.
-  Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",
-                             {"gas.model=traditional", "gas.inlet_velocity=11.9",
-                              "scene.duration=0.02"}));
+  Simulation sim(
+      test::scene("tests/scenes/pipe_inlet.toml",
+                  {"gas.model=traditional", "gas.inlet_velocity=11.9", "scene.duration=0.02"}));
   REQUIRE(run_quietly(sim).completed);
   const World& w = sim.world();
   const FluidGrid& grid = w.get<FluidGrid>();
@@ -197,11 +200,11 @@ TEST_CASE("coupled runs: 1 and 2 threads give bitwise-identical results on the p
       std::uint64_t helper_chunks[2] = {0, 0}, parallel_loops[2] = {0, 0};
       for (int k = 0; k < 2; ++k) {
         tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(k + 1));
-        Simulation sim(test::scene(
-            "tests/scenes/pipe_inlet.toml",
-            {"gas.model=" + model, "coupling.overlap=" + overlap,
-             "gas.inlet_velocity=11.9", "scene.duration=0.012", "dem.serial_below=0",
-             "dem.parallel_grain=64", "coupling.serial_below=0"}));
+        Simulation sim(
+            test::scene("tests/scenes/pipe_inlet.toml",
+                        {"gas.model=" + model, "coupling.overlap=" + overlap,
+                         "gas.inlet_velocity=11.9", "scene.duration=0.012", "dem.serial_below=0",
+                         "dem.parallel_grain=64", "coupling.serial_below=0"}));
         RunOptions options;
         options.progress = false;
         REQUIRE(sim.run(options).completed);

@@ -40,80 +40,88 @@ double eps_at(const FluidGrid& g, const std::int32_t* cell, const double* weight
   return total > 0.0 ? sum / total : 1.0;
 }
 
-// Pays every particle's pending sums into the accumulators with stencils at the current
-// positions (fixed-order deposition), then zeroes them.
+// Where a particle's pending sums are paid: the mean of its positions over the sub-steps
+// they cover (the midpoint of its path: second order in the distance travelled), or its
+// position when it has none.
+Vec3 payment_point(const ParticleGasState& gs, const ParticleState& state, std::size_t p) {
+  const double k = gs.pending_steps[p];
+  return k > 0 ? Vec3(gs.pending_position.get(p) / k) : state.position.get(p);
+}
+
+void clear_pending(ParticleGasState& gs, std::size_t p) {
+  gs.pending_force.set(p, Vec3::Zero());
+  gs.pending_beta[p] = 0.0;
+  gs.pending_position.set(p, Vec3::Zero());
+  gs.pending_steps[p] = 0.0;
+}
+
+// Pays every particle's pending sums into the accumulators, each with the kernel at its
+// payment point (fixed-order deposition), then zeroes them.
 void pay_all(const FluidGrid& grid, const CouplingSettings& settings, const ParticleState& state,
              ParticleGasState& gs, CellStencils& stencils, CouplingAccumulator& acc,
              CouplingReport& report) {
+  const std::size_t n = state.size();
+  Vec3Array points;
+  points.resize(n);
+  for (std::size_t p = 0; p < n; ++p)
+    points.set(p, payment_point(gs, state, p));
   stencils.serial_below = settings.serial_below;
-  build_cell_stencils(grid, state.position, stencils);
+  build_cell_stencils(grid, points, stencils);
   report.unresolved += stencils.unresolved;
-  const DepositionReport d =
-      deposit_force_and_coefficient(stencils, gs.pending_force, gs.pending_beta, 1.0, acc.S_sum,
-                                    acc.B_sum);
+  const DepositionReport d = deposit_force_and_coefficient(
+      stencils, gs.pending_force, gs.pending_beta, 1.0, acc.S_sum, acc.B_sum);
   report.max_concurrent_groups = std::max(report.max_concurrent_groups, d.concurrent_groups);
   report.max_threads = std::max(report.max_threads, d.threads);
   // Only the resolved particles' sums reached the gas.
-  for (std::size_t p = 0; p < state.size(); ++p) {
+  for (std::size_t p = 0; p < n; ++p) {
     if (stencils.cell[p * CellStencils::width] >= 0) acc.deposited += gs.pending_force.get(p);
+    clear_pending(gs, p);
   }
-  gs.pending_force.assign(state.size());
-  std::fill(gs.pending_beta.begin(), gs.pending_beta.end(), 0.0);
 }
 
 } // namespace
 
 void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
                       const SimClock& clock, const FrozenGasField& field,
-                      const ParticleState& state,
-                      const ParticleProperties& props, ParticleGasState& gs,
-                      CellStencils& stencils, CouplingAccumulator& acc, CouplingReport& report) {
+                      const ParticleState& state, const ParticleProperties& props,
+                      ParticleGasState& gs, CouplingReport& report) {
   const std::size_t n = state.size();
   if (n == 0 || !walls.pipe) return;
   const bool all = coupling_refresh_step(settings, clock);
   const bool traditional = settings.model == GasModel::traditional;
-  if (all) {
-    pay_all(grid, settings, state, gs, stencils, acc, report);
-    ++report.refreshes;
-  }
+  if (all) ++report.refreshes;
   const double nu = settings.gas.viscosity / settings.gas.density;
   std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
-  refresh_ranges(n, all ? settings.serial_below : std::size_t(-1), [&](std::size_t b,
-                                                                        std::size_t e) {
-    InterpolationReport c;
-    std::int32_t cell[CellStencils::width];
-    double weight[CellStencils::width];
-    for (std::size_t p = b; p < e; ++p) {
-      if (!all && gs.evaluated[p]) continue;
-      const Vec3 x = state.position.get(p);
-      const GasAtPoint at =
-          gas_state_at(grid, *walls.pipe, field.u, field.grad_p, field.u_tau, nu, x, c);
-      gs.gas_velocity.set(p, at.velocity);
-      gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
-      double eps = 1.0;
-      if (traditional) {
-        if (all) {
-          eps = eps_at(grid, stencils.cell.data() + p * CellStencils::width,
-                       stencils.weight.data() + p * CellStencils::width, field.eps_g);
-        } else if (cell_stencil(grid, x, cell, weight)) {
-          eps = eps_at(grid, cell, weight, field.eps_g);
+  refresh_ranges(
+      n, all ? settings.serial_below : std::size_t(-1), [&](std::size_t b, std::size_t e) {
+        InterpolationReport c;
+        std::int32_t cell[CellStencils::width];
+        double weight[CellStencils::width];
+        for (std::size_t p = b; p < e; ++p) {
+          if (!all && gs.evaluated[p]) continue;
+          const Vec3 x = state.position.get(p);
+          const GasAtPoint at =
+              gas_state_at(grid, *walls.pipe, field.u, field.grad_p, field.u_tau, nu, x, c);
+          gs.gas_velocity.set(p, at.velocity);
+          gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
+          double eps = 1.0;
+          if (traditional && cell_stencil(grid, x, cell, weight))
+            eps = eps_at(grid, cell, weight, field.eps_g);
+          gs.eps_g[p] = eps;
+          gs.evaluated[p] = 1;
         }
-      }
-      gs.eps_g[p] = eps;
-      gs.evaluated[p] = 1;
-    }
-    wall.fetch_add(c.wall_function, std::memory_order_relaxed);
-    no_tau.fetch_add(c.no_friction_velocity, std::memory_order_relaxed);
-    missing.fetch_add(c.no_fluid_face, std::memory_order_relaxed);
-  });
+        wall.fetch_add(c.wall_function, std::memory_order_relaxed);
+        no_tau.fetch_add(c.no_friction_velocity, std::memory_order_relaxed);
+        missing.fetch_add(c.no_fluid_face, std::memory_order_relaxed);
+      });
   report.wall_function += wall.load();
   report.no_friction_velocity += no_tau.load();
   report.no_fluid_face += missing.load();
 }
 
 void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
-                 const ParticleState& state, const ParticleProperties& props,
-                 ParticleGasState& gs, FluidForces& fluid, CouplingAccumulator& acc) {
+                 const ParticleState& state, const ParticleProperties& props, ParticleGasState& gs,
+                 FluidForces& fluid, CouplingAccumulator& acc) {
   const std::size_t n = state.size();
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
@@ -131,6 +139,8 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
       fluid.force.set(p, f.on_particle);
       gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
       gs.pending_beta[p] += beta;
+      gs.pending_position.set(p, gs.pending_position.get(p) + state.position.get(p));
+      gs.pending_steps[p] += 1.0;
     }
   });
   Vec3 felt = Vec3::Zero(), felt_drag = Vec3::Zero(); // slot order, any thread count
@@ -143,35 +153,27 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   acc.felt_drag += felt_drag;
 }
 
-void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const DemSettings& dem,
-                          const ParticleState& state, const WallContacts& wall_contacts,
-                          ParticleGasState& gs, CouplingAccumulator& acc,
-                          CouplingReport& report) {
+void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const ParticleState& state,
+                          const WallContacts& wall_contacts, ParticleGasState& gs,
+                          CouplingAccumulator& acc, CouplingReport& report) {
   if (!walls.pipe || state.size() == 0) return;
-  // Most steps nobody leaves: the screen of leaving_reasons (past either face plane moved a
-  // radius inwards, or flagged outside by the wall contacts) first, without allocating.
-  {
-    const PipeSystem& pipe = *walls.pipe;
-    const Vec3 &ao = pipe.outlet_axis, &ai = pipe.inlet_axis;
-    const double out0 = pipe.outlet_point.dot(ao) - pipe.radius;
-    const double in0 = pipe.inlet_point.dot(ai) + pipe.radius;
-    const double *x = state.position.x.data(), *y = state.position.y.data(),
-                 *z = state.position.z.data();
-    bool any = false;
-    for (std::size_t i = 0; i < state.size(); ++i)
-      any |= (x[i] * ao.x() + y[i] * ao.y() + z[i] * ao.z() > out0) |
-             (x[i] * ai.x() + y[i] * ai.y() + z[i] * ai.z() < in0);
-    for (std::size_t i = 0; i < std::min(state.size(), wall_contacts.particles()); ++i)
-      any |= (wall_contacts.flags[i] & WallContacts::outside_pipe) != 0;
-    if (!any) return;
-  }
-  const std::vector<char> leaving = leaving_reasons(*walls.pipe, dem.parallel, state, wall_contacts);
+  // The screen of outlet_removal (past either face plane moved a radius inwards, or flagged
+  // outside by the wall contacts), then its exact test for the few that pass: serial and
+  // allocation-free, in slot order.
+  const PipeSystem& pipe = *walls.pipe;
+  const Vec3 &ao = pipe.outlet_axis, &ai = pipe.inlet_axis;
+  const double out0 = pipe.outlet_point.dot(ao) - pipe.radius;
+  const double in0 = pipe.inlet_point.dot(ai) + pipe.radius;
+  const std::size_t flagged = std::min(state.size(), wall_contacts.particles());
   std::int32_t cell[CellStencils::width];
   double weight[CellStencils::width];
   for (std::size_t p = 0; p < state.size(); ++p) {
-    if (!leaving[p]) continue;
+    const Vec3 x = state.position.get(p);
+    const bool outside = p < flagged && (wall_contacts.flags[p] & WallContacts::outside_pipe);
+    if (!(x.dot(ao) > out0 || x.dot(ai) < in0 || outside)) continue;
+    if (!leaving_reason(pipe, x, outside)) continue;
     ++report.leaving_deposits;
-    if (!cell_stencil(grid, state.position.get(p), cell, weight)) {
+    if (!cell_stencil(grid, payment_point(gs, state, p), cell, weight)) {
       ++report.unresolved; // past the grid's fluid cells: nothing to receive it
       continue;
     }
@@ -185,16 +187,14 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const DemSe
       acc.B_sum[c] += weight[e] * beta;
     }
     acc.deposited += f;
-    gs.pending_force.set(p, Vec3::Zero());
-    gs.pending_beta[p] = 0.0;
+    clear_pending(gs, p);
   }
 }
 
 void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
                              const SimClock& clock, const ParticleCounts& counts,
                              const ParticleState& state, const ParticleProperties& props,
-                             ParticleGasState& gs,
-                             CellStencils& stencils, CouplingAccumulator& acc,
+                             ParticleGasState& gs, CellStencils& stencils, CouplingAccumulator& acc,
                              GasMomentumSource& source, GasDragCoefficient& drag,
                              GasVolumeFraction& vf, CouplingReport& report) {
   pay_all(grid, settings, state, gs, stencils, acc, report);
@@ -221,7 +221,8 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
   acc.S_sum.assign(cells);
   std::fill(acc.B_sum.begin(), acc.B_sum.end(), 0.0);
   acc.deposited = acc.felt = acc.felt_drag = Vec3::Zero();
-  if (settings.model == GasModel::traditional) {
+  if (settings.model == GasModel::traditional) { // at the interval's end: current positions
+    build_cell_stencils(grid, state.position, stencils);
     const GasFractionReport r =
         gas_volume_fraction(grid, stencils, props.radius, settings.eps_floor, vf.eps_g);
     report.eps_clamped += r.clamped;

@@ -4,7 +4,8 @@
 // `refresh_steps` sub-steps each particle's gas state (velocity at the particle, f_B,
 // eps_g) is evaluated on that field, and the drag is recomputed every sub-step from it and
 // the particle's own velocity. Each particle sums what it owes the gas over the sub-steps
-// and pays it into the interval accumulators at each refresh (and when it leaves); the gas
+// and pays it into the interval accumulators, at the mean of its positions over them, when
+// the interval closes (or when it leaves the pipe); the gas
 // step to t_k+1 then takes S and the drag coefficient B as the means over the interval's
 // sub-steps, and (traditional model) eps_g at t_k+1 beside eps_g at t_k.
 #pragma once
@@ -27,43 +28,41 @@ inline bool coupling_refresh_step(const CouplingSettings& s, const SimClock& clo
   return (clock.step - 1) % s.refresh_steps == 0;
 }
 
-// DEM step, after the drift. On a refresh step: stencils at the current positions, every
-// particle's pending force and drag coefficient into the accumulators, then every
-// particle's gas state. Between refreshes only new rows (evaluated == 0) get a gas state.
+// DEM step, after the drift. On a refresh step every particle's gas state is evaluated on
+// the frozen field; between refreshes only new rows (evaluated == 0).
 void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
                       const SimClock& clock, const FrozenGasField& field,
-                      const ParticleState& state,
-                      const ParticleProperties& props, ParticleGasState& gas_state,
-                      CellStencils& stencils, CouplingAccumulator& accumulator,
-                      CouplingReport& report);
+                      const ParticleState& state, const ParticleProperties& props,
+                      ParticleGasState& gas_state, CouplingReport& report);
 
 // DEM step: the gas force on each particle, f = beta (u - v) + f_B with beta from the drag
 // law at the current slip (Re with eps_g in the traditional model), into FluidForces; the
-// part owed to the gas (traditional: the drag; simplified: drag + f_B, DESIGN 3 "model A")
-// and beta are added to the particle's pending sums; the felt sums to the accumulator.
+// part owed to the gas (traditional: the drag; simplified: drag + f_B, DESIGN 3 "model A"),
+// beta and the position are added to the particle's pending sums; the felt sums to the
+// accumulator.
 void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
                  const ParticleState& state, const ParticleProperties& props,
                  ParticleGasState& gas_state, FluidForces& fluid, CouplingAccumulator& accumulator);
 
 // DEM step, before outlet_removal: the particles about to leave the pipe pay their pending
-// sums into the accumulators (one stencil each, slot order), so none of the reaction is lost.
-void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const DemSettings& dem,
-                          const ParticleState& state, const WallContacts& wall_contacts,
-                          ParticleGasState& gas_state, CouplingAccumulator& accumulator,
-                          CouplingReport& report);
+// sums into the accumulators (one stencil each, at the mean position of the sums, slot
+// order), so none of the reaction is lost.
+void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const ParticleState& state,
+                          const WallContacts& wall_contacts, ParticleGasState& gas_state,
+                          CouplingAccumulator& accumulator, CouplingReport& report);
 
 // After the interval's DEM sub-steps (before the gas step that takes the reaction, or
-// after the one that ran beside them): closes the interval. Every particle pays its pending sums; S and B
-// become the accumulators over the interval's sub-steps; traditional model: eps_g at the
-// end of the interval from the solids volume (clamped to the floor, counted). Records the
-// momentum exchanged and the particle count.
+// after the one that ran beside them): closes the interval. Every particle pays its pending sums at
+// its mean position over the interval; S and B become the accumulators over the interval's sub-steps; traditional model: eps_g at the end
+// of the interval from the solids volume (clamped to the floor, counted). Records the momentum
+// exchanged and the particle count.
 void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
                              const SimClock& clock, const ParticleCounts& counts,
                              const ParticleState& state, const ParticleProperties& props,
-                             ParticleGasState& gas_state,
-                             CellStencils& stencils, CouplingAccumulator& accumulator,
-                             GasMomentumSource& source, GasDragCoefficient& drag,
-                             GasVolumeFraction& volume_fraction, CouplingReport& report);
+                             ParticleGasState& gas_state, CellStencils& stencils,
+                             CouplingAccumulator& accumulator, GasMomentumSource& source,
+                             GasDragCoefficient& drag, GasVolumeFraction& volume_fraction,
+                             CouplingReport& report);
 
 // Before the next interval's DEM sub-steps: freezes the gas field they will see (velocity,
 // friction velocity, face pressure gradient for f_B, eps_g) at its time.

@@ -119,7 +119,8 @@ Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
 // Both fields share the lattices, the usable masks and so the weight sums: one pass each
 // component, sum w_f u_f / sum w_f and sum w_f v_f / sum w_f.
 Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3Array* second_face,
-                       const Vec3& x, const CellBlock& block, Vec3* second, std::uint64_t& missing) {
+                       const Vec3& x, const CellBlock& block, Vec3* second,
+                       std::uint64_t& missing) {
   Vec3 out = Vec3::Zero();
   if (second) *second = Vec3::Zero();
   for (int a = 0; a < 3; ++a) {
@@ -231,8 +232,8 @@ InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe,
     InterpolationReport c;
     for (std::size_t p = begin; p < end; ++p) {
       Vec3 other = Vec3::Zero();
-      gas_velocity.set(p, gas_velocity_at(g, pipe, u, second, u_tau, nu, position.get(p),
-                                          &other, c));
+      gas_velocity.set(p,
+                       gas_velocity_at(g, pipe, u, second, u_tau, nu, position.get(p), &other, c));
       if (second) second_out->set(p, other);
     }
     wall.fetch_add(c.wall_function, std::memory_order_relaxed);
@@ -244,8 +245,8 @@ InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe,
 } // namespace
 
 GasAtPoint gas_state_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
-                        const Vec3Array& face_grad_p, const std::vector<double>& u_tau,
-                        double nu, const Vec3& x, InterpolationReport& counts) {
+                        const Vec3Array& face_grad_p, const std::vector<double>& u_tau, double nu,
+                        const Vec3& x, InterpolationReport& counts) {
   GasAtPoint out;
   out.velocity = gas_velocity_at(g, pipe, u, &face_grad_p, u_tau, nu, x, &out.grad_p, counts);
   return out;

@@ -102,8 +102,8 @@ void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
   monitor.max_convective_substeps =
       std::max(monitor.max_convective_substeps, r.convective_substeps);
   if (f.inlet != 0.0)
-    monitor.max_mass_imbalance =
-        std::max(monitor.max_mass_imbalance, std::abs(f.outlet + f.storage - f.inlet) / std::abs(f.inlet));
+    monitor.max_mass_imbalance = std::max(
+        monitor.max_mass_imbalance, std::abs(f.outlet + f.storage - f.inlet) / std::abs(f.inlet));
   monitor.max_divergence = std::max(monitor.max_divergence, f.max_divergence);
   if (!std::isfinite(f.outlet) || !std::isfinite(f.max_divergence)) ++monitor.non_finite;
   if (!monitor.has_stations) return;
