@@ -28,18 +28,12 @@ std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& 
   // flagged outside by the wall contacts; the exact tests only for those.
   std::vector<char> reason(n, 0);
   const std::size_t flagged_walls = std::min(n, wall_contacts.particles());
+  const OpenFaceScreen screen(pipe);
   for_each_range(parallel, n, [&](std::size_t begin, std::size_t end) {
     const double *x = state.position.x.data(), *y = state.position.y.data(),
                  *z = state.position.z.data();
-    const Vec3 &po = pipe.outlet_point, &ao = pipe.outlet_axis, &pi = pipe.inlet_point,
-               &ai = pipe.inlet_axis;
-    // Planes moved a pipe radius inwards, so rounding can never hide a particle past a face.
-    const double out0 = po.dot(ao) - pipe.radius, in0 = pi.dot(ai) + pipe.radius;
-    for (std::size_t i = begin; i < end; ++i) {
-      const bool past_outlet = x[i] * ao.x() + y[i] * ao.y() + z[i] * ao.z() > out0;
-      const bool before_inlet = x[i] * ai.x() + y[i] * ai.y() + z[i] * ai.z() < in0;
-      reason[i] = char(past_outlet || before_inlet);
-    }
+    for (std::size_t i = begin; i < end; ++i)
+      reason[i] = char(screen.near_open_face(x[i], y[i], z[i]));
     for (std::size_t i = begin; i < std::min(end, flagged_walls); ++i)
       reason[i] |= char((wall_contacts.flags[i] & WallContacts::outside_pipe) != 0);
     for (std::size_t i = begin; i < end; ++i) {

@@ -11,6 +11,21 @@ namespace elbow {
 
 // Why each particle leaves the pipe at the end of this step: 0 stays, 1 past the outlet
 // face, 2 back out of the open inlet face, 3 outside the pipe by more than its radius.
+// The branch-free screen before the exact test: a centre past either open face's plane
+// moved a pipe radius inwards (so rounding can never hide a particle past a face).
+struct OpenFaceScreen {
+  Vec3 outlet_axis, inlet_axis;
+  double outlet_offset, inlet_offset;
+  explicit OpenFaceScreen(const PipeSystem& pipe)
+      : outlet_axis(pipe.outlet_axis), inlet_axis(pipe.inlet_axis),
+        outlet_offset(pipe.outlet_point.dot(pipe.outlet_axis) - pipe.radius),
+        inlet_offset(pipe.inlet_point.dot(pipe.inlet_axis) + pipe.radius) {}
+  bool near_open_face(double x, double y, double z) const {
+    return (x * outlet_axis.x() + y * outlet_axis.y() + z * outlet_axis.z() > outlet_offset) |
+           (x * inlet_axis.x() + y * inlet_axis.y() + z * inlet_axis.z() < inlet_offset);
+  }
+};
+
 // The same for one particle at x (flagged_outside: its wall contacts found it outside).
 char leaving_reason(const PipeSystem& pipe, const Vec3& x, bool flagged_outside);
 std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,

@@ -49,6 +49,20 @@ void for_each_slot(const ParallelPolicy& policy, std::size_t n, Body&& body,
       particles_per_item);
 }
 
+// Particle ranges of `grain` run as tasks (auto partitioner, so an idle thread takes what it
+// can), or one serial range below `serial_below`: for loops whose cost per particle is high
+// enough that a small population pays for the tasks (the coupling kernels).
+template <class Body>
+void for_each_particle_range(std::size_t n, std::size_t serial_below, std::size_t grain,
+                             Body&& body) {
+  if (n < serial_below) {
+    if (n > 0) body(std::size_t(0), n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
 // Grain of a parallel_reduce over particles (one range below `serial_below`).
 inline std::size_t reduce_grain(const ParallelPolicy& policy, std::size_t n) {
   return n < policy.serial_below ? std::max<std::size_t>(1, policy.serial_below)

@@ -16,16 +16,6 @@ namespace {
 
 constexpr std::size_t refresh_grain = 64; // ~30 us of work per task
 
-template <class Body>
-void refresh_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
-  if (n < serial_below) {
-    if (n > 0) body(std::size_t(0), n);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, refresh_grain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-}
-
 // eps_g at a particle: the cell field weighted with its deposition weights W_pc (the
 // adjoint of the deposition), sum_c W_pc eps_c with W_pc = weight_c V_c.
 double eps_at(const FluidGrid& g, const std::int32_t* cell, const double* weight,
@@ -79,6 +69,18 @@ void pay_all(const FluidGrid& grid, const CouplingSettings& settings, const Part
   }
 }
 
+// eps_g from the particles' volumes at their current positions (clamps counted).
+void deposit_gas_fraction(const FluidGrid& grid, const CouplingSettings& settings,
+                          const ParticleState& state, const ParticleProperties& props,
+                          CellStencils& stencils, GasVolumeFraction& vf, CouplingReport& report) {
+  stencils.serial_below = settings.serial_below;
+  build_cell_stencils(grid, state.position, stencils);
+  const GasFractionReport r =
+      gas_volume_fraction(grid, stencils, props.radius, settings.eps_floor, vf.eps_g);
+  report.eps_clamped += r.clamped;
+  report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
+}
+
 } // namespace
 
 void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
@@ -92,8 +94,9 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
   if (all) ++report.refreshes;
   const double nu = settings.gas.viscosity / settings.gas.density;
   std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
-  refresh_ranges(
-      n, all ? settings.serial_below : std::size_t(-1), [&](std::size_t b, std::size_t e) {
+  for_each_particle_range(
+      n, all ? settings.serial_below : std::size_t(-1), refresh_grain,
+      [&](std::size_t b, std::size_t e) {
         InterpolationReport c;
         std::int32_t cell[CellStencils::width];
         double weight[CellStencils::width];
@@ -126,16 +129,13 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
   if (fluid.force.size() != n) fluid.reset(n);
-  const bool traditional = settings.model == GasModel::traditional;
   for_each_range(dem.parallel, n, [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p) {
       const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
       const double beta = drag_coefficient(settings.drag_law, settings.gas, 2.0 * props.radius[p],
                                            gs.eps_g[p], slip.norm());
       const Vec3 drag = beta * slip;
-      const GasForceSplit f =
-          split_gas_force(traditional ? GasModel::traditional : GasModel::simplified, drag,
-                          gs.pressure_force.get(p));
+      const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
       fluid.force.set(p, f.on_particle);
       gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
       gs.pending_beta[p] += beta;
@@ -161,16 +161,14 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
   // outside by the wall contacts), then its exact test for the few that pass: serial and
   // allocation-free, in slot order.
   const PipeSystem& pipe = *walls.pipe;
-  const Vec3 &ao = pipe.outlet_axis, &ai = pipe.inlet_axis;
-  const double out0 = pipe.outlet_point.dot(ao) - pipe.radius;
-  const double in0 = pipe.inlet_point.dot(ai) + pipe.radius;
+  const OpenFaceScreen screen(pipe);
   const std::size_t flagged = std::min(state.size(), wall_contacts.particles());
   std::int32_t cell[CellStencils::width];
   double weight[CellStencils::width];
   for (std::size_t p = 0; p < state.size(); ++p) {
     const Vec3 x = state.position.get(p);
     const bool outside = p < flagged && (wall_contacts.flags[p] & WallContacts::outside_pipe);
-    if (!(x.dot(ao) > out0 || x.dot(ai) < in0 || outside)) continue;
+    if (!(screen.near_open_face(x.x(), x.y(), x.z()) || outside)) continue;
     if (!leaving_reason(pipe, x, outside)) continue;
     ++report.leaving_deposits;
     if (!cell_stencil(grid, payment_point(gs, state, p), cell, weight)) {
@@ -221,13 +219,8 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
   acc.S_sum.assign(cells);
   std::fill(acc.B_sum.begin(), acc.B_sum.end(), 0.0);
   acc.deposited = acc.felt = acc.felt_drag = Vec3::Zero();
-  if (settings.model == GasModel::traditional) { // at the interval's end: current positions
-    build_cell_stencils(grid, state.position, stencils);
-    const GasFractionReport r =
-        gas_volume_fraction(grid, stencils, props.radius, settings.eps_floor, vf.eps_g);
-    report.eps_clamped += r.clamped;
-    report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
-  }
+  if (settings.model == GasModel::traditional) // at the interval's end: current positions
+    deposit_gas_fraction(grid, settings, state, props, stencils, vf, report);
 }
 
 void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
@@ -251,12 +244,7 @@ void coupling_initial_state(const FluidGrid& grid, const CouplingSettings& setti
   acc.deposited = Vec3::Zero();
   drag.B.assign(grid.n_cells, 0.0);
   if (settings.model != GasModel::traditional || state.size() == 0) return;
-  stencils.serial_below = settings.serial_below;
-  build_cell_stencils(grid, state.position, stencils);
-  const GasFractionReport r =
-      gas_volume_fraction(grid, stencils, props.radius, settings.eps_floor, vf.eps_g);
-  report.eps_clamped += r.clamped;
-  report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
+  deposit_gas_fraction(grid, settings, state, props, stencils, vf, report);
   std::copy(vf.eps_g.begin(), vf.eps_g.end(), vf.eps_g_prev.begin());
 }
 

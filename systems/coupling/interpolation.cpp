@@ -32,12 +32,7 @@ std::int32_t containing_cell(const FluidGrid& g, const Vec3& x) {
 
 template <class Body>
 void particle_ranges(std::size_t n, std::size_t serial_below, Body&& body) {
-  if (n < serial_below) {
-    if (n > 0) body(std::size_t(0), n);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, default_particle_grain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+  for_each_particle_range(n, serial_below, default_particle_grain, body);
 }
 
 // The 4 x 4 x 4 block of stored cells that holds the 27-node stencils of all three face
