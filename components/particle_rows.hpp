@@ -51,6 +51,7 @@ void for_each_column(ParticleProperties& p, F&& f) {
   f(p.inertia, 1, 0.0);
   f(p.material, 1, std::uint16_t(0));
   f(p.id, 1, std::uint64_t(0));
+  f(p.birth_time, 1, 0.0);
 }
 template <class F>
 void for_each_column(WallContacts& c, F&& f) {

@@ -23,6 +23,7 @@ struct ParticleProperties {
   std::vector<double> inertia; // kg m^2, 2/5 m R^2
   std::vector<std::uint16_t> material;
   std::vector<std::uint64_t> id;
+  std::vector<double> birth_time; // s: when the inlet inserted it (0 for initial particles)
   // Bumped whenever particles are removed or reordered (slots of existing particles
   // change). Appending keeps existing slots and does not bump it.
   std::uint64_t version = 0;

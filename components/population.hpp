@@ -10,14 +10,14 @@ namespace elbow {
 // Insertion over the pipe's inlet face at a solids mass flux (Du et al. 2015, Table 5).
 struct Inlet {
   bool enabled = false;
-  double mass_flux = 0;       // G_s, kg/(m^2 s)
-  double particle_radius = 0; // m
-  double velocity = 0;        // m/s along the inlet axis
+  double mass_flux = 0;                    // G_s, kg/(m^2 s)
+  double particle_radius = 0;              // m
+  double velocity = 0;                     // m/s along the inlet axis
   double start_time = 0, end_time = 1e300; // s
   std::uint16_t material = 0;
   double density = 0;
-  std::mt19937_64 rng{1};     // seeded from scene.seed
-  double mass_owed = 0;       // kg requested but not yet inserted
+  std::mt19937_64 rng{1}; // seeded from scene.seed
+  double mass_owed = 0;   // kg requested but not yet inserted
   std::uint64_t next_id = 0;
   std::uint64_t placement_retries = 0; // failed draws (overlap), retried
   std::uint64_t deferred_steps = 0;    // steps where a particle had to wait
@@ -30,6 +30,8 @@ struct ParticleCounts {
   std::uint64_t removed_inlet = 0; // fell back out of the open inlet face
   std::uint64_t escaped = 0;       // outside the pipe by more than a radius (removed)
   double insertion_time = 0;       // s during which the inlet was open
+  // Residence time (insertion to the outlet face) of the particles that left by the outlet.
+  double residence_sum = 0, residence_sum_sq = 0, residence_max = 0; // s, s^2, s
 };
 
 } // namespace elbow

@@ -230,6 +230,7 @@ void io(Archive& a, ParticleProperties& p) {
   a.field("inertia", p.inertia);
   a.field("material", p.material);
   a.field("id", p.id);
+  a.field("birth_time", p.birth_time);
   a.field("version", p.version);
 }
 void io(Archive& a, ForceBuffer& f) {
@@ -353,6 +354,9 @@ void io(Archive& a, ParticleCounts& c) {
   a.field("removed_inlet", c.removed_inlet);
   a.field("escaped", c.escaped);
   a.field("insertion_time", c.insertion_time);
+  a.field("residence_sum", c.residence_sum);
+  a.field("residence_sum_sq", c.residence_sum_sq);
+  a.field("residence_max", c.residence_max);
 }
 void io(Archive& a, ProbeSet& set) { // the probe layout comes from the scene
   std::uint64_t n = set.probes.size();

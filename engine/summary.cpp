@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "engine/summary.hpp"
 #include "engine/coupling_summary.hpp"
-#include "engine/particle_fit.hpp"
 #include "engine/params.hpp"
+#include "engine/particle_fit.hpp"
 #include "engine/simulation.hpp"
 #include "systems/gas/gas_loss.hpp"
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 #include <fmt/format.h>
 #include <fstream>
+#include <unistd.h>
 
 namespace elbow {
 namespace {
@@ -52,7 +52,6 @@ nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
 
 } // namespace
 
-
 namespace {
 nlohmann::json particle_counts(const Simulation& sim) {
   const World& w = sim.world();
@@ -69,9 +68,19 @@ nlohmann::json particle_counts(const Simulation& sim) {
     const double r = w.get<Walls>().pipe->radius;
     const double area = 3.141592653589793 * r * r;
     j["mass_flux_requested"] = inlet.mass_flux;
-    j["mass_flux_achieved"] = c.insertion_time > 0 ? c.inserted_mass / (area * c.insertion_time) : 0.0;
+    j["mass_flux_achieved"] =
+        c.insertion_time > 0 ? c.inserted_mass / (area * c.insertion_time) : 0.0;
     j["insertion_retries"] = inlet.placement_retries;
     j["insertion_deferred_steps"] = inlet.deferred_steps;
+    // Insertion to the outlet face, over the particles that left by the outlet.
+    const double n = double(c.removed_outlet);
+    const double mean = n > 0 ? c.residence_sum / n : 0.0;
+    j["residence_time"] = {{"count", c.removed_outlet}}; // no figures before the first one left
+    if (n > 0) {
+      j["residence_time"]["mean"] = mean;
+      j["residence_time"]["std"] = std::sqrt(std::max(0.0, c.residence_sum_sq / n - mean * mean));
+      j["residence_time"]["max"] = c.residence_max;
+    }
   }
   return j;
 }
@@ -101,8 +110,8 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
     // Short by more than 1 % (and by more than the one particle still owed): say so.
     const double r = w.get<Walls>().pipe->radius, area = 3.141592653589793 * r * r;
     const double requested = inlet.mass_flux * area * counts.insertion_time;
-    const double particle = inlet.density * 4.0 / 3.0 * 3.141592653589793 *
-                            std::pow(inlet.particle_radius, 3);
+    const double particle =
+        inlet.density * 4.0 / 3.0 * 3.141592653589793 * std::pow(inlet.particle_radius, 3);
     const double short_by = requested - counts.inserted_mass;
     if (short_by > 0.01 * requested && short_by > particle)
       warnings.push_back(fmt::format(
@@ -160,37 +169,39 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
       hi = std::max(hi, m.pressure_drop[k]);
     }
     mean = count ? mean / double(count) : 0.0;
-    gas = json{{"model", info.model},
-               {"cells", grid.n_fluid},
-               {"cell_size", grid.h},
-               {"dt", gs.dt},
-               {"steps", m.steps},
-               {"dem_steps_per_gas_step", info.dem_steps_per_gas_step},
-               {"poisson_iterations_mean", m.steps ? double(m.poisson_iterations) / double(m.steps) : 0.0},
-               {"poisson_iterations_max", m.max_poisson_iterations},
-               {"poisson_residual_max", m.max_poisson_residual},
-               {"poisson_residual_last", m.last.poisson_residual},
-               {"cfl_max", m.max_cfl},
-               {"convective_substeps_max", m.max_convective_substeps},
-               {"mass_imbalance_max", m.max_mass_imbalance},
-               {"divergence_max", m.max_divergence},
-               {"inlet_flux_last", m.last.inlet_flux},
-               {"outlet_flux_last", m.last.outlet_flux},
-               {"pressure_drop_Pa", mean},
-               {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
-               {"pressure_drop_stations_m", m.station_distance},
-               {"limiters",
-                {{"nu_t_cap", m.limiters.nu_t_cap},
-                 {"wall_distance_floor", m.limiters.wall_distance_floor},
-                 {"log_law_floor", m.limiters.log_law_floor}}}};
+    gas = json{
+        {"model", info.model},
+        {"cells", grid.n_fluid},
+        {"cell_size", grid.h},
+        {"dt", gs.dt},
+        {"steps", m.steps},
+        {"dem_steps_per_gas_step", info.dem_steps_per_gas_step},
+        {"poisson_iterations_mean", m.steps ? double(m.poisson_iterations) / double(m.steps) : 0.0},
+        {"poisson_iterations_max", m.max_poisson_iterations},
+        {"poisson_residual_max", m.max_poisson_residual},
+        {"poisson_residual_last", m.last.poisson_residual},
+        {"cfl_max", m.max_cfl},
+        {"convective_substeps_max", m.max_convective_substeps},
+        {"mass_imbalance_max", m.max_mass_imbalance},
+        {"divergence_max", m.max_divergence},
+        {"inlet_flux_last", m.last.inlet_flux},
+        {"outlet_flux_last", m.last.outlet_flux},
+        {"pressure_drop_Pa", mean},
+        {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
+        {"pressure_drop_stations_m", m.station_distance},
+        {"limiters",
+         {{"nu_t_cap", m.limiters.nu_t_cap},
+          {"wall_distance_floor", m.limiters.wall_distance_floor},
+          {"log_law_floor", m.limiters.log_law_floor}}}};
     if (w.get<Walls>().pipe && grid.periodic_axis < 0)
-      gas["loss_breakdown"] = loss_breakdown_json(gas_loss_breakdown(
-          grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(), w.get<GasPressure>(),
-          w.get<GasTurbulence>()));
+      gas["loss_breakdown"] = loss_breakdown_json(
+          gas_loss_breakdown(grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(),
+                             w.get<GasPressure>(), w.get<GasTurbulence>()));
     if (m.max_cfl > gas_accuracy_cfl)
-      warnings.push_back(fmt::format("gas CFL reached {:.3g} (> {:g}): convection was sub-stepped ({} "
-                                     "sub-steps at most) and the flow depends on gas.dt; reduce gas.dt",
-                                     m.max_cfl, gas_accuracy_cfl, m.max_convective_substeps));
+      warnings.push_back(
+          fmt::format("gas CFL reached {:.3g} (> {:g}): convection was sub-stepped ({} "
+                      "sub-steps at most) and the flow depends on gas.dt; reduce gas.dt",
+                      m.max_cfl, gas_accuracy_cfl, m.max_convective_substeps));
     if (m.max_mass_imbalance > 1e-3)
       warnings.push_back(fmt::format("gas outlet flow differed from the inlet flow by {:.3g} % at "
                                      "some step; tighten gas.tolerance",
@@ -210,61 +221,58 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
     for (auto& x : said)
       warnings.push_back(x);
   }
-  return json{{"scene", info.name},
-              {"scene_file", info.file},
-              {"command", options.command_line},
-              {"overrides", options.overrides},
-              {"model", info.model},
-              {"status", result.completed     ? "completed"
-                         : result.interrupted ? "interrupted"
-                         : result.unstable    ? "unstable"
-                                              : "failed"},
-              {"failure", result.failure.empty() ? json() : json(result.failure)},
-              {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
-              {"parallel_loops", w.get<DemSettings>().parallel.parallel_loops.load()},
-              {"parallel_chunks_on_helper_threads",
-               w.get<DemSettings>().parallel.helper_chunks.load()},
-              {"threads", options.threads},
-              {"steps", result.steps},
-              {"dt", w.get<DemSettings>().dt},
-              {"simulated_time", result.simulated_time},
-              {"wall_time", result.wall_seconds},
-              {"profile", profile},
-              {"particles", particle_counts(sim)},
-              {"stability",
-               {{"nan", d.nan_count},
-                {"overlap_warnings", d.overlap_warnings},
-                {"max_overlap_ratio", d.max_overlap_ratio},
-                {"escapes", d.escapes},
-                {"worst_overlap",
-                 d.worst_overlap.kind.empty()
-                     ? json()
-                     : json{{"ratio", d.worst_overlap.value},
-                            {"particle_id", d.worst_overlap.particle_id},
-                            {"where", d.worst_overlap.where},
-                            {"step", d.worst_overlap.step},
-                            {"time", d.worst_overlap.time},
-                            {"speed", d.worst_overlap.velocity.norm()}}},
-                {"energy_growth", w.get<DemSettings>().closed_elastic ? json(d.max_energy_growth) : json()},
-                {"wall_contact_overflow", w.get<WallContacts>().overflow},
-                {"particle_steps", d.particle_steps},
-                {"pipe_wall_queries_skipped", d.pipe_queries_skipped},
-                {"events", events},
-                {"warnings", warnings},
-                {"notes", notes}}},
-              {"metrics", sim.metrics()},
-              {"gas", gas},
-              {"coupling", coupling},
-              {"timestep",
-               ts.verdict.empty()
-                   ? nlohmann::json()
-                   : json{{"verdict", ts.verdict},
-                          {"fraction_C", ts.fraction},
-                          {"impact_speed", ts.impact_speed},
-                          {"impact_speed_from", ts.impact_source},
-                          {"predicted_overlap_ratio", ts.overlap_ratio},
-                          {"steps_per_collision", ts.steps_per_collision},
-                          {"recommended_dt", ts.recommended_dt}}}};
+  return json{
+      {"scene", info.name},
+      {"scene_file", info.file},
+      {"command", options.command_line},
+      {"overrides", options.overrides},
+      {"model", info.model},
+      {"status", result.completed     ? "completed"
+                 : result.interrupted ? "interrupted"
+                 : result.unstable    ? "unstable"
+                                      : "failed"},
+      {"failure", result.failure.empty() ? json() : json(result.failure)},
+      {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
+      {"parallel_loops", w.get<DemSettings>().parallel.parallel_loops.load()},
+      {"parallel_chunks_on_helper_threads", w.get<DemSettings>().parallel.helper_chunks.load()},
+      {"threads", options.threads},
+      {"steps", result.steps},
+      {"dt", w.get<DemSettings>().dt},
+      {"simulated_time", result.simulated_time},
+      {"wall_time", result.wall_seconds},
+      {"profile", profile},
+      {"particles", particle_counts(sim)},
+      {"stability",
+       {{"nan", d.nan_count},
+        {"overlap_warnings", d.overlap_warnings},
+        {"max_overlap_ratio", d.max_overlap_ratio},
+        {"escapes", d.escapes},
+        {"worst_overlap", d.worst_overlap.kind.empty()
+                              ? json()
+                              : json{{"ratio", d.worst_overlap.value},
+                                     {"particle_id", d.worst_overlap.particle_id},
+                                     {"where", d.worst_overlap.where},
+                                     {"step", d.worst_overlap.step},
+                                     {"time", d.worst_overlap.time},
+                                     {"speed", d.worst_overlap.velocity.norm()}}},
+        {"energy_growth", w.get<DemSettings>().closed_elastic ? json(d.max_energy_growth) : json()},
+        {"wall_contact_overflow", w.get<WallContacts>().overflow},
+        {"particle_steps", d.particle_steps},
+        {"pipe_wall_queries_skipped", d.pipe_queries_skipped},
+        {"events", events},
+        {"warnings", warnings},
+        {"notes", notes}}},
+      {"metrics", sim.metrics()},
+      {"gas", gas},
+      {"coupling", coupling},
+      {"timestep", ts.verdict.empty() ? nlohmann::json()
+                                      : json{{"verdict", ts.verdict},
+                                             {"fraction_C", ts.fraction},
+                                             {"impact_speed", ts.impact_speed},
+                                             {"impact_speed_from", ts.impact_source},
+                                             {"predicted_overlap_ratio", ts.overlap_ratio},
+                                             {"steps_per_collision", ts.steps_per_collision},
+                                             {"recommended_dt", ts.recommended_dt}}}};
 }
 
 } // namespace

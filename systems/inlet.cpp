@@ -49,6 +49,7 @@ void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimC
       }
       append_particle(rows, inlet.next_id++, x, inlet.velocity * axis, Vec3::Zero(), r,
                       inlet.density, inlet.material);
+      rows.get<ParticleProperties>().birth_time.back() = t;
       placed = true;
     }
     if (!placed) {

@@ -58,7 +58,13 @@ void outlet_removal(const Walls& walls, const DemSettings& settings, const SimCl
   for (std::size_t i = 0; i < n; ++i) {
     if (!reason[i]) continue;
     ++removed;
-    if (reason[i] == 1) ++counts.removed_outlet;
+    if (reason[i] == 1) {
+      ++counts.removed_outlet;
+      const double residence = clock.time - props.birth_time[i];
+      counts.residence_sum += residence;
+      counts.residence_sum_sq += residence * residence;
+      counts.residence_max = std::max(counts.residence_max, residence);
+    }
     if (reason[i] == 2) ++counts.removed_inlet;
     if (reason[i] == 3) {
       ++counts.escaped;

@@ -24,7 +24,9 @@ constexpr double pi = std::numbers::pi;
 constexpr double pipe_radius = 0.025, g = 9.81;
 constexpr double density = 1123.0, poisson = 0.3, shear = 1e7;
 
-double sphere_mass(double r) { return density * 4.0 / 3.0 * pi * r * r * r; }
+double sphere_mass(double r) {
+  return density * 4.0 / 3.0 * pi * r * r * r;
+}
 
 // E* of a Table 4 particle against a Table 4 wall: 1/E* = 2 (1 - nu^2) / E, E = 2 (1 + nu) G.
 double effective_youngs(double g_particle = shear, double g_wall = shear) {
@@ -32,7 +34,9 @@ double effective_youngs(double g_particle = shear, double g_wall = shear) {
   return 1.0 / ((1.0 - poisson * poisson) / e_p + (1.0 - poisson * poisson) / e_w);
 }
 
-std::string vec(double x, double y, double z) { return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x, y, z); }
+std::string vec(double x, double y, double z) {
+  return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x, y, z);
+}
 
 // The summary as `elbow run` would write it, for a simulation driven by advance().
 nlohmann::json summary_of(const Simulation& sim) {
@@ -72,11 +76,10 @@ TEST_CASE("a particle rolling along the bottom of a straight pipe leg never esca
   const double lane = pipe_radius - r;
   for (double lateral : {0.0, 0.2}) {
     CAPTURE(lateral);
-    Simulation sim(test::scene(
-        "tests/scenes/pipe_leg.toml",
-        {"particle[0].position=" + vec(0.2, 0.0, -(lane + delta_s)),
-         "particle[0].velocity=" + vec(v, lateral, 0.0),
-         "particle[0].angular_velocity=" + vec(0.0, v / r, 0.0)}));
+    Simulation sim(test::scene("tests/scenes/pipe_leg.toml",
+                               {"particle[0].position=" + vec(0.2, 0.0, -(lane + delta_s)),
+                                "particle[0].velocity=" + vec(v, lateral, 0.0),
+                                "particle[0].angular_velocity=" + vec(0.0, v / r, 0.0)}));
     const auto& state = sim.world().get<ParticleState>();
     double lo = 1e300, hi = -1e300, y_max = 0;
     const std::uint64_t steps = std::uint64_t(std::llround(1.0 / 5e-6));
@@ -105,7 +108,8 @@ TEST_CASE("a particle rolling along the bottom of a straight pipe leg never esca
   }
 }
 
-TEST_CASE("a head-on impact on the bend's outer wall at 7 m/s rebounds with the Hertz restitution") {
+TEST_CASE(
+    "a head-on impact on the bend's outer wall at 7 m/s rebounds with the Hertz restitution") {
   // No gravity. The particle (r = 1.5 mm) starts on the 45-degree radius of the bend, 1 mm
   // short of the outer wall, and moves outwards along that radius at 7 m/s: normal
   // incidence on the torus at its outer equator, where the wall normal is exactly radial.
@@ -149,7 +153,8 @@ TEST_CASE("a head-on impact on the bend's outer wall at 7 m/s rebounds with the 
     // The scene's start point and velocity are the ones described above.
     const auto& state = sim.world().get<ParticleState>();
     const Vec3 centre(0.1, 0.0, 0.05);
-    REQUIRE((state.position.get(0) - centre).norm() == doctest::Approx(0.075 - r - 0.001).epsilon(1e-12));
+    REQUIRE((state.position.get(0) - centre).norm() ==
+            doctest::Approx(0.075 - r - 0.001).epsilon(1e-12));
     REQUIRE((state.velocity.get(0) - v * u).norm() < 1e-12);
     const double t_c = hertz_collision_time(m, r, effective_youngs(), v);
     REQUIRE(sim.advance(std::uint64_t(std::ceil((0.001 / v + 3.0 * t_c) / k.dt)), true));
@@ -159,7 +164,8 @@ TEST_CASE("a head-on impact on the bend's outer wall at 7 m/s rebounds with the 
     REQUIRE(c.t_end > c.t_begin);
     CHECK(c.speed_in == doctest::Approx(v).epsilon(1e-12));
     if (k.e == 1.0) {
-      CHECK(c.max_overlap == doctest::Approx(hertz_max_overlap(m, r, effective_youngs(), v)).epsilon(0.005));
+      CHECK(c.max_overlap ==
+            doctest::Approx(hertz_max_overlap(m, r, effective_youngs(), v)).epsilon(0.005));
       CHECK(c.t_end - c.t_begin == doctest::Approx(t_c).epsilon(0.005));
     }
     CHECK(c.speed_out / c.speed_in == doctest::Approx(k.e).epsilon(k.e_tolerance));
@@ -214,8 +220,8 @@ TEST_CASE("the achieved mass flux is the requested one over 0.5 s; the outlet re
   // 2 % (the issue's bound; the quantisation alone allows 0.05 %). The particles reach
   // the outlet within 0.1 s, so most have left by 0.5 s: every particle is accounted for
   // (inserted = removed + escaped + in the pipe), none escaped.
-  Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",
-                             {"inlet.mass_flux=31.1", "scene.duration=0.5"}));
+  Simulation sim(
+      test::scene("tests/scenes/pipe_inlet.toml", {"inlet.mass_flux=31.1", "scene.duration=0.5"}));
   RunOptions options;
   options.progress = false;
   const RunResult result = sim.run(options);
@@ -242,7 +248,31 @@ TEST_CASE("the achieved mass flux is the requested one over 0.5 s; the outlet re
     CHECK((state.position.get(i) - pipe.outlet_point).dot(pipe.outlet_axis) <= 0.0);
 }
 
-TEST_CASE("particles leaving through the open faces are removed; particles outside the pipe escape") {
+TEST_CASE("the residence time is the coasting time from the inlet to the outlet face") {
+  // Without gravity, particles inserted at 10 m/s along the axis of a straight 0.3 m leg
+  // at a low flux (~7 cm apart: no collisions, no wall contact) coast to the outlet. They
+  // enter with their centre at s0 in [r, r + v dt] and leave at the first step end past
+  // the face, so each residence lies in [(L - r - v dt) / v, (L - r) / v + dt]: the mean
+  // is checked against (L - r) / v within 2 dt (10 us of 29.9 ms), the spread below dt.
+  // The leg's own particle leaves backwards through the inlet face and is not counted.
+  const double r = 0.0014, v = 10.0, length = 0.3, dt = 5e-6;
+  Simulation sim(test::scene(
+      "tests/scenes/pipe_leg.toml",
+      {"scene.gravity=[0.0, 0.0, 0.0]", "geometry.segment[0].length=0.3", "inlet.mass_flux=1.0",
+       "inlet.particle_radius=0.0014", "inlet.velocity=10.0", "scene.duration=0.1",
+       "particle[0].position=[0.005, 0.0, -0.0235]", "particle[0].velocity=[-1.0, 0.0, 0.0]"}));
+  REQUIRE(sim.advance(std::uint64_t(std::llround(0.1 / dt)), true));
+  const auto s = summary_of(sim);
+  const auto& residence = s["particles"]["residence_time"];
+  REQUIRE(int(residence["count"]) >= 5);
+  CHECK(s["particles"]["removed_inlet"] == 1);
+  CHECK(double(residence["mean"]) == doctest::Approx((length - r) / v).epsilon(2 * dt / 0.03));
+  CHECK(double(residence["std"]) < dt);
+  CHECK(double(residence["max"]) <= (length - r) / v + dt * 1.001);
+}
+
+TEST_CASE(
+    "particles leaving through the open faces are removed; particles outside the pipe escape") {
   // One particle each in the straight 1.5 m leg (axis +x from x = 0), gravity on.
   const double r = 0.0015, lane = pipe_radius - r;
   auto run = [&](const std::vector<std::string>& overrides, double duration) {
@@ -260,7 +290,8 @@ TEST_CASE("particles leaving through the open faces are removed; particles outsi
   }
   SUBCASE("inlet: moving backwards out of the open inlet face") {
     auto sim = run({"particle[0].position=" + vec(0.01, 0.0, -lane),
-                    "particle[0].velocity=" + vec(-1.0, 0.0, 0.0)}, 0.02);
+                    "particle[0].velocity=" + vec(-1.0, 0.0, 0.0)},
+                   0.02);
     const auto& c = sim->world().get<ParticleCounts>();
     CHECK(sim->world().get<ParticleState>().size() == 0);
     CHECK(c.removed_inlet == 1);
@@ -269,10 +300,11 @@ TEST_CASE("particles leaving through the open faces are removed; particles outsi
   }
   SUBCASE("outside: a particle placed 2 radii outside the wall is refused at load") {
     // Removing it later as "left the pipe through its wall" would blame the stiffness.
-    CHECK_THROWS_WITH_AS(run({"particle[0].position=" + vec(0.5, 0.0, -(pipe_radius + 2.0 * r))}, 1e-4),
-                         doctest::Contains("particle[0].position: centre lies outside the pipe, "
-                                           "0.003 m beyond its wall"),
-                         InputError);
+    CHECK_THROWS_WITH_AS(
+        run({"particle[0].position=" + vec(0.5, 0.0, -(pipe_radius + 2.0 * r))}, 1e-4),
+        doctest::Contains("particle[0].position: centre lies outside the pipe, "
+                          "0.003 m beyond its wall"),
+        InputError);
   }
   SUBCASE("through: fired at 30 m/s into a very soft wall (G = 1e4 Pa), it passes through") {
     // Hertz max overlap against this wall is ~0.17 m >> r: the centre crosses the wall
@@ -280,7 +312,8 @@ TEST_CASE("particles leaving through the open faces are removed; particles outsi
     // it is a radius outside it is removed and counted as escaped.
     // `elbow check` predicts it (elastic overlap > r) and the run is refused without
     // dem.allow_unstable (tests/test_stability.cpp).
-    auto sim = run({"particle[0].position=" + vec(0.5, 0.0, -0.02), "particle[0].velocity=" + vec(0.0, 0.0, -30.0),
+    auto sim = run({"particle[0].position=" + vec(0.5, 0.0, -0.02),
+                    "particle[0].velocity=" + vec(0.0, 0.0, -30.0),
                     "material.wall.shear_modulus=1e4", "dem.allow_unstable=true"},
                    0.01);
     CHECK(sim->world().get<ParticleState>().size() == 0);
@@ -396,7 +429,10 @@ TEST_CASE("probe_sample bins a particle crossing the plane by its place across t
   // Particle 6: row 2, column 2.
   for (std::size_t k = 0; k < 25; ++k) {
     CAPTURE(k);
-    const double expect = k == 3 * 5 + 2 ? m[0] : k == 0 * 5 + 2 ? m[5] : k == 2 * 5 + 2 ? m[6] : 0.0;
+    const double expect = k == 3 * 5 + 2   ? m[0]
+                          : k == 0 * 5 + 2 ? m[5]
+                          : k == 2 * 5 + 2 ? m[6]
+                                           : 0.0;
     CHECK(q.map_mass[k] == expect);
   }
   // Outside the time window nothing is recorded.
