@@ -24,7 +24,7 @@ progress line and an ETA. DEM-only runs are repeated --rounds times (default 3) 
 fastest counts; coupled runs take tens of seconds and run once.
 
   /usr/bin/python3 bench/harness.py [--quick] [--full] [--out DIR] [--rounds N] [--seeds N]
-                                    [--elbow build/elbow] [--keep-runs]
+                                    [--elbow build/elbow] [--keep-runs [--resume]]
 
 --quick (CI, ctest `bench_harness_quick`): G = 1e9 and 1e7, 50 collisions, a 5 ms dry bend
 and a shortened coupled bend (0.2 m inlet leg, 0.55 m outlet leg, 0.2 s, 10 mm gas cells);
@@ -187,7 +187,17 @@ def execute(a, runs, runs_dir, rounds):
         run_dir = os.path.join(runs_dir, tag)
         t0 = time.time()
         best, rc, text, probes = {}, 0, "", {}
-        # On a shared machine the fastest of a few rounds is the least disturbed figure.
+        kept = os.path.join(run_dir, "harness_best.json")  # the counted round's summary and probes
+        if a.resume and os.path.exists(kept):
+            saved = json.load(open(kept))
+            if saved["args"] == run_args(r, run_dir):
+                print("  (kept from an earlier harness run)", flush=True)
+                rows.append(make_row(r, saved["exit_code"], saved["summary"],
+                                     {float(k): v for k, v in saved["probes"].items()}, saved.get("load", math.nan)))
+                continue
+        # On a shared machine the fastest of a few rounds is the least disturbed figure; the
+        # 1-minute load average before the run says whether another process held a core.
+        load = os.getloadavg()[0]
         for _ in range(1 if r["coupled"] else rounds):
             rc, text = elbow(a.elbow, run_args(r, run_dir))
             this = read_summary(run_dir)
@@ -196,16 +206,19 @@ def execute(a, runs, runs_dir, rounds):
                 probes = probe_figures(run_dir)
             if rc != 0:
                 break
+        if os.path.isdir(run_dir):
+            json.dump(dict(args=run_args(r, run_dir), exit_code=rc, summary=best, probes=probes, load=load),
+                      open(kept, "w"))
         elapsed = time.time() - t0
         old = rate.get(r["case"])
         rate[r["case"]] = elapsed / cost_weight(r) if old is None else 0.5 * (old + elapsed / cost_weight(r))
         if rc != 0:
             print(f"  exit {rc}: {text.strip().splitlines()[-1] if text.strip() else ''}", flush=True)
-        rows.append(make_row(r, rc, best, probes))
+        rows.append(make_row(r, rc, best, probes, load))
     return rows
 
 
-def make_row(r, rc, s, probes):
+def make_row(r, rc, s, probes, load):
     completed = s.get("status") == "completed"
     escapes = s.get("stability", {}).get("escapes", 0)
     case = next(c for c in DEM_CASES + [COUPLED] + FULL_CASES if c.name == r["case"])
@@ -220,7 +233,7 @@ def make_row(r, rc, s, probes):
             figures[f"speed_yD{station:g}_m_s"] = p["speed"] if completed and not escapes else math.nan
     dem_steps = round(s.get("simulated_time", 0.0) / r["dt"]) if s else 0
     return dict(case=r["case"], config=r["config"], model=r["model"] or "", G_Pa=r["G"], C=r["C"],
-                dt_s=r["dt"], dt_from=r["why"], threads=r["threads"], seed=r["seed"], exit_code=rc,
+                dt_s=r["dt"], dt_from=r["why"], threads=r["threads"], seed=r["seed"], load_before=load, exit_code=rc,
                 status=s.get("status", "missing"), wall_s=s.get("wall_time", math.nan),
                 dem_steps=dem_steps, gas_steps=s.get("gas", {}).get("steps", 0) if case.coupled else 0,
                 escapes=escapes, max_overlap_ratio=s.get("stability", {}).get("max_overlap_ratio", math.nan),
@@ -276,9 +289,13 @@ def main():
     ap.add_argument("--coupled-duration", type=float, default=0.6, help="simulated time of the coupled bend, s")
     ap.add_argument("--seeds", type=int, default=3, help="seeds of the coupled spread runs (default 3)")
     ap.add_argument("--keep-runs", action="store_true", help="keep each run's output folder under OUT/runs")
+    ap.add_argument("--resume", action="store_true",
+                    help="with --keep-runs: take the runs an interrupted harness finished from OUT/runs")
     ap.add_argument("--rounds", type=int, default=None,
                     help="runs of each DEM-only configuration; the fastest counts (default 3, --quick 1)")
     a = ap.parse_args()
+    if a.resume and not a.keep_runs:
+        ap.error("--resume needs --keep-runs (the runs are kept under OUT/runs)")
     out = a.out or os.path.join(ROOT, "bench", "results", "harness_quick" if a.quick else "harness")
     os.makedirs(out, exist_ok=True)
     moduli = [1e9, 1e7] if a.quick else [1e9, 1e8, 1e7, 1e6, 1e5]

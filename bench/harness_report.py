@@ -128,18 +128,31 @@ def write(out, rows, spread, meta):
             g = grouped(r)
             md.append(f"| {what} | {case} | {r['threads']} | {label}: {r['config']} {r['model']} | "
                       f"{fmt(r['wall_s'])} | " + " | ".join(fmt(g[k]) for k in GROUPS) + " |")
+    md += ["", "Where each shortcut's saving comes from (share of the system seconds saved, per group; a "
+           "negative share is a group that got dearer):", ""]
+    for what, case, a, b, _ in pairs:
+        ga, gb = grouped(a), grouped(b)
+        saved = sum(ga.values()) - sum(gb.values())
+        if saved <= 0:
+            md.append(f"- {what}, {case}, {a['threads']} thread(s): no system time saved")
+            continue
+        parts = ", ".join(f"{k} {100 * (ga[k] - gb[k]) / saved:.0f} %" for k in GROUPS if ga[k] or gb[k])
+        md.append(f"- {what}, {case}, {a['threads']} thread(s): {saved:.3g} s saved: {parts}")
     md += ["", "## Every run", "",
            "Errors against the reference run of the same case (first row of each case); nan: no figure "
-           "(a particle passed through a wall, or no particle reached the probe).", ""]
+           "(a particle passed through a wall, or no particle reached the probe). Load before: the 1-minute "
+           "load average when the run started (above ~0.5: another process held a core, and the wall time "
+           "is inflated).", ""]
     for case in dict.fromkeys(r["case"] for r in rows):
         ek = error_keys(rows, case)
         md += [f"### {case}", "",
-               "| config | model | G [Pa] | C | Δt [s] | threads | seed | wall [s] | DEM steps | gas steps | "
-               "escapes | max overlap/R | " + " | ".join(ek) + " | speedup | ideal |",
-               "|" + "---|" * (14 + len(ek))]
+               "| config | model | G [Pa] | C | Δt [s] | threads | seed | load before | wall [s] | DEM steps | "
+               "gas steps | escapes | max overlap/R | " + " | ".join(ek) + " | speedup | ideal |",
+               "|" + "---|" * (15 + len(ek))]
         for r in (x for x in rows if x["case"] == case):
             md.append(f"| {r['config']} | {r['model']} | {r['G_Pa']:g} | {fmt(r['C'])} | {fmt(r['dt_s'])} | "
-                      f"{r['threads']} | {r['seed']} | {fmt(r['wall_s'])} | {r['dem_steps']} | {r['gas_steps']} | "
+                      f"{r['threads']} | {r['seed']} | {fmt(r.get('load_before', math.nan), 2)} | {fmt(r['wall_s'])} | "
+                      f"{r['dem_steps']} | {r['gas_steps']} | "
                       f"{r['escapes']} | {fmt(r['max_overlap_ratio'])} | "
                       + " | ".join(fmt(r["errors"].get(k, math.nan)) for k in ek)
                       + f" | {fmt(r['speedup_vs_reference'])} | {fmt(r['ideal_speedup'])} |")
