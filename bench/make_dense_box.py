@@ -1,36 +1,55 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """Writes the initial particles of bench/dense_box.toml: N spheres of radius 1.5 mm on a
-jittered cubic lattice (spacing 2.2 R) inside the 0.1 m box, at rest. Seeded: the same
-file every time.
+jittered cubic lattice inside a box of the given side (default 0.1 m), at rest, filled
+layer by layer from the floor. Seeded: the same file every time.
 
-usage: make_dense_box.py OUT.csv [N]
+Defaults (lattice spacing 2.2 R, jitter 0.05 R) are the 20,000-particle box of bench_dem.
+bench_dem --box starts from a compressed lattice instead (spacing just under 2 R, jitter
+smaller than the compression, rows spanning the box from wall to wall), so that every axis
+neighbour and the side walls touch from step 0.
+
+usage: make_dense_box.py OUT.csv [N] [--side M] [--spacing S] [--jitter J] [--margin D]
+                         [--per-row K]
+  --spacing, --jitter and --margin are in radii; the jitter is the half-width of a uniform offset
+  added to each coordinate.
 """
-import random
-import sys
+import argparse
 
 
 def main():
-    out = sys.argv[1]
-    n = int(sys.argv[2]) if len(sys.argv) > 2 else 20000
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("n", nargs="?", type=int, default=20000)
+    ap.add_argument("--side", type=float, default=0.1, help="box side, m")
+    ap.add_argument("--spacing", type=float, default=2.2, help="lattice spacing, radii")
+    ap.add_argument("--jitter", type=float, default=0.05, help="jitter half-width, radii")
+    ap.add_argument("--margin", type=float, default=1.1, help="wall to the first centres, radii")
+    ap.add_argument("--per-row", type=int, default=0, help="particles per row (default: as many as fit)")
+    a = ap.parse_args()
+    import random
+
     radius = 0.0015
-    spacing = 2.2 * radius
-    side = 0.1
-    per_row = int((side - 2 * radius) / spacing)
+    spacing = a.spacing * radius
+    # The first centres sit `margin` R from the walls; a row holds what fits before the far wall.
+    first = radius * a.margin
+    per_row = a.per_row or int((a.side - 2 * radius) / spacing)
+    if per_row < 1:
+        raise SystemExit(f"make_dense_box: side {a.side} m holds no particle")
     rng = random.Random(12345)
-    jitter = 0.05 * radius
-    with open(out, "w") as f:
+    jitter = a.jitter * radius
+    with open(a.out, "w") as f:
         f.write("x,y,z,vx,vy,vz,radius\n")
         k = 0
         layer = 0
-        while k < n:
+        while k < a.n:
             for j in range(per_row):
                 for i in range(per_row):
-                    if k == n:
+                    if k == a.n:
                         break
-                    x = radius * 1.1 + spacing * i + rng.uniform(-jitter, jitter)
-                    y = radius * 1.1 + spacing * j + rng.uniform(-jitter, jitter)
-                    z = radius * 1.1 + spacing * layer + rng.uniform(-jitter, jitter)
+                    x = first + spacing * i + rng.uniform(-jitter, jitter)
+                    y = first + spacing * j + rng.uniform(-jitter, jitter)
+                    z = first + spacing * layer + rng.uniform(-jitter, jitter)
                     f.write(f"{x:.9g},{y:.9g},{z:.9g},0,0,0,{radius}\n")
                     k += 1
             layer += 1
