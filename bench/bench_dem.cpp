@@ -6,15 +6,31 @@
 //   dense box:    20,000 particles settling in a closed box, N steps.
 // usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] [--skip-bend] [--skip-box]
 //                  [--reuse-fill] [--graph] [--set key=value]...
+//
+// Single-size mode (bench/growth.py): a dense box of N particles at T threads, one JSON
+// line on stdout.
+//   bench_dem --box N [--threads T] [--steps S] [--settle S0] [--spacing X] [--jitter J]
+//             [--graph] [--set key=value]...
+// The box side scales as 0.1 m (N / 20,000)^(1/3) (lid at twice the side), so every size
+// has the same packing and fill height relative to the box. The lattice starts compressed
+// (spacing X = 1.999 R, jitter J = 0.0004 R: every axis neighbour and the side walls
+// overlap by ~1e-3 R, about what the weight of the column gives), S0 steps settle untimed,
+// then S steps are timed.
 #include "engine/simulation.hpp"
 #include "engine/snapshot_writer.hpp"
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <sys/resource.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+#include <toml++/toml.h>
+#include <unistd.h>
 
 using namespace elbow;
 
@@ -27,6 +43,10 @@ struct Timing {
 };
 
 bool sequential_stages = true; // --graph: let independent nodes run concurrently
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 Timing time_steps(const std::string& scene, const std::vector<std::string>& set, int threads,
                   std::uint64_t steps) {
@@ -70,6 +90,181 @@ void compare(const std::string& name, const std::string& scene, const std::vecto
   fmt::print("2-thread speedup: {:.2f}x\n", one.seconds / two.seconds);
 }
 
+// --- single-size dense box (--box N) ---
+
+struct BoxOptions {
+  std::uint64_t particles = 0;
+  int threads = 1;
+  std::uint64_t steps = 0;  // 0: ~1e8 particle-steps
+  std::uint64_t settle = 0; // untimed steps before the timing (at least the first step)
+  double spacing = 1.999, jitter = 0.0004; // lattice, in radii
+  std::vector<std::string> set;
+};
+
+// The box: rows of `per_row` particles spanning it from wall to wall (the first and last
+// centres spacing / 2 from the walls, like mirror images: the walls touch too), about
+// 0.1 m (N / 20,000)^(1/3) wide; the lid at twice the side.
+struct BoxGeometry {
+  int per_row = 0;
+  double side = 0;
+};
+BoxGeometry box_geometry(const BoxOptions& o) {
+  constexpr double radius = 0.0015; // make_dense_box.py
+  const double spacing = o.spacing * radius;
+  const double nominal = 0.1 * std::cbrt(double(o.particles) / 20000.0);
+  BoxGeometry b;
+  b.per_row = std::max(1, int(std::lround(nominal / spacing)));
+  b.side = b.per_row * spacing;
+  return b;
+}
+
+// Writes the box scene (bench/dense_box.toml with the walls moved out to the side) and its
+// particles into `dir`; returns the scene path.
+std::string write_box_scene(const std::filesystem::path& dir, const BoxOptions& o,
+                            const BoxGeometry& box) {
+  const std::string src = ELBOW_SOURCE_DIR;
+  const std::string csv = (dir / "particles.csv").string();
+  const std::string cmd = fmt::format(
+      "/usr/bin/python3 '{}/bench/make_dense_box.py' '{}' {} --side {:.17g} --spacing {:.17g} "
+      "--jitter {:.17g} --margin {:.17g} --per-row {}",
+      src, csv, o.particles, box.side, o.spacing, o.jitter, 0.5 * o.spacing, box.per_row);
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("generator failed: " + cmd);
+  toml::table scene = toml::parse_file(src + "/bench/dense_box.toml");
+  toml::table& info = *scene["scene"].as_table();
+  info.insert_or_assign("name", fmt::format("dense_box_{}", o.particles));
+  info.insert_or_assign("duration", 1e9); // advanced step by step: never reached
+  scene.insert_or_assign("particles", toml::table{{"file", csv}});
+  // The far walls (lid, x1, y1) pass through (side, side, 2 side).
+  const double side = box.side;
+  scene["wall"].as_array()->for_each([&](toml::table& wall) {
+    const toml::array& p = *wall["point"].as_array();
+    if (p[0].value_or(0.0) != 0.0)
+      wall.insert_or_assign("point", toml::array{side, side, 2 * side});
+  });
+  const std::string path = (dir / "dense_box.toml").string();
+  std::ofstream(path) << scene << "\n";
+  return path;
+}
+
+// Highest particle top, m.
+double fill_height(const World& world) {
+  const ParticleState& s = world.get<ParticleState>();
+  const ParticleProperties& props = world.get<ParticleProperties>();
+  double top = 0;
+  for (std::size_t p = 0; p < s.size(); ++p)
+    top = std::max(top, s.position.z[p] + props.radius[p]);
+  return top;
+}
+
+// Mean over the particles of the touching pair partners, and of the touching walls.
+struct ContactCounts {
+  double pair = 0, wall = 0;
+};
+ContactCounts contact_counts(const World& world) {
+  const double n = double(world.get<ParticleState>().size());
+  const WallContacts& walls = world.get<WallContacts>();
+  std::size_t touching_walls = 0;
+  for (const std::int16_t w : walls.wall)
+    touching_walls += w >= 0;
+  return {double(world.get<NeighbourList>().touching_entries) / n, double(touching_walls) / n};
+}
+
+int run_box(const BoxOptions& o) {
+  const BoxGeometry box = box_geometry(o);
+  const std::uint64_t steps =
+      o.steps ? o.steps : std::max<std::uint64_t>(20, std::uint64_t(1e8 / double(o.particles)));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   fmt::format("elbow_bench_box_{}_{}", o.particles, ::getpid());
+  std::filesystem::create_directories(dir);
+  struct Cleanup { // the particle file of 1e6 particles is 50 MB
+    std::filesystem::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+  nlohmann::json out;
+  const auto t_setup = std::chrono::steady_clock::now();
+  const std::string scene = write_box_scene(dir, o, box);
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  // The whole run inside an arena of T threads (a bare global_control leaks proxy tasks of
+  // the static partitioner: oneTBB #1403, as in engine/main.cpp).
+  tbb::task_arena arena(o.threads);
+  arena.execute([&] {
+    Simulation sim(Params::load(scene, o.set));
+    const double setup_s = seconds_since(t_setup);
+    const std::size_t n = sim.world().get<ParticleState>().size();
+    const auto t_settle = std::chrono::steady_clock::now();
+    // set-up and settling
+    if (!sim.advance(std::max<std::uint64_t>(1, o.settle), sequential_stages))
+      throw std::runtime_error("the simulation stopped while settling");
+    const double settle_s = seconds_since(t_settle);
+    const ContactCounts c0 = contact_counts(sim.world());
+    const NeighbourList& list = sim.world().get<NeighbourList>();
+    const std::uint64_t builds0 = list.builds;
+    const std::vector<ProfileEntry> before = sim.profiler().entries();
+    double particle_steps = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      particle_steps += double(sim.world().get<ParticleState>().size());
+      if (!sim.advance(1, sequential_stages)) throw std::runtime_error("the simulation stopped");
+    }
+    const double seconds = seconds_since(t0);
+    const ContactCounts c1 = contact_counts(sim.world());
+    double speed = 0;
+    const Vec3Array& v = sim.world().get<ParticleState>().velocity;
+    for (std::size_t p = 0; p < v.size(); ++p)
+      speed += std::sqrt(v.x[p] * v.x[p] + v.y[p] * v.y[p] + v.z[p] * v.z[p]);
+    std::vector<ProfileEntry> profile = sim.profiler().entries();
+    for (std::size_t k = 0; k < profile.size(); ++k)
+      if (k < before.size()) {
+        profile[k].seconds -= before[k].seconds;
+        profile[k].calls -= before[k].calls;
+      }
+    std::stable_sort(profile.begin(), profile.end(),
+                     [](const auto& a, const auto& b) { return a.seconds > b.seconds; });
+    nlohmann::json systems = nlohmann::json::array();
+    for (const ProfileEntry& e : profile)
+      systems.push_back({{"system", e.name},
+                         {"seconds", e.seconds},
+                         {"calls", e.calls},
+                         {"share", e.seconds / seconds},
+                         {"ns_per_particle_step", 1e9 * e.seconds / particle_steps}});
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    out = {{"mode", "box"},
+           {"particles", n},
+           {"threads", o.threads},
+           {"steps", steps},
+           {"settle_steps", std::max<std::uint64_t>(1, o.settle)},
+           {"side_m", box.side},
+           {"per_row", box.per_row},
+           {"fill_height_m", fill_height(sim.world())},
+           {"lattice_spacing_radii", o.spacing},
+           {"lattice_jitter_radii", o.jitter},
+           {"seconds", seconds},
+           {"ns_per_particle_step", 1e9 * seconds / particle_steps},
+           {"setup_seconds", setup_s},
+           {"settle_seconds", settle_s},
+           // touching pair partners and touching walls per particle, before and after the
+           // timed steps (a pair counts at both of its particles)
+           {"pair_contacts_per_particle", c1.pair},
+           {"wall_contacts_per_particle", c1.wall},
+           {"contacts_per_particle", c1.pair + c1.wall},
+           {"pair_contacts_per_particle_start", c0.pair},
+           {"wall_contacts_per_particle_start", c0.wall},
+           {"touching_pairs", list.touching_entries / 2},
+           {"neighbour_pairs", list.pairs()},
+           {"neighbour_rebuilds", list.builds - builds0},
+           {"neighbour_rebuilds_total", list.builds},
+           {"mean_speed_m_s", n ? speed / double(n) : 0.0},
+           {"max_rss_mib", double(usage.ru_maxrss) / 1024.0},
+           {"profile", systems}};
+  });
+  fmt::print("{}\n", out.dump());
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -77,9 +272,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> extra; // --set overrides for the timed runs
   bool bend = true, box = true, reuse_fill = false;
   int rounds_bend = 7, rounds_box = 3; // the bend's rounds are short (~1 s): take more
+  BoxOptions single;                   // --box N: one size, one thread count
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--steps-bend" && a + 1 < argc)
+    if (arg == "--box" && a + 1 < argc)
+      single.particles = std::stoull(argv[++a]);
+    else if (arg == "--threads" && a + 1 < argc)
+      single.threads = std::max(1, std::stoi(argv[++a]));
+    else if (arg == "--steps" && a + 1 < argc)
+      single.steps = std::stoull(argv[++a]);
+    else if (arg == "--settle" && a + 1 < argc)
+      single.settle = std::stoull(argv[++a]);
+    else if (arg == "--spacing" && a + 1 < argc)
+      single.spacing = std::stod(argv[++a]);
+    else if (arg == "--jitter" && a + 1 < argc)
+      single.jitter = std::stod(argv[++a]);
+    else if (arg == "--steps-bend" && a + 1 < argc)
       steps_bend = std::stoull(argv[++a]);
     else if (arg == "--steps-box" && a + 1 < argc)
       steps_box = std::stoull(argv[++a]);
@@ -98,8 +306,19 @@ int main(int argc, char** argv) {
     else {
       fmt::print(stderr,
                  "usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] "
-                 "[--skip-bend] [--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n");
+                 "[--skip-bend] [--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n"
+                 "       bench_dem --box N [--threads T] [--steps S] [--settle S0] "
+                 "[--spacing X] [--jitter J] [--graph] [--set key=value]...\n");
       return 2;
+    }
+  }
+  if (single.particles > 0) {
+    single.set = extra;
+    try {
+      return run_box(single);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "bench_dem: {}\n", e.what());
+      return 1;
     }
   }
   const std::string src = ELBOW_SOURCE_DIR;
