@@ -93,3 +93,9 @@ endforeach()
 add_test(NAME bench_harness_quick
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/harness.py --quick
                  --elbow $<TARGET_FILE:elbow> --out ${CMAKE_BINARY_DIR}/harness_quick)
+# The growth study end to end (bench/growth.py --quick: 1e3 and 1e4 particles and the
+# default gas grid, a few steps each, no timings asserted; ~15 s on 2 cores).
+add_test(NAME bench_growth_quick
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/growth.py --quick
+                 --bench-dem $<TARGET_FILE:bench_dem> --bench-gas $<TARGET_FILE:bench_gas>
+                 --out ${CMAKE_BINARY_DIR}/growth_quick)
