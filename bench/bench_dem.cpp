@@ -146,6 +146,12 @@ std::string write_box_scene(const std::filesystem::path& dir, const BoxOptions& 
   return path;
 }
 
+double broadphase_seconds(const Profiler& profiler) {
+  for (const ProfileEntry& e : profiler.entries())
+    if (e.name == "broadphase") return e.seconds;
+  return 0.0;
+}
+
 // Highest particle top, m.
 double fill_height(const World& world) {
   const ParticleState& s = world.get<ParticleState>();
@@ -232,6 +238,20 @@ int run_box(const BoxOptions& o) {
                          {"ns_per_particle_step", 1e9 * e.seconds / particle_steps}});
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
+    const double rss_timed = double(usage.ru_maxrss) / 1024.0;
+    const std::uint64_t builds1 = list.builds, touching = list.touching_entries / 2,
+                        listed = list.pairs();
+    // One neighbour-list rebuild after the timing, for the peak memory: a packing at rest
+    // rebuilds rarely (the timed steps may have none), and a rebuild holds a copy of the
+    // contact history besides both lists. Moving particle 0's reference position past its
+    // allowance triggers it, as a moving particle would.
+    NeighbourList& mutable_list = sim.world().get<NeighbourList>();
+    mutable_list.reference_position.x[0] += 1.0;
+    const double broadphase_before = broadphase_seconds(sim.profiler());
+    if (!sim.advance(1, sequential_stages)) throw std::runtime_error("the simulation stopped");
+    const double rebuild_s = broadphase_seconds(sim.profiler()) - broadphase_before;
+    if (list.builds != builds1 + 1) throw std::runtime_error("the forced rebuild did not happen");
+    getrusage(RUSAGE_SELF, &usage);
     out = {{"mode", "box"},
            {"particles", n},
            {"threads", o.threads},
@@ -253,11 +273,14 @@ int run_box(const BoxOptions& o) {
            {"contacts_per_particle", c1.pair + c1.wall},
            {"pair_contacts_per_particle_start", c0.pair},
            {"wall_contacts_per_particle_start", c0.wall},
-           {"touching_pairs", list.touching_entries / 2},
-           {"neighbour_pairs", list.pairs()},
-           {"neighbour_rebuilds", list.builds - builds0},
-           {"neighbour_rebuilds_total", list.builds},
+           {"touching_pairs", touching},
+           {"neighbour_pairs", listed},
+           {"neighbour_rebuilds", builds1 - builds0}, // in the timed steps
+           {"neighbour_rebuilds_total", builds1},     // from the start, the first build included
            {"mean_speed_m_s", n ? speed / double(n) : 0.0},
+           // broadphase time of the forced rebuild
+           {"rebuild_ns_per_particle", 1e9 * rebuild_s / double(n)},
+           {"max_rss_mib_timed", rss_timed},
            {"max_rss_mib", double(usage.ru_maxrss) / 1024.0},
            {"profile", systems}};
   });
