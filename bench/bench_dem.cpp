@@ -146,6 +146,13 @@ std::string write_box_scene(const std::filesystem::path& dir, const BoxOptions& 
   return path;
 }
 
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double broadphase_seconds(const Profiler& profiler) {
   for (const ProfileEntry& e : profiler.entries())
     if (e.name == "broadphase") return e.seconds;
@@ -210,12 +217,14 @@ int run_box(const BoxOptions& o) {
     const std::uint64_t builds0 = list.builds;
     const std::vector<ProfileEntry> before = sim.profiler().entries();
     double particle_steps = 0;
+    const double cpu0 = process_cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < steps; ++k) {
       particle_steps += double(sim.world().get<ParticleState>().size());
       if (!sim.advance(1, sequential_stages)) throw std::runtime_error("the simulation stopped");
     }
     const double seconds = seconds_since(t0);
+    const double cpu = process_cpu_seconds() - cpu0;
     const ContactCounts c1 = contact_counts(sim.world());
     double speed = 0;
     const Vec3Array& v = sim.world().get<ParticleState>().velocity;
@@ -264,6 +273,9 @@ int run_box(const BoxOptions& o) {
            {"lattice_jitter_radii", o.jitter},
            {"seconds", seconds},
            {"ns_per_particle_step", 1e9 * seconds / particle_steps},
+           // process CPU time / wall time of the timed steps: the cores the run really had
+           // on a shared machine
+           {"cores_used", cpu / seconds},
            {"setup_seconds", setup_s},
            {"settle_seconds", settle_s},
            // touching pair partners and touching walls per particle, before and after the

@@ -130,8 +130,9 @@ def main():
                 if r["kind"] == "dem" else f"gas x{r['size']:g} cells, 1 and 2 threads, {r['steps']} steps")
         print(f"[{k + 1}/{len(runs)}] {what}, round {r['round'] + 1}{eta}", flush=True)
         t0 = time.time()
+        load = os.getloadavg()[0]
         rc, res, text, rss = run_json(r["cmd"])
-        r.update(exit_code=rc, result=res, peak_mib=rss, wall_s=time.time() - t0)
+        r.update(exit_code=rc, result=res, peak_mib=rss, wall_s=time.time() - t0, load_before=load)
         done_weight += r["weight"]
         if rc != 0 or res is None:
             tail = text.strip().splitlines()[-1] if text.strip() else ""
@@ -139,12 +140,13 @@ def main():
             print(f"  FAILED (exit {rc}): {tail}", flush=True)
         elif r["kind"] == "dem":
             print(f"  {res['ns_per_particle_step']:.1f} ns/particle-step, {res['contacts_per_particle']:.2f} "
-                  f"contacts/particle, {res['neighbour_rebuilds']} rebuilds, peak {rss:.0f} MiB "
-                  f"({r['wall_s']:.1f} s)", flush=True)
+                  f"contacts/particle, {res['neighbour_rebuilds']} rebuilds, {res['cores_used']:.2f} cores, "
+                  f"peak {rss:.0f} MiB ({r['wall_s']:.1f} s, load before {load:.1f})", flush=True)
         else:
             print(f"  {res['fluid_cells']:,} cells: {res['us_per_cell_step_1']:.3f} / {res['us_per_cell_step_2']:.3f} "
-                  f"µs/cell-step (1 / 2 threads), {res['poisson_iterations_per_step']:.2f} Poisson it/step, "
-                  f"peak {rss:.0f} MiB ({r['wall_s']:.1f} s)", flush=True)
+                  f"µs/cell-step (1 / 2 threads, {res['threads_1']['cores_used']:.2f} / "
+                  f"{res['threads_2']['cores_used']:.2f} cores), {res['poisson_iterations_per_step']:.2f} "
+                  f"Poisson it/step, peak {rss:.0f} MiB ({r['wall_s']:.1f} s, load before {load:.1f})", flush=True)
     study_s = time.time() - t_start
     load_after = os.getloadavg()
 
@@ -169,6 +171,7 @@ def main():
             row[f"seconds_{t}"] = res.get("seconds", nan)
             row[f"peak_mib_{t}"] = mem
             row[f"rebuilds_{t}"] = res.get("neighbour_rebuilds", nan)
+            row[f"cores_used_{t}"] = res.get("cores_used", nan)
         res = one or {}
         row.update(speedup_2_threads=row["seconds_1"] / row["seconds_2"],
                    pair_contacts_per_particle=res.get("pair_contacts_per_particle", nan),
@@ -178,6 +181,8 @@ def main():
                    + res.get("wall_contacts_per_particle_start", nan),
                    neighbour_pairs_per_particle=res.get("neighbour_pairs", nan) / n,
                    mean_speed_m_s=res.get("mean_speed_m_s", nan),
+                   rebuild_ns_per_particle=res.get("rebuild_ns_per_particle", nan),
+                   peak_mib_timed_1=res.get("max_rss_mib_timed", nan),
                    side_m=res.get("side_m", nan),
                    top_systems_1="; ".join(f"{e['system']} {100 * e['share']:.0f}%"
                                            for e in res.get("profile", [])[:4]))
@@ -195,6 +200,8 @@ def main():
                              poisson_iterations_per_step=res.get("poisson_iterations_per_step", nan),
                              convective_passes_per_step=t1.get("convective_passes_per_step", nan),
                              max_cfl=t1.get("max_cfl", nan), peak_mib=mem,
+                             cores_used_1=t1.get("cores_used", nan),
+                             cores_used_2=res.get("threads_2", {}).get("cores_used", nan),
                              bitwise_identical=res.get("bitwise_identical", False),
                              top_systems_1="; ".join(f"{e['system']} {100 * e['share']:.0f}%"
                                                      for e in t1.get("profile", [])[:4])))
@@ -249,21 +256,27 @@ def main():
           "side walls overlap at step 0, about as much as the weight of the column presses them), S0 "
           "untimed settling steps, then S timed steps. Contacts per particle: touching pair partners "
           "(a pair counts at both of its particles) plus touching walls, at the end of the timed "
-          "steps; listed pairs: the neighbour list. The 1- and 2-thread results are the same "
-          "simulation (the engine is bitwise independent of the thread count).", "",
+          "steps; listed pairs: the neighbour list. Rebuilds: of the neighbour list in the timed "
+          "steps; after them one rebuild is forced (untimed) so that the peak memory includes one "
+          "(a rebuild copies the contact history), its cost in the rebuild column. Cores used: "
+          "process CPU time / wall time of the timed steps (below 2 on 2 threads: the machine's "
+          "other load took a core). The 1- and 2-thread results are the same simulation (the "
+          "engine is bitwise independent of the thread count).", "",
           "| particles | side [m] | steps (settle) | rounds | ns/particle-step 1 thread | 2 threads | "
-          "2-thread speedup | peak MiB 1 / 2 threads | contacts/particle (pair + wall) | "
-          "listed pairs/particle | rebuilds 1 / 2 | mean speed [m/s] |",
-          "|" + "---|" * 12]
+          "2-thread speedup | cores used 1 / 2 threads | peak MiB 1 / 2 threads | contacts/particle "
+          "(pair + wall) | listed pairs/particle | rebuilds 1 / 2 | rebuild [µs/particle] | "
+          "mean speed [m/s] |",
+          "|" + "---|" * 14]
     for r in dem_rows:
         md.append(f"| {r['size']:,} | {fmt_num(r['side_m'], '.3f')} | {r['steps']} ({r['settle_steps']}) | "
                   f"{r['rounds']} | {fmt_num(r['ns_per_particle_step_1'], '.1f')} | "
                   f"{fmt_num(r['ns_per_particle_step_2'], '.1f')} | {fmt_num(r['speedup_2_threads'], '.2f')}x | "
+                  f"{fmt_num(r['cores_used_1'], '.2f')} / {fmt_num(r['cores_used_2'], '.2f')} | "
                   f"{fmt_num(r['peak_mib_1'], '.0f')} / {fmt_num(r['peak_mib_2'], '.0f')} | "
                   f"{fmt_num(r['contacts_per_particle'], '.2f')} ({fmt_num(r['pair_contacts_per_particle'], '.2f')}"
                   f" + {fmt_num(r['wall_contacts_per_particle'], '.3f')}) | "
                   f"{fmt_num(r['neighbour_pairs_per_particle'], '.2f')} | {r['rebuilds_1']} / {r['rebuilds_2']} | "
-                  f"{fmt_num(r['mean_speed_m_s'], '.2g')} |")
+                  f"{fmt_num(r['rebuild_ns_per_particle'] / 1e3, '.2f')} | {fmt_num(r['mean_speed_m_s'], '.2g')} |")
     md += ["", "Particle loops over fewer than 8,192 particles run serially (`dem.serial_below`, "
            "bench/README.md): at 1,000 particles the 2-thread run does the same serial work, so its "
            "speedup is ~1 by design."]
@@ -289,12 +302,14 @@ def main():
            "then the timed steps at 1 and 2 threads from the same state (bitwise identical). Peak "
            "memory includes one copy of the gas state (both thread counts start from it).", "",
            "| factor | fluid cells | cell [mm] | steps (warm-up) | µs/cell-step 1 thread | 2 threads | "
-           "2-thread speedup | Poisson it/step | sweeps/step | max CFL | peak MiB | top systems (1 thread) |",
-           "|" + "---|" * 12]
+           "2-thread speedup | cores used 1 / 2 | Poisson it/step | sweeps/step | max CFL | peak MiB | "
+           "top systems (1 thread) |",
+           "|" + "---|" * 13]
     for r in gas_rows:
         md.append(f"| {r['size']:g} | {fmt_num(r['fluid_cells'], ',')} | {fmt_num(1e3 * r['cell_size_m'], '.2f')} | "
                   f"{r['steps']} ({r['settle_steps']}) | {fmt_num(r['us_per_cell_step_1'], '.3f')} | "
                   f"{fmt_num(r['us_per_cell_step_2'], '.3f')} | {fmt_num(r['speedup_2_threads'], '.2f')}x | "
+                  f"{fmt_num(r['cores_used_1'], '.2f')} / {fmt_num(r['cores_used_2'], '.2f')} | "
                   f"{fmt_num(r['poisson_iterations_per_step'], '.2f')} | "
                   f"{fmt_num(r['convective_passes_per_step'], '.1f')} | {fmt_num(r['max_cfl'], '.2f')} | "
                   f"{fmt_num(r['peak_mib'], '.0f')} | {r['top_systems_1']} |")
