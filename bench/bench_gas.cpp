@@ -36,7 +36,7 @@ namespace {
 
 struct Totals {
   double cpu = 0, wall = 0; // process CPU time (all threads) and wall time, s
-  long iterations = 0, passes = 0;
+  long iterations = 0, passes = 0, diffusive = 0;
   double max_cfl = 0, worst_mass = 0, worst_residual = 0;
   int max_passes = 0;
   std::vector<ProfileEntry> systems; // per-system time of these steps
@@ -53,6 +53,7 @@ Totals run(GasRig& rig, int steps, bool graph) {
     t.max_cfl = std::max(t.max_cfl, r.max_cfl);
     t.max_passes = std::max(t.max_passes, r.convective_passes);
     t.passes += r.convective_passes;
+    t.diffusive += r.diffusive_substeps;
     t.worst_mass = std::max(t.worst_mass, std::abs(r.outlet_flux - r.inlet_flux) / r.inlet_flux);
     t.worst_residual = std::max(t.worst_residual, r.poisson_residual);
   }
@@ -109,6 +110,7 @@ nlohmann::json to_json(const Totals& t, int steps, std::size_t cells) {
           {"cores_used", t.cpu / t.wall},
           {"poisson_iterations_per_step", double(t.iterations) / steps},
           {"convective_passes_per_step", double(t.passes) / steps},
+          {"diffusive_substeps_per_step", double(t.diffusive) / steps},
           {"max_cfl", t.max_cfl},
           {"worst_mass_imbalance", t.worst_mass},
           {"profile", systems}};

@@ -63,10 +63,10 @@ def finite(*values):
     return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
 
 
-def plot_finite(ax, xs, ys, label):
+def plot_finite(ax, xs, ys, label, style="-", color=None):
     """Plots the finite points (a failed run leaves a nan) on a log x axis."""
     pts = [(x, y) for x, y in zip(xs, ys) if finite(x, y) and x > 0]
-    ax.plot([x for x, _ in pts], [y for _, y in pts], "o-", label=label)
+    ax.plot([x for x, _ in pts], [y for _, y in pts], "o" + style, label=label, color=color)
     if pts:
         ax.set_xscale("log")
 
@@ -93,11 +93,14 @@ def main():
     # start's transient (the contacts per particle hold from step 0).
     if a.quick:
         dem_sizes = [(1000, 400, 50), (10000, 40, 50)]
-        gas_factors = [(1.0, 5, 20)]  # (factor, timed steps, warm-up steps)
+        gas_factors = [(1.0, False, 5, 20)]  # (factor, constant CFL, timed steps, warm-up steps)
     else:
         dem_sizes = [(1000, 100000, 300), (10000, 10000, 300), (100000, 1000, 300),
                      (1000000, 150, 300)]
-        gas_factors = [(1.0, 100, 300), (2.0, 60, 300), (4.0, 40, 300)]
+        # dt = 5e-4 s at every size (the scene's step), and at constant CFL (dt ~ cell size,
+        # warm-up over the same 0.15 s: 1.5 flow-throughs of the 1.6 m pipe at 16 m/s)
+        gas_factors = [(1.0, False, 100, 300), (2.0, False, 60, 300), (4.0, False, 40, 300),
+                       (2.0, True, 60, 378), (4.0, True, 40, 476)]
 
     def rounds_for(n):
         return a.rounds or (1 if a.quick or n > 100000 else 2)
@@ -110,11 +113,12 @@ def main():
                                  cmd=[a.bench_dem, "--box", str(n), "--threads", str(threads),
                                       "--steps", str(steps), "--settle", str(settle)],
                                  weight=n * (steps + settle + 50) + 2e6))  # ~particle-steps, set-up included
-    for f, steps, warmup in gas_factors:
+    for f, cfl, steps, warmup in gas_factors:
         for r in range(a.rounds or 1):
             cells = 32844 * f
-            runs.append(dict(kind="gas", size=f, threads=0, round=r, steps=steps, settle=warmup,
-                             cmd=[a.bench_gas, "--cells-factor", f"{f:g}", str(steps), str(warmup)],
+            runs.append(dict(kind="gas", size=f, threads=0, variant=cfl, round=r, steps=steps, settle=warmup,
+                             cmd=[a.bench_gas, "--cells-factor", f"{f:g}"] + (["--constant-cfl"] if cfl else [])
+                             + [str(steps), str(warmup)],
                              # in particle-steps: a cell-step costs ~3 (1 thread), ~2 (2 threads)
                              weight=cells * (2 * warmup + 5 * steps) + 2e6))
 
@@ -127,7 +131,8 @@ def main():
         elapsed = time.time() - t_start
         eta = f", ETA {elapsed / done_weight * (total_weight - done_weight):.0f} s" if done_weight else ""
         what = (f"dense box {r['size']:,} particles, {r['threads']} thread(s), {r['steps']} steps"
-                if r["kind"] == "dem" else f"gas x{r['size']:g} cells, 1 and 2 threads, {r['steps']} steps")
+                if r["kind"] == "dem" else f"gas x{r['size']:g} cells{', constant CFL' if r['variant'] else ''}, "
+                f"1 and 2 threads, {r['steps']} steps")
         print(f"[{k + 1}/{len(runs)}] {what}, round {r['round'] + 1}{eta}", flush=True)
         t0 = time.time()
         load = os.getloadavg()[0]
@@ -151,9 +156,9 @@ def main():
     load_after = os.getloadavg()
 
     # Best round of each configuration; peak memory: the largest of its rounds.
-    def best(kind, size, threads):
+    def best(kind, size, threads, variant=None):
         ok = [r for r in runs if r["kind"] == kind and r["size"] == size and r["threads"] == threads
-              and r["result"] is not None and r["exit_code"] == 0]
+              and r.get("variant") == variant and r["result"] is not None and r["exit_code"] == 0]
         if not ok:
             return None, float("nan")
         key = (lambda r: r["result"]["seconds"]) if kind == "dem" else (lambda r: r["result"]["threads_1"]["seconds"])
@@ -188,17 +193,20 @@ def main():
                                            for e in res.get("profile", [])[:4]))
         dem_rows.append(row)
     gas_rows = []
-    for f, steps, warmup in gas_factors:
-        res, mem = best("gas", f, 0)
+    for f, cfl, steps, warmup in gas_factors:
+        res, mem = best("gas", f, 0, cfl)
         res = res or {}
         t1 = res.get("threads_1", {})
-        gas_rows.append(dict(kind="gas", size=f, steps=steps, settle_steps=warmup, rounds=a.rounds or 1,
+        gas_rows.append(dict(kind="gas", size=f, constant_cfl=cfl, steps=steps, settle_steps=warmup,
+                             rounds=a.rounds or 1, dt_s=res.get("dt_s", nan),
                              fluid_cells=res.get("fluid_cells", nan), cell_size_m=res.get("cell_size_m", nan),
                              us_per_cell_step_1=res.get("us_per_cell_step_1", nan),
                              us_per_cell_step_2=res.get("us_per_cell_step_2", nan),
                              speedup_2_threads=res.get("speedup_2_threads", nan),
                              poisson_iterations_per_step=res.get("poisson_iterations_per_step", nan),
                              convective_passes_per_step=t1.get("convective_passes_per_step", nan),
+                             diffusive_substeps_per_step=t1.get("diffusive_substeps_per_step", nan),
+                             warmup_poisson_iterations_per_step=res.get("warmup_poisson_iterations_per_step", nan),
                              max_cfl=t1.get("max_cfl", nan), peak_mib=mem,
                              cores_used_1=t1.get("cores_used", nan),
                              cores_used_2=res.get("threads_2", {}).get("cores_used", nan),
@@ -296,23 +304,40 @@ def main():
     md += ["", "![DEM cost against size](growth_dem.png)", "",
            "![DEM per-system cost against size](growth_dem_systems.png)", "",
            "## Gas: H-V bend", "",
-           "`bench_gas --cells-factor F steps warm-up`: the default H-V bend grid with the cell "
-           "size scaled by F^(-1/3) (5 mm at F = 1), 16 m/s, dt = 5e-4 s at every size (so the "
-           "convective CFL, and the 1D sweeps per step, grow with F^(1/3)); warm-up at 2 threads, "
-           "then the timed steps at 1 and 2 threads from the same state (bitwise identical). Peak "
-           "memory includes one copy of the gas state (both thread counts start from it).", "",
-           "| factor | fluid cells | cell [mm] | steps (warm-up) | µs/cell-step 1 thread | 2 threads | "
-           "2-thread speedup | cores used 1 / 2 | Poisson it/step | sweeps/step | max CFL | peak MiB | "
-           "top systems (1 thread) |",
-           "|" + "---|" * 13]
+           "`bench_gas --cells-factor F [--constant-cfl] steps warm-up`: the default H-V bend grid with "
+           "the cell size scaled by F^(-1/3) (5 mm at F = 1), 16 m/s. dt = 5e-4 s at every size (the "
+           "scene's step: the convective CFL grows with F^(1/3) and the explicit diffusion limit with "
+           "F^(2/3), so the sub-steps per step grow), or at constant CFL (dt scaled with the cell, "
+           "warm-up over the same simulated time). Warm-up at 2 threads, then the timed steps at 1 "
+           "and 2 threads from the same state (bitwise identical). Peak memory includes one copy of "
+           "the gas state (both thread counts start from it).", "",
+           "| factor | dt [s] | fluid cells | cell [mm] | steps (warm-up) | µs/cell-step 1 thread | 2 threads | "
+           "2-thread speedup | cores used 1 / 2 | Poisson it/step (warm-up) | convective sweeps/step | "
+           "diffusive sub-steps/step | max CFL | peak MiB |",
+           "|" + "---|" * 14]
     for r in gas_rows:
-        md.append(f"| {r['size']:g} | {fmt_num(r['fluid_cells'], ',')} | {fmt_num(1e3 * r['cell_size_m'], '.2f')} | "
+        md.append(f"| {r['size']:g} | {fmt_num(r['dt_s'], '.3g')}{' (constant CFL)' if r['constant_cfl'] else ''} | "
+                  f"{fmt_num(r['fluid_cells'], ',')} | {fmt_num(1e3 * r['cell_size_m'], '.2f')} | "
                   f"{r['steps']} ({r['settle_steps']}) | {fmt_num(r['us_per_cell_step_1'], '.3f')} | "
                   f"{fmt_num(r['us_per_cell_step_2'], '.3f')} | {fmt_num(r['speedup_2_threads'], '.2f')}x | "
                   f"{fmt_num(r['cores_used_1'], '.2f')} / {fmt_num(r['cores_used_2'], '.2f')} | "
-                  f"{fmt_num(r['poisson_iterations_per_step'], '.2f')} | "
-                  f"{fmt_num(r['convective_passes_per_step'], '.1f')} | {fmt_num(r['max_cfl'], '.2f')} | "
-                  f"{fmt_num(r['peak_mib'], '.0f')} | {r['top_systems_1']} |")
+                  f"{fmt_num(r['poisson_iterations_per_step'], '.2f')} "
+                  f"({fmt_num(r['warmup_poisson_iterations_per_step'], '.2f')}) | "
+                  f"{fmt_num(r['convective_passes_per_step'], '.1f')} | "
+                  f"{fmt_num(r['diffusive_substeps_per_step'], '.1f')} | {fmt_num(r['max_cfl'], '.2f')} | "
+                  f"{fmt_num(r['peak_mib'], '.0f')} |")
+    gas_profiles = []
+    for f, cfl, _, _ in gas_factors:
+        res, _ = best("gas", f, 0, cfl)
+        gas_profiles.append({e["system"]: e for e in (res or {}).get("threads_1", {}).get("profile", [])})
+    gas_systems = sorted({s for p in gas_profiles for s in p},
+                         key=lambda s: -max(p[s]["us_per_cell_step"] if s in p else 0.0 for p in gas_profiles))
+    md += ["", "Per-system cost, 1 thread, µs per cell-step (share of the timed wall time):", "",
+           "| system | " + " | ".join(f"x{f:g}{' CFL' if cfl else ''}" for f, cfl, _, _ in gas_factors) + " |",
+           "|---|" + "---|" * len(gas_factors)]
+    for s in gas_systems:
+        md.append(f"| {s} | " + " | ".join(f"{p[s]['us_per_cell_step']:.3f} ({100 * p[s]['share']:.0f} %)"
+                                          if s in p else "–" for p in gas_profiles) + " |")
     md += ["", "![gas cost against size](growth_gas.png)", ""]
     open(os.path.join(out, "report.md"), "w").write("\n".join(md))
 
@@ -345,9 +370,14 @@ def main():
     fig.tight_layout()
     fig.savefig(os.path.join(out, "growth_dem_systems.png"), dpi=110)
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
-    cs = [r["fluid_cells"] for r in gas_rows]
-    for t in (1, 2):
-        plot_finite(ax, cs, [r[f"us_per_cell_step_{t}"] for r in gas_rows], f"{t} thread{'s' if t > 1 else ''}")
+    for cfl in (False, True):
+        rows = [r for r in gas_rows if r["constant_cfl"] == cfl or r["size"] == 1.0]  # x1: the same run
+        if not any(r["constant_cfl"] == cfl for r in rows):
+            continue
+        for t in (1, 2):
+            plot_finite(ax, [r["fluid_cells"] for r in rows], [r[f"us_per_cell_step_{t}"] for r in rows],
+                        f"{t} thread{'s' if t > 1 else ''}{', constant CFL' if cfl else ', dt 5e-4 s'}",
+                        style=("--" if cfl else "-"), color=f"C{t - 1}")
     ax.set_ylim(bottom=0)
     ax.set_xlabel("fluid cells")
     ax.set_ylabel("µs per cell-step")
