@@ -249,13 +249,16 @@ def main():
     systems = sorted({s for p in profiles.values() for s in p},
                      key=lambda s: -max(p.get(s, 0.0) for p in profiles.values()))
 
+    loads = [r["load_before"] for r in runs] or [nan]
     any_dem = next((r["result"] for r in runs if r["kind"] == "dem" and r["result"]), {})
     lattice = (any_dem.get("lattice_spacing_radii", nan), any_dem.get("lattice_jitter_radii", nan))
     md = ["# Growth study: cost against problem size", "",
           f"`/usr/bin/python3 bench/growth.py{' --quick' if a.quick else ''}` at commit {commit} on "
           f"{os.cpu_count()} cores, {study_s:.0f} s. Load average before {load_before[0]:.2f}, after "
-          f"{load_after[0]:.2f} (1 min). Each (size, threads) is its own process; peak memory is its "
-          "ru_maxrss. Best of the rounds shown; 1- and 2-thread runs alternate.", "",
+          f"{load_after[0]:.2f} (1 min), before each run {min(loads):.2f}–{max(loads):.2f}: the machine is "
+          "shared, and a load above ~0.5 before a run means another process held a core. Each (size, "
+          "threads) is its own process; peak memory is its ru_maxrss. Best of the rounds shown; 1- and "
+          "2-thread runs alternate.", "",
           "## DEM: dense box", "",
           "`bench_dem --box N --threads T --steps S --settle S0`: N particles of radius 1.5 mm "
           "(G = 1e7 Pa, dt = 5e-6 s) in a closed box about 0.1 m (N / 20,000)^(1/3) wide (rows of "
