@@ -88,15 +88,16 @@ def main():
     out = a.out or os.path.join(ROOT, "bench", "results", "growth_quick" if a.quick else "growth")
     os.makedirs(out, exist_ok=True)
 
-    # (particles, timed steps, untimed settling steps): ~1e8 timed particle-steps per run
-    # (~10 s), 1.5e8 at 1e6; the same 300 settling steps (1.5 ms) at every size, past the
-    # start's transient (the contacts per particle hold from step 0).
+    # (particles, timed steps, untimed settling steps): 1e8 timed particle-steps per run
+    # (15-30 s); the same 100 settling steps (0.5 ms) at every size, past the start's
+    # transient (the contacts per particle hold from step 0; at 1e6 each settling step costs
+    # a timed one).
     if a.quick:
         dem_sizes = [(1000, 400, 50), (10000, 40, 50)]
         gas_factors = [(1.0, False, 5, 20)]  # (factor, constant CFL, timed steps, warm-up steps)
     else:
-        dem_sizes = [(1000, 100000, 300), (10000, 10000, 300), (100000, 1000, 300),
-                     (1000000, 150, 300)]
+        dem_sizes = [(1000, 100000, 100), (10000, 10000, 100), (100000, 1000, 100),
+                     (1000000, 100, 100)]
         # dt = 5e-4 s at every size (the scene's step), and at constant CFL (dt ~ cell size,
         # warm-up over the same 0.15 s: 1.5 flow-throughs of the 1.6 m pipe at 16 m/s)
         gas_factors = [(1.0, False, 100, 300), (2.0, False, 60, 300), (4.0, False, 40, 300),
@@ -112,7 +113,9 @@ def main():
                 runs.append(dict(kind="dem", size=n, threads=threads, round=r, steps=steps, settle=settle,
                                  cmd=[a.bench_dem, "--box", str(n), "--threads", str(threads),
                                       "--steps", str(steps), "--settle", str(settle)],
-                                 weight=n * (steps + settle + 50) + 2e6))  # ~particle-steps, set-up included
+                                 # ~particle-steps at 1e3, set-up included (out of cache
+                                 # from 1e5 on: ~1.6x)
+                                 weight=n * (steps + settle + 50) * (1.6 if n >= 100000 else 1.0) + 2e6))
     for f, cfl, steps, warmup in gas_factors:
         for r in range(a.rounds or 1):
             cells = 32844 * f
