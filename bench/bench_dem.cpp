@@ -10,12 +10,12 @@
 // Single-size mode (bench/growth.py): a dense box of N particles at T threads, one JSON
 // line on stdout.
 //   bench_dem --box N [--threads T] [--steps S] [--settle S0] [--spacing X] [--jitter J]
-//             [--graph] [--set key=value]...
+//             [--order morton|lattice] [--graph] [--set key=value]...
 // The box side scales as 0.1 m (N / 20,000)^(1/3) (lid at twice the side), so every size
 // has the same packing and fill height relative to the box. The lattice starts compressed
 // (spacing X = 1.999 R, jitter J = 0.0004 R: every axis neighbour and the side walls
-// overlap by ~1e-3 R, about what the weight of the column gives), S0 steps settle untimed,
-// then S steps are timed.
+// overlap by ~1e-3 R, about what the weight of the column gives), stored in the engine's
+// Z-order (what a long run has), S0 steps settle untimed, then S steps are timed.
 #include "engine/simulation.hpp"
 #include "engine/snapshot_writer.hpp"
 #include <chrono>
@@ -98,6 +98,9 @@ struct BoxOptions {
   std::uint64_t steps = 0;  // 0: ~1e8 particle-steps
   std::uint64_t settle = 0; // untimed steps before the timing (at least the first step)
   double spacing = 1.999, jitter = 0.0004; // lattice, in radii
+  // Storage order of the particles: "morton" is the engine's reorder (a long run's order;
+  // the first reorder comes at step dem.reorder_interval = 2,000), "lattice" row by row.
+  std::string order = "morton";
   std::vector<std::string> set;
 };
 
@@ -126,8 +129,8 @@ std::string write_box_scene(const std::filesystem::path& dir, const BoxOptions& 
   const std::string csv = (dir / "particles.csv").string();
   const std::string cmd = fmt::format(
       "/usr/bin/python3 '{}/bench/make_dense_box.py' '{}' {} --side {:.17g} --spacing {:.17g} "
-      "--jitter {:.17g} --margin {:.17g} --per-row {}",
-      src, csv, o.particles, box.side, o.spacing, o.jitter, 0.5 * o.spacing, box.per_row);
+      "--jitter {:.17g} --margin {:.17g} --per-row {} --order {}",
+      src, csv, o.particles, box.side, o.spacing, o.jitter, 0.5 * o.spacing, box.per_row, o.order);
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("generator failed: " + cmd);
   toml::table scene = toml::parse_file(src + "/bench/dense_box.toml");
   toml::table& info = *scene["scene"].as_table();
@@ -271,6 +274,7 @@ int run_box(const BoxOptions& o) {
            {"fill_height_m", fill_height(sim.world())},
            {"lattice_spacing_radii", o.spacing},
            {"lattice_jitter_radii", o.jitter},
+           {"order", o.order},
            {"seconds", seconds},
            {"ns_per_particle_step", 1e9 * seconds / particle_steps},
            // process CPU time / wall time of the timed steps: the cores the run really had
@@ -322,6 +326,8 @@ int main(int argc, char** argv) {
       single.spacing = std::stod(argv[++a]);
     else if (arg == "--jitter" && a + 1 < argc)
       single.jitter = std::stod(argv[++a]);
+    else if (arg == "--order" && a + 1 < argc)
+      single.order = argv[++a];
     else if (arg == "--steps-bend" && a + 1 < argc)
       steps_bend = std::stoull(argv[++a]);
     else if (arg == "--steps-box" && a + 1 < argc)
@@ -343,7 +349,8 @@ int main(int argc, char** argv) {
                  "usage: bench_dem [--steps-bend N] [--steps-box N] [--rounds N] "
                  "[--skip-bend] [--skip-box] [--reuse-fill] [--graph] [--set key=value]...\n"
                  "       bench_dem --box N [--threads T] [--steps S] [--settle S0] "
-                 "[--spacing X] [--jitter J] [--graph] [--set key=value]...\n");
+                 "[--spacing X] [--jitter J] [--order morton|lattice] [--graph] "
+                 "[--set key=value]...\n");
       return 2;
     }
   }

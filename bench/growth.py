@@ -41,11 +41,27 @@ TARGET_MEMORY_MIB = 2048  # 1e6 particles
 TARGET_SIZES = (100000, 1000000)
 
 
+def cpu_seconds():
+    """(busy, steal) CPU seconds of the whole machine since boot, from /proc/stat."""
+    with open("/proc/stat") as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    hz = os.sysconf("SC_CLK_TCK")
+    user, nice, system, _, _, irq, softirq, steal = v[:8]
+    return (user + nice + system + irq + softirq) / hz, steal / hz
+
+
 def run_json(cmd):
-    """Runs cmd; returns (exit code, the last JSON line or None, output, peak RSS MiB)."""
+    """Runs cmd; returns (exit code, the last JSON line or None, output, peak RSS MiB, cores
+    the rest of the machine used meanwhile, cores the hypervisor stole meanwhile)."""
+    busy0, steal0 = cpu_seconds()
+    t0 = time.time()
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     text = p.stdout.read()
     _, status, usage = os.wait4(p.pid, 0)
+    wall = max(time.time() - t0, 1e-9)
+    busy1, steal1 = cpu_seconds()
+    others = max(0.0, (busy1 - busy0 - usage.ru_utime - usage.ru_stime) / wall)
+    steal = (steal1 - steal0) / wall
     p.returncode = os.waitstatus_to_exitcode(status)  # reaped here: Popen must not wait again
     p.stdout.close()
     result = None
@@ -56,7 +72,7 @@ def run_json(cmd):
             except json.JSONDecodeError:
                 pass
             break
-    return p.returncode, result, text, usage.ru_maxrss / 1024.0  # Linux: KiB
+    return p.returncode, result, text, usage.ru_maxrss / 1024.0, others, steal  # ru_maxrss: KiB
 
 
 def finite(*values):
@@ -80,36 +96,39 @@ def main():
     ap.add_argument("--quick", action="store_true", help="CI mode: small sizes, checks only")
     ap.add_argument("--out", default=None, help="results folder (default bench/results/growth[_quick])")
     ap.add_argument("--rounds", type=int, default=None,
-                    help="runs of each configuration, the fastest counts (default: 2 up to 1e5 "
-                         "particles, 1 at 1e6 and for the gas; --quick 1)")
+                    help="runs of each configuration, the fastest counts (default: 3 at 1e3 and 1e4 "
+                         "particles, 2 at 1e5 and 1e6, 1 for the gas; --quick 1)")
     ap.add_argument("--bench-dem", default=os.path.join(ROOT, "build", "bench_dem"))
     ap.add_argument("--bench-gas", default=os.path.join(ROOT, "build", "bench_gas"))
     a = ap.parse_args()
     out = a.out or os.path.join(ROOT, "bench", "results", "growth_quick" if a.quick else "growth")
     os.makedirs(out, exist_ok=True)
 
-    # (particles, timed steps, untimed settling steps): 1e8 timed particle-steps per run
-    # (15-30 s); the same 100 settling steps (0.5 ms) at every size, past the start's
+    # (particles, timed steps, untimed settling steps, rounds): 5e7-1e8 timed particle-steps
+    # per run (10-30 s); the same 100 settling steps (0.5 ms) at every size, past the start's
     # transient (the contacts per particle hold from step 0; at 1e6 each settling step costs
     # a timed one).
     if a.quick:
-        dem_sizes = [(1000, 400, 50), (10000, 40, 50)]
+        dem_sizes = [(1000, 400, 50, 1), (10000, 40, 50, 1)]
         gas_factors = [(1.0, False, 5, 20)]  # (factor, constant CFL, timed steps, warm-up steps)
     else:
-        dem_sizes = [(1000, 100000, 100), (10000, 10000, 100), (100000, 1000, 100),
-                     (1000000, 100, 100)]
+        dem_sizes = [(1000, 50000, 100, 3), (10000, 5000, 100, 3), (100000, 1000, 100, 2),
+                     (1000000, 100, 100, 2)]
         # dt = 5e-4 s at every size (the scene's step), and at constant CFL (dt ~ cell size,
         # warm-up over the same 0.15 s: 1.5 flow-throughs of the 1.6 m pipe at 16 m/s)
         gas_factors = [(1.0, False, 100, 300), (2.0, False, 60, 300), (4.0, False, 40, 300),
                        (2.0, True, 60, 378), (4.0, True, 40, 476)]
+    rounds = {n: a.rounds or r for n, _, _, r in dem_sizes}
 
-    def rounds_for(n):
-        return a.rounds or (1 if a.quick or n > 100000 else 2)
-
+    # Rounds go over all sizes in turn (the machine's speed drifts over minutes: each size
+    # gets rounds at different times), 1 and 2 threads alternating (a slow spell cannot
+    # favour one side).
     runs = []
-    for n, steps, settle in dem_sizes:
-        for r in range(rounds_for(n)):
-            for threads in (1, 2):  # alternate: a slow spell cannot favour one side
+    for r in range(max(rounds.values())):
+        for n, steps, settle, _ in dem_sizes:
+            if r >= rounds[n]:
+                continue
+            for threads in (1, 2):
                 runs.append(dict(kind="dem", size=n, threads=threads, round=r, steps=steps, settle=settle,
                                  cmd=[a.bench_dem, "--box", str(n), "--threads", str(threads),
                                       "--steps", str(steps), "--settle", str(settle)],
@@ -138,9 +157,10 @@ def main():
                 f"1 and 2 threads, {r['steps']} steps")
         print(f"[{k + 1}/{len(runs)}] {what}, round {r['round'] + 1}{eta}", flush=True)
         t0 = time.time()
-        load = os.getloadavg()[0]
-        rc, res, text, rss = run_json(r["cmd"])
-        r.update(exit_code=rc, result=res, peak_mib=rss, wall_s=time.time() - t0, load_before=load)
+        rc, res, text, rss, others, steal = run_json(r["cmd"])
+        r.update(exit_code=rc, result=res, peak_mib=rss, wall_s=time.time() - t0, other_cores=others,
+                 steal_cores=steal)
+        busy = f"others {others:.2f} cores, steal {steal:.2f}"
         done_weight += r["weight"]
         if rc != 0 or res is None:
             tail = text.strip().splitlines()[-1] if text.strip() else ""
@@ -149,12 +169,12 @@ def main():
         elif r["kind"] == "dem":
             print(f"  {res['ns_per_particle_step']:.1f} ns/particle-step, {res['contacts_per_particle']:.2f} "
                   f"contacts/particle, {res['neighbour_rebuilds']} rebuilds, {res['cores_used']:.2f} cores, "
-                  f"peak {rss:.0f} MiB ({r['wall_s']:.1f} s, load before {load:.1f})", flush=True)
+                  f"peak {rss:.0f} MiB ({r['wall_s']:.1f} s; {busy})", flush=True)
         else:
             print(f"  {res['fluid_cells']:,} cells: {res['us_per_cell_step_1']:.3f} / {res['us_per_cell_step_2']:.3f} "
                   f"µs/cell-step (1 / 2 threads, {res['threads_1']['cores_used']:.2f} / "
                   f"{res['threads_2']['cores_used']:.2f} cores), {res['poisson_iterations_per_step']:.2f} "
-                  f"Poisson it/step, peak {rss:.0f} MiB ({r['wall_s']:.1f} s, load before {load:.1f})", flush=True)
+                  f"Poisson it/step, peak {rss:.0f} MiB ({r['wall_s']:.1f} s; {busy})", flush=True)
     study_s = time.time() - t_start
     load_after = os.getloadavg()
 
@@ -169,10 +189,10 @@ def main():
 
     nan = float("nan")
     dem_rows = []
-    for n, steps, settle in dem_sizes:
+    for n, steps, settle, _ in dem_sizes:
         one, mem1 = best("dem", n, 1)
         two, mem2 = best("dem", n, 2)
-        row = dict(kind="dem", size=n, steps=steps, settle_steps=settle, rounds=rounds_for(n))
+        row = dict(kind="dem", size=n, steps=steps, settle_steps=settle, rounds=rounds[n])
         for t, res, mem in ((1, one, mem1), (2, two, mem2)):
             res = res or {}
             row[f"ns_per_particle_step_{t}"] = res.get("ns_per_particle_step", nan)
@@ -246,22 +266,25 @@ def main():
               open(os.path.join(out, "growth.json"), "w"), indent=1)
 
     profiles = {}  # (size) -> {system: ns per particle-step}, 1 thread, best round
-    for n, _, _ in dem_sizes:
+    for n, _, _, _ in dem_sizes:
         res, _ = best("dem", n, 1)
         profiles[n] = {e["system"]: e["ns_per_particle_step"] for e in (res or {}).get("profile", [])}
     systems = sorted({s for p in profiles.values() for s in p},
                      key=lambda s: -max(p.get(s, 0.0) for p in profiles.values()))
 
-    loads = [r["load_before"] for r in runs] or [nan]
+    others = [r["other_cores"] for r in runs] or [nan]
+    steals = [r["steal_cores"] for r in runs] or [nan]
     any_dem = next((r["result"] for r in runs if r["kind"] == "dem" and r["result"]), {})
     lattice = (any_dem.get("lattice_spacing_radii", nan), any_dem.get("lattice_jitter_radii", nan))
     md = ["# Growth study: cost against problem size", "",
           f"`/usr/bin/python3 bench/growth.py{' --quick' if a.quick else ''}` at commit {commit} on "
           f"{os.cpu_count()} cores, {study_s:.0f} s. Load average before {load_before[0]:.2f}, after "
-          f"{load_after[0]:.2f} (1 min), before each run {min(loads):.2f}–{max(loads):.2f}: the machine is "
-          "shared, and a load above ~0.5 before a run means another process held a core. Each (size, "
+          f"{load_after[0]:.2f} (1 min). The machine is shared: during each run the other processes "
+          f"used {min(others):.2f}–{max(others):.2f} cores (mean {sum(others) / len(others):.2f}) and "
+          f"the hypervisor stole {min(steals):.2f}–{max(steals):.2f} (/proc/stat; per run in growth.json). "
+          "Each (size, "
           "threads) is its own process; peak memory is its ru_maxrss. Best of the rounds shown; 1- and "
-          "2-thread runs alternate.", "",
+          "2-thread runs alternate; the rounds go over all sizes in turn.", "",
           "## DEM: dense box", "",
           "`bench_dem --box N --threads T --steps S --settle S0`: N particles of radius 1.5 mm "
           "(G = 1e7 Pa, dt = 5e-6 s) in a closed box about 0.1 m (N / 20,000)^(1/3) wide (rows of "
@@ -298,11 +321,11 @@ def main():
         md += ["", "| target | measured | met |", "|---|---|---|"]
         md += [f"| {t} | {v} | {'yes' if m else '**no**'} |" for t, v, m in targets]
     md += ["", "Per-system cost, 1 thread, ns per particle-step (share of the timed wall time):", "",
-           "| system | " + " | ".join(f"{n:,}" for n, _, _ in dem_sizes) + " |",
+           "| system | " + " | ".join(f"{n:,}" for n, _, _, _ in dem_sizes) + " |",
            "|---|" + "---|" * len(dem_sizes)]
     for s in systems:
         cells = []
-        for n, _, _ in dem_sizes:
+        for n, _, _, _ in dem_sizes:
             res, _ = best("dem", n, 1)
             e = next((e for e in (res or {}).get("profile", []) if e["system"] == s), None)
             cells.append(f"{e['ns_per_particle_step']:.1f} ({100 * e['share']:.0f} %)" if e else "–")
