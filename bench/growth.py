@@ -97,9 +97,11 @@ def main():
     ap.add_argument("--out", default=None, help="results folder (default bench/results/growth[_quick])")
     ap.add_argument("--rounds", type=int, default=None,
                     help="runs of each configuration, the fastest counts (default: 3 at 1e3 and 1e4 "
-                         "particles, 2 at 1e5 and 1e6, 1 for the gas; --quick 1)")
+                         "particles, 2 at 1e5 and 1e6 and for the gas; --quick 1)")
     ap.add_argument("--bench-dem", default=os.path.join(ROOT, "build", "bench_dem"))
     ap.add_argument("--bench-gas", default=os.path.join(ROOT, "build", "bench_gas"))
+    ap.add_argument("--report-only", action="store_true",
+                    help="run nothing: rewrite the report, CSV and figures from OUT/growth.json")
     a = ap.parse_args()
     out = a.out or os.path.join(ROOT, "bench", "results", "growth_quick" if a.quick else "growth")
     os.makedirs(out, exist_ok=True)
@@ -135,8 +137,9 @@ def main():
                                  # ~particle-steps at 1e3, set-up included (out of cache
                                  # from 1e5 on: ~1.6x)
                                  weight=n * (steps + settle + 50) * (1.6 if n >= 100000 else 1.0) + 2e6))
+    gas_rounds = a.rounds or (1 if a.quick else 2)
     for f, cfl, steps, warmup in gas_factors:
-        for r in range(a.rounds or 1):
+        for r in range(gas_rounds):
             cells = 32844 * f
             runs.append(dict(kind="gas", size=f, threads=0, variant=cfl, round=r, steps=steps, settle=warmup,
                              cmd=[a.bench_gas, "--cells-factor", f"{f:g}"] + (["--constant-cfl"] if cfl else [])
@@ -149,7 +152,11 @@ def main():
     total_weight = sum(r["weight"] for r in runs)
     done_weight = 0.0
     problems = []
-    for k, r in enumerate(runs):
+    earlier = None
+    if a.report_only:  # the runs of an earlier study, with the same configuration
+        earlier = json.load(open(os.path.join(out, "growth.json")))
+        runs = earlier["runs"]
+    for k, r in enumerate([] if a.report_only else runs):
         elapsed = time.time() - t_start
         eta = f", ETA {elapsed / done_weight * (total_weight - done_weight):.0f} s" if done_weight else ""
         what = (f"dense box {r['size']:,} particles, {r['threads']} thread(s), {r['steps']} steps"
@@ -177,6 +184,8 @@ def main():
                   f"Poisson it/step, peak {rss:.0f} MiB ({r['wall_s']:.1f} s; {busy})", flush=True)
     study_s = time.time() - t_start
     load_after = os.getloadavg()
+    if earlier:
+        study_s, load_before, load_after = earlier["study_seconds"], earlier["load_before"], earlier["load_after"]
 
     # Best round of each configuration; peak memory: the largest of its rounds.
     def best(kind, size, threads, variant=None):
@@ -186,6 +195,12 @@ def main():
             return None, float("nan")
         key = (lambda r: r["result"]["seconds"]) if kind == "dem" else (lambda r: r["result"]["threads_1"]["seconds"])
         return min(ok, key=key)["result"], max(r["peak_mib"] for r in ok)
+
+    def spread(kind, size, threads, value, variant=None):
+        """min-max of a figure over the rounds, as text ('' with one round)."""
+        v = [value(r["result"]) for r in runs if r["kind"] == kind and r["size"] == size and r["threads"] == threads
+             and r.get("variant") == variant and r["result"] is not None and r["exit_code"] == 0]
+        return f" ({min(v):.3g}–{max(v):.3g})" if len(v) > 1 else ""
 
     nan = float("nan")
     dem_rows = []
@@ -200,6 +215,7 @@ def main():
             row[f"peak_mib_{t}"] = mem
             row[f"rebuilds_{t}"] = res.get("neighbour_rebuilds", nan)
             row[f"cores_used_{t}"] = res.get("cores_used", nan)
+            row[f"ns_range_{t}"] = spread("dem", n, t, lambda x: x["ns_per_particle_step"])
         res = one or {}
         row.update(speedup_2_threads=row["seconds_1"] / row["seconds_2"],
                    pair_contacts_per_particle=res.get("pair_contacts_per_particle", nan),
@@ -221,7 +237,7 @@ def main():
         res = res or {}
         t1 = res.get("threads_1", {})
         gas_rows.append(dict(kind="gas", size=f, constant_cfl=cfl, steps=steps, settle_steps=warmup,
-                             rounds=a.rounds or 1, dt_s=res.get("dt_s", nan),
+                             rounds=gas_rounds, dt_s=res.get("dt_s", nan),
                              fluid_cells=res.get("fluid_cells", nan), cell_size_m=res.get("cell_size_m", nan),
                              us_per_cell_step_1=res.get("us_per_cell_step_1", nan),
                              us_per_cell_step_2=res.get("us_per_cell_step_2", nan),
@@ -233,6 +249,8 @@ def main():
                              max_cfl=t1.get("max_cfl", nan), peak_mib=mem,
                              cores_used_1=t1.get("cores_used", nan),
                              cores_used_2=res.get("threads_2", {}).get("cores_used", nan),
+                             us_range_1=spread("gas", f, 0, lambda x: x["us_per_cell_step_1"], cfl),
+                             us_range_2=spread("gas", f, 0, lambda x: x["us_per_cell_step_2"], cfl),
                              bitwise_identical=res.get("bitwise_identical", False),
                              top_systems_1="; ".join(f"{e['system']} {100 * e['share']:.0f}%"
                                                      for e in t1.get("profile", [])[:4])))
@@ -257,8 +275,8 @@ def main():
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(dem_rows + gas_rows)
-    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
-                            text=True).stdout.strip()
+    commit = earlier["commit"] if earlier else subprocess.run(
+        ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE, text=True).stdout.strip()
     json.dump(dict(quick=a.quick, commit=commit, cores=os.cpu_count(), study_seconds=study_s,
                    load_before=load_before, load_after=load_after, dem=dem_rows, gas=gas_rows,
                    targets=[dict(target=t, value=v, met=m) for t, v, m in targets],
@@ -284,7 +302,8 @@ def main():
           f"the hypervisor stole {min(steals):.2f}–{max(steals):.2f} (/proc/stat; per run in growth.json). "
           "Each (size, "
           "threads) is its own process; peak memory is its ru_maxrss. Best of the rounds shown; 1- and "
-          "2-thread runs alternate; the rounds go over all sizes in turn.", "",
+          "2-thread runs alternate; the rounds go over all sizes in turn; in brackets the range over "
+          "the rounds (this machine's speed drifts by up to ~40 % over minutes, bench/README.md).", "",
           "## DEM: dense box", "",
           "`bench_dem --box N --threads T --steps S --settle S0`: N particles of radius 1.5 mm "
           "(G = 1e7 Pa, dt = 5e-6 s) in a closed box about 0.1 m (N / 20,000)^(1/3) wide (rows of "
@@ -306,8 +325,9 @@ def main():
           "|" + "---|" * 14]
     for r in dem_rows:
         md.append(f"| {r['size']:,} | {fmt_num(r['side_m'], '.3f')} | {r['steps']} ({r['settle_steps']}) | "
-                  f"{r['rounds']} | {fmt_num(r['ns_per_particle_step_1'], '.1f')} | "
-                  f"{fmt_num(r['ns_per_particle_step_2'], '.1f')} | {fmt_num(r['speedup_2_threads'], '.2f')}x | "
+                  f"{r['rounds']} | {fmt_num(r['ns_per_particle_step_1'], '.1f')}{r['ns_range_1']} | "
+                  f"{fmt_num(r['ns_per_particle_step_2'], '.1f')}{r['ns_range_2']} | "
+                  f"{fmt_num(r['speedup_2_threads'], '.2f')}x | "
                   f"{fmt_num(r['cores_used_1'], '.2f')} / {fmt_num(r['cores_used_2'], '.2f')} | "
                   f"{fmt_num(r['peak_mib_1'], '.0f')} / {fmt_num(r['peak_mib_2'], '.0f')} | "
                   f"{fmt_num(r['contacts_per_particle'], '.2f')} ({fmt_num(r['pair_contacts_per_particle'], '.2f')}"
@@ -330,6 +350,19 @@ def main():
             e = next((e for e in (res or {}).get("profile", []) if e["system"] == s), None)
             cells.append(f"{e['ns_per_particle_step']:.1f} ({100 * e['share']:.0f} %)" if e else "–")
         md.append(f"| {s} | " + " | ".join(cells) + " |")
+    # Where the growth comes from: each system's change from the smallest to the largest size.
+    first, last = dem_rows[0], dem_rows[-1]
+    p0, p1 = profiles[first["size"]], profiles[last["size"]]
+    if p0 and p1 and finite(first["ns_per_particle_step_1"], last["ns_per_particle_step_1"]):
+        deltas = sorted(((s, p0.get(s, 0.0), p1.get(s, 0.0)) for s in systems), key=lambda t: -abs(t[2] - t[1]))
+        md += ["", f"Growth, 1 thread: {first['size']:,} → {last['size']:,} particles, "
+               f"{first['ns_per_particle_step_1']:.1f} → {last['ns_per_particle_step_1']:.1f} ns per particle-step "
+               f"(×{last['ns_per_particle_step_1'] / first['ns_per_particle_step_1']:.2f}); by system: "
+               + ", ".join(f"{s} {a:.1f} → {b:.1f} ({b - a:+.1f})" for s, a, b in deltas if abs(b - a) >= 0.5)
+               + ". pair_contact per touching pair partner (ns per particle-step / pair contacts per "
+               "particle): " + ", ".join(
+                   f"{r['size']:,}: {profiles[r['size']].get('pair_contact', nan) / r['pair_contacts_per_particle']:.1f} ns"
+                   for r in dem_rows if r["pair_contacts_per_particle"] > 0) + "."]
     md += ["", "![DEM cost against size](growth_dem.png)", "",
            "![DEM per-system cost against size](growth_dem_systems.png)", "",
            "## Gas: H-V bend", "",
@@ -347,8 +380,9 @@ def main():
     for r in gas_rows:
         md.append(f"| {r['size']:g} | {fmt_num(r['dt_s'], '.3g')}{' (constant CFL)' if r['constant_cfl'] else ''} | "
                   f"{fmt_num(r['fluid_cells'], ',')} | {fmt_num(1e3 * r['cell_size_m'], '.2f')} | "
-                  f"{r['steps']} ({r['settle_steps']}) | {fmt_num(r['us_per_cell_step_1'], '.3f')} | "
-                  f"{fmt_num(r['us_per_cell_step_2'], '.3f')} | {fmt_num(r['speedup_2_threads'], '.2f')}x | "
+                  f"{r['steps']} ({r['settle_steps']}) | {fmt_num(r['us_per_cell_step_1'], '.3f')}{r['us_range_1']} | "
+                  f"{fmt_num(r['us_per_cell_step_2'], '.3f')}{r['us_range_2']} | "
+                  f"{fmt_num(r['speedup_2_threads'], '.2f')}x | "
                   f"{fmt_num(r['cores_used_1'], '.2f')} / {fmt_num(r['cores_used_2'], '.2f')} | "
                   f"{fmt_num(r['poisson_iterations_per_step'], '.2f')} "
                   f"({fmt_num(r['warmup_poisson_iterations_per_step'], '.2f')}) | "
@@ -367,6 +401,18 @@ def main():
     for s in gas_systems:
         md.append(f"| {s} | " + " | ".join(f"{p[s]['us_per_cell_step']:.3f} ({100 * p[s]['share']:.0f} %)"
                                           if s in p else "–" for p in gas_profiles) + " |")
+    # The gas step's work per cell grows with the sub-steps and Poisson iterations a step
+    # needs; per unit of that work the cost should stay flat.
+    md += ["", "Per unit of work, 1 thread, µs per cell: gas_diffusion_sources per diffusive sub-step, "
+           "gas_convection per 1D sweep, gas_pressure_solve per Poisson iteration:", "",
+           "| factor | diffusion / sub-step | convection / sweep | pressure / iteration |", "|---|---|---|---|"]
+    for (f, cfl, _, _), r, prof in zip(gas_factors, gas_rows, gas_profiles):
+        def per(system, count):
+            e = prof.get(system)
+            return f"{e['us_per_cell_step'] / count:.4f}" if e and finite(count) and count > 0 else "–"
+        md.append(f"| x{f:g}{' CFL' if cfl else ''} | {per('gas_diffusion_sources', r['diffusive_substeps_per_step'])} | "
+                  f"{per('gas_convection', r['convective_passes_per_step'])} | "
+                  f"{per('gas_pressure_solve', r['poisson_iterations_per_step'])} |")
     md += ["", "![gas cost against size](growth_gas.png)", ""]
     open(os.path.join(out, "report.md"), "w").write("\n".join(md))
 
@@ -407,6 +453,11 @@ def main():
             plot_finite(ax, [r["fluid_cells"] for r in rows], [r[f"us_per_cell_step_{t}"] for r in rows],
                         f"{t} thread{'s' if t > 1 else ''}{', constant CFL' if cfl else ', dt 5e-4 s'}",
                         style=("--" if cfl else "-"), color=f"C{t - 1}")
+    for r in gas_rows:  # what a step costs: Poisson iterations, diffusive sub-steps
+        if finite(r["fluid_cells"], r["us_per_cell_step_1"], r["poisson_iterations_per_step"]):
+            ax.annotate(f"{r['poisson_iterations_per_step']:.1f} it, {r['diffusive_substeps_per_step']:.0f} diff",
+                        (r["fluid_cells"], r["us_per_cell_step_1"]), fontsize=6, xytext=(3, 3),
+                        textcoords="offset points")
     ax.set_ylim(bottom=0)
     ax.set_xlabel("fluid cells")
     ax.set_ylabel("µs per cell-step")
