@@ -172,6 +172,12 @@ def write(out, rows, spread, meta):
     return files
 
 
+def save(fig, out, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=110)
+    plt.close(fig)
+
+
 def panels(rows):
     """(case, error key, label) of each error-against-time panel."""
     out = []
@@ -216,9 +222,7 @@ def plot_error_vs_time(out, rows, spread):
         ax.set_ylabel("|error against the reference|")
         ax.set_title(title, fontsize=9)
         ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "error_vs_time.png"), dpi=110)
-    plt.close(fig)
+    save(fig, out, "error_vs_time.png")
 
 
 def plot_speedup(out, pairs):
@@ -234,9 +238,7 @@ def plot_speedup(out, pairs):
     ax.set_ylabel(f"speedup, {sel[0][2]['threads'] if sel else 2} threads")
     ax.set_yscale("log")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "speedup.png"), dpi=110)
-    plt.close(fig)
+    save(fig, out, "speedup.png")
 
 
 def plot_system_costs(out, rows):
@@ -255,6 +257,4 @@ def plot_system_costs(out, rows):
         ax.set_ylabel("system time [s], 1 thread")
         ax.set_title(case, fontsize=9)
         ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "system_costs.png"), dpi=110)
-    plt.close(fig)
+    save(fig, out, "system_costs.png")
