@@ -48,9 +48,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Timing time_steps(const std::string& scene, const std::vector<std::string>& set, int threads,
-                  std::uint64_t steps) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+Timing time_steps_here(const std::string& scene, const std::vector<std::string>& set,
+                       std::uint64_t steps) {
   Simulation sim(Params::load(scene, set));
   sim.advance(1); // set-up and first step outside the timing
   Timing t;
@@ -66,6 +65,15 @@ Timing time_steps(const std::string& scene, const std::vector<std::string>& set,
       fmt::format("neighbour list: {} rebuilds, {} extensions by inserted particles, {} pairs\n",
                   list.builds, list.extensions, list.pairs());
   return t;
+}
+
+// Inside an arena of `threads` (a bare global_control leaks proxy tasks of the static
+// partitioner: oneTBB #1403), as `elbow run` does.
+Timing time_steps(const std::string& scene, const std::vector<std::string>& set, int threads,
+                  std::uint64_t steps) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  tbb::task_arena arena(threads);
+  return arena.execute([&] { return time_steps_here(scene, set, steps); });
 }
 
 // Rounds alternate 1 and 2 threads (a fresh simulation from the same state each time) and
@@ -373,14 +381,17 @@ int main(int argc, char** argv) {
       const std::string fill_dir = (work / "hv_fill").string();
       if (!(reuse_fill && std::filesystem::exists(fill_dir + "/particles.h5"))) {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-        Simulation fill(Params::load(scene, {"output.snapshot_interval=0"}));
-        RunOptions o;
-        o.out_dir = fill_dir;
-        o.progress = false;
-        o.plots = false;
-        const auto r = fill.run(o);
-        fmt::print("dry H-V bend filled to t = {:g} s: {} particles ({:.1f} s)\n", r.simulated_time,
-                   fill.world().get<ParticleState>().size(), r.wall_seconds);
+        tbb::task_arena arena(2); // oneTBB #1403, as in time_steps
+        arena.execute([&] {
+          Simulation fill(Params::load(scene, {"output.snapshot_interval=0"}));
+          RunOptions o;
+          o.out_dir = fill_dir;
+          o.progress = false;
+          o.plots = false;
+          const auto r = fill.run(o);
+          fmt::print("dry H-V bend filled to t = {:g} s: {} particles ({:.1f} s)\n",
+                     r.simulated_time, fill.world().get<ParticleState>().size(), r.wall_seconds);
+        });
       }
       // Start from that state (contact history restarts from zero), inlet still on.
       std::vector<std::string> set = {"particles.file=\"" + fill_dir + "/particles.h5\"",
