@@ -33,6 +33,7 @@ every figure finite), not any timing.
 """
 import argparse
 import csv
+import functools
 import json
 import math
 import os
@@ -73,10 +74,12 @@ def allowed_fractions(binary, moduli, collisions, out):
     return {g: (None if g in passes or accepted.get(g, 0) == 0 else accepted[g]) for g in moduli}
 
 
+@functools.lru_cache(maxsize=None)
 def stiffest_sqrt_m_over_k(binary, scene, g, extra):
-    """min sqrt(m*/k_n) over the scene's contacts at shear modulus g (from `elbow check`)."""
+    """min sqrt(m*/k_n) over the scene's contacts at shear modulus g (from `elbow check`;
+    extra: a tuple of arguments; cached, as every configuration of a case asks again)."""
     _, text = elbow(binary, ["check", scene, "--set", f"material.particle.shear_modulus={g:g}",
-                             "--set", f"material.wall.shear_modulus={g:g}"] + extra)
+                             "--set", f"material.wall.shear_modulus={g:g}"] + list(extra))
     values = [float(v) for v in re.findall(r"sqrt\(m\*/k_n\)\s+([0-9.e+-]+) s", text)]
     if not values:
         sys.exit(f"harness: no sqrt(m*/k_n) in `elbow check {scene}`:\n{text}")
@@ -118,7 +121,7 @@ def build_runs(a, moduli, allowed, reference_c):
     for case in DEM_CASES:
         extra = sets(("scene.duration", a.bend_duration)) if case.name == "hv_bend_dry" else []
         for label, g, c, why in configs:
-            sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, case.scene), g, extra)
+            sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, case.scene), g, tuple(extra))
             dt = PAPER_DT[g] if label.startswith("paper") else c * sqrt_mk
             for threads in ((1,) if label == "reference" else (1, 2)):
                 add(case, label, g, dt, sqrt_mk, why, extra, threads=threads)
@@ -132,7 +135,7 @@ def build_runs(a, moduli, allowed, reference_c):
     if a.quick:  # the reference and G = 1e7 only
         coupled_configs = [c for c in coupled_configs if c[0] in ("reference", "G=1e+07")]
     for label, g, c, why in coupled_configs:
-        sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, COUPLED.scene), g, base)
+        sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, COUPLED.scene), g, tuple(base))
         dt, refresh = coupled_time_step(PAPER_DT[g] if label.startswith("paper") else c * sqrt_mk, gas_dt)
         extra = base + sets(("coupling.refresh_steps", refresh))
         for model in ("traditional", "simplified"):
@@ -149,7 +152,7 @@ def build_runs(a, moduli, allowed, reference_c):
         runs.append(dict(seed_run, seed=seed))
     if a.full:  # the full 3 s cases as the scenes stand, both models, 2 threads
         for case in FULL_CASES:
-            sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, case.scene), 1e7, [])
+            sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, case.scene), 1e7, ())
             for model in ("traditional", "simplified"):
                 add(case, "paper G=1e+07", 1e7, 5e-6, sqrt_mk, "the scene as it stands", [], model=model,
                     threads=2)

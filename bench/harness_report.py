@@ -68,12 +68,11 @@ def shortcut_pairs(rows):
             a, b = find(rows, case, cfg, "traditional", threads), find(rows, case, cfg, "simplified", threads)
             if a and b:
                 out.append((f"model: traditional → simplified ({cfg.replace('+0', '')})", case, a, b, 1.0))
-        for case in ("hv_bend_full", "vh_bend_full", "hh_bend_full"):  # --full: the 3 s cases
-            a, b = find(rows, case, "paper G=1e+07", "traditional", threads), find(
-                rows, case, "paper G=1e+07", "simplified", threads)
+        for full in ("hv_bend_full", "vh_bend_full", "hh_bend_full"):  # --full: the 3 s cases
+            a, b = find(rows, full, "paper G=1e+07", "traditional", threads), find(
+                rows, full, "paper G=1e+07", "simplified", threads)
             if a and b:
-                out.append(("model: traditional → simplified (3 s)", case, a, b, 1.0))
-        case = "hv_bend_coupled"
+                out.append(("model: traditional → simplified (3 s)", full, a, b, 1.0))
         for a_cfg, b_cfg, what in (("paper G=1e+09", "paper G=1e+07", "combined, paper's Δt"),
                                    ("G=1e+09", "G=1e+07", "combined, allowed Δt")):
             a, b = find(rows, case, a_cfg, "traditional", threads), find(rows, case, b_cfg, "simplified", threads)
