@@ -5,6 +5,7 @@
 #pragma once
 #include "components/gas_settings.hpp"
 #include "components/vec3.hpp"
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -67,9 +68,22 @@ struct CouplingAccumulator {
 struct FrozenGasField {
   Vec3Array u;               // face velocities, m/s
   std::vector<double> u_tau; // wall cells' friction velocity, m/s
+  Vec3Array uc;              // cell-centre velocities (the wall model's reference), m/s
   Vec3Array grad_p;          // (p_c - p_m) / h on the usable faces, Pa/m (for f_B)
   std::vector<double> eps_g; // cell gas volume fraction (traditional model)
   double time = 0;           // s, the field's time
+};
+
+// What the particles within one cell of the wall see, against the gas's wall model at their
+// own wall point (docs/outputs.md, "near_wall"): the seen wall-parallel gas speed over the
+// law of the wall at the particle's wall distance, for the u_tau the gas model takes there.
+// Counted at every gas-state evaluation, in bins of 0.1 from 0 to 2 (the last bin: 2 and
+// above).
+struct NearWallSeen {
+  static constexpr std::size_t bins = 21;
+  static constexpr double bin_width = 0.1;
+  std::array<std::uint64_t, bins> ratio{}; // evaluations per bin of seen / wall law
+  std::uint64_t no_reference = 0;          // no whole cell in reach of the reference point
 };
 
 // Run-long coupling counters and the per-gas-step history the summary's steady-state
@@ -85,6 +99,7 @@ struct CouplingReport {
   std::uint64_t leaving_deposits = 0;     // particles that paid their pending force on leaving
   std::size_t max_concurrent_groups = 0;  // most groups one deposition ran at once
   std::size_t max_threads = 0;            // most threads one deposition ran on (1: serial)
+  NearWallSeen near_wall;                 // seen gas speed against the wall law
   // per closed interval
   std::vector<double> time;           // s, end of the interval
   std::vector<double> particles;      // in the pipe at its end

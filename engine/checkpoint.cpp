@@ -4,6 +4,7 @@
 #include "engine/quiet_hdf5.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
+#include <array>
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
@@ -122,6 +123,14 @@ public:
     field((std::string(name) + ".z").c_str(), a.z);
     if (a.x.size() != a.y.size() || a.x.size() != a.z.size())
       fail(group_ + "/" + name, "components of different lengths");
+  }
+  template <class T, std::size_t N>
+  void field(const char* name, std::array<T, N>& x) {
+    std::vector<T> v(x.begin(), x.end());
+    field(name, v);
+    if (writing_) return;
+    if (v.size() != N) fail(group_ + "/" + name, fmt::format("expected {} values", N));
+    std::copy(v.begin(), v.end(), x.begin());
   }
   void field(const char* name, Vec3& x) {
     std::vector<double> v{x.x(), x.y(), x.z()};
@@ -466,6 +475,7 @@ void io(Archive& a, GasDragCoefficient& d) {
 void io(Archive& a, FrozenGasField& f) {
   a.field("u", f.u);
   a.field("u_tau", f.u_tau);
+  a.field("uc", f.uc);
   a.field("grad_p", f.grad_p);
   a.field("eps_g", f.eps_g);
   a.field("time", f.time);
@@ -479,6 +489,8 @@ void io(Archive& a, CouplingReport& r) {
   a.field("eps_clamped", r.eps_clamped);
   a.field("min_eps_g", r.min_eps_g);
   a.field("leaving_deposits", r.leaving_deposits);
+  a.field("near_wall_ratio", r.near_wall.ratio);
+  a.field("near_wall_no_reference", r.near_wall.no_reference);
   a.field("time", r.time);
   a.field("particles", r.particles);
   a.field("exchange", r.exchange);

@@ -6,6 +6,44 @@
 #include <numbers>
 
 namespace elbow {
+namespace {
+
+// The distribution of NearWallSeen (docs/outputs.md, "near_wall"): share per bin, the share
+// that sees less than 0.4 of the wall law (stalled), within 10 % of it, and the median.
+nlohmann::json near_wall_summary(const NearWallSeen& s) {
+  using nlohmann::json;
+  std::uint64_t total = 0;
+  for (auto c : s.ratio)
+    total += c;
+  json shares = json::array(), edges = json::array();
+  double below = 0, within = 0, median = 0;
+  std::uint64_t running = 0;
+  bool median_found = false;
+  for (std::size_t k = 0; k < NearWallSeen::bins; ++k) {
+    const double lo = double(k) * NearWallSeen::bin_width;
+    edges.push_back(lo);
+    const double share = total ? double(s.ratio[k]) / double(total) : 0.0;
+    shares.push_back(share);
+    if (lo + NearWallSeen::bin_width <= 0.4 + 1e-12) below += share;
+    if (lo >= 0.9 - 1e-9 && lo + NearWallSeen::bin_width <= 1.1 + 1e-9) within += share;
+    if (!median_found && total && 2 * (running + s.ratio[k]) >= total) {
+      // linear within the bin
+      const double f = s.ratio[k] ? (0.5 * double(total) - double(running)) / double(s.ratio[k]) : 0.0;
+      median = lo + f * NearWallSeen::bin_width;
+      median_found = true;
+    }
+    running += s.ratio[k];
+  }
+  return json{{"evaluations", total},
+              {"without_reference", s.no_reference},
+              {"bin_lower_edges", edges},
+              {"share_per_bin", shares},
+              {"share_below_0_4", below},
+              {"share_0_9_to_1_1", within},
+              {"median_ratio", median}};
+}
+
+} // namespace
 
 nlohmann::json coupling_summary(const World& w, double window_start,
                                 std::vector<std::string>& warnings) {
@@ -26,6 +64,7 @@ nlohmann::json coupling_summary(const World& w, double window_start,
            {"eps_clamped_cell_steps", r.eps_clamped},
            {"eps_min_unclamped", r.min_eps_g},
            {"leaving_deposits", r.leaving_deposits}};
+  out["near_wall"] = near_wall_summary(r.near_wall);
   // Exactness of the exchange: sum_c V_c S_c against the particles' deposited force, per
   // gas step, relative to the largest exchange of the run.
   double worst = 0.0, scale = 0.0;

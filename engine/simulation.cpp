@@ -536,6 +536,10 @@ RunResult Simulation::run(const RunOptions& options) {
     result.checkpoint = checkpoint_path;
   };
   std::unique_ptr<SnapshotWriter> snapshots;
+  auto seen_gas = [&]() -> const Vec3Array* {
+    return world_.get<CouplingSettings>().enabled ? &world_.get<ParticleGasState>().gas_velocity
+                                                  : nullptr;
+  };
   Progress progress(options.progress, info_.duration);
   const auto t0 = ProfileClock::now();
   try {
@@ -554,7 +558,7 @@ RunResult Simulation::run(const RunOptions& options) {
         // The first snapshot, or (on restart) the one due at the restart time.
         if (snapshots->count() == 0 || (snapshot_every && first % snapshot_every == 0))
           snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
-                           clock.time);
+                           clock.time, seen_gas());
       }
       if (first == 0)
         write_gas();
@@ -585,7 +589,7 @@ RunResult Simulation::run(const RunOptions& options) {
       if ((snapshot_every && k % snapshot_every == 0) || k == steps) {
         if (snapshots)
           snapshots->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(),
-                           clock.time);
+                           clock.time, seen_gas());
         write_gas();
       }
       if ((checkpoint_every && k % checkpoint_every == 0) || k == steps) checkpoint();

@@ -78,7 +78,7 @@ SnapshotWriter::~SnapshotWriter() {
 }
 
 void SnapshotWriter::write(const ParticleState& state, const ParticleProperties& props,
-                           double time) {
+                           double time, const Vec3Array* gas_velocity) {
   const std::size_t n = state.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -105,16 +105,26 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
     throw InputError(fmt::format("{}.part: cannot write /{} (disk full?)", h5_path(), name));
   write_double_attribute(g, "time", time);
   const auto p = pack(state.position), v = pack(state.velocity), w = pack(state.angular_velocity);
-  const bool ok = write_dataset(g, "position", H5T_NATIVE_DOUBLE, p.data(), {n, 3}) &&
-                  write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3}) &&
-                  write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3}) &&
-                  write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n}) &&
-                  write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n}) &&
-                  H5Fflush(hid_t(file_), H5F_SCOPE_LOCAL) >= 0;
+  const bool gas = gas_velocity && gas_velocity->size() == n;
+  bool ok = write_dataset(g, "position", H5T_NATIVE_DOUBLE, p.data(), {n, 3}) &&
+            write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3}) &&
+            write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3}) &&
+            write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n}) &&
+            write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n});
+  if (ok && gas) {
+    const auto u = pack(*gas_velocity);
+    std::vector<double> slip(u.size());
+    for (std::size_t k = 0; k < u.size(); ++k)
+      slip[k] = u[k] - v[k];
+    ok = write_dataset(g, "gas_velocity", H5T_NATIVE_DOUBLE, u.data(), {n, 3}) &&
+         write_dataset(g, "slip", H5T_NATIVE_DOUBLE, slip.data(), {n, 3});
+  }
+  ok = ok && H5Fflush(hid_t(file_), H5F_SCOPE_LOCAL) >= 0;
   H5Gclose(g);
   if (!ok) throw InputError(fmt::format("{}.part: cannot write /{} (disk full?)", h5_path(), name));
   times_.push_back(time);
   sizes_.push_back(n);
+  has_gas_.push_back(gas);
 }
 
 void SnapshotWriter::carry_over(const std::string& file, double time) {
@@ -142,6 +152,7 @@ void SnapshotWriter::carry_over(const std::string& file, double time) {
       throw InputError(fmt::format("{}.part: cannot copy /{} from {}", h5_path(), name, file));
     times_.push_back(d.time);
     sizes_.push_back(d.radius.size());
+    has_gas_.push_back(H5Lexists(src, (name + "/gas_velocity").c_str(), H5P_DEFAULT) > 0);
   }
 }
 
@@ -187,6 +198,11 @@ void SnapshotWriter::finish() {
     x += fmt::format("    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">{}"
                      "</Attribute>\n",
                      item("id", 1, "UInt"));
+    if (has_gas_[s])
+      for (const char* vec : {"gas_velocity", "slip"})
+        x += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Vector\" "
+                         "Center=\"Node\">{}</Attribute>\n",
+                         vec, item(vec, 3, "Float"));
     x += "   </Grid>\n";
   }
   x += "  </Grid>\n </Domain>\n</Xdmf>\n";

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Particle snapshots in one HDF5 file with an XDMF index that ParaView opens
-// (Polyvertex points with velocity, angular velocity, radius and id as point data).
+// (Polyvertex points with velocity, angular velocity, radius and id as point data; in a
+// coupled run also the gas velocity each particle sees and the slip).
 // The file is written as NAME.part and renamed on close, so an interrupted run never
 // leaves a file that looks complete. Every write is checked: a failure (disk full, no
 // permission) throws InputError naming the file.
@@ -19,8 +20,11 @@ public:
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;
 
-  // Snapshot of all particles, sorted by id (outputs never depend on storage order).
-  void write(const ParticleState& state, const ParticleProperties& props, double time);
+  // Snapshot of all particles, sorted by id (outputs never depend on storage order). With
+  // `gas_velocity` (one row per particle: the gas each one sees, from its last gas-state
+  // evaluation) also that and the slip, gas minus particle velocity.
+  void write(const ParticleState& state, const ParticleProperties& props, double time,
+             const Vec3Array* gas_velocity = nullptr);
   // Closes the HDF5 file, renames it into place and writes the XDMF index.
   void finish();
   // A restarted run: copies the snapshots of FILE (the run it continues) before `time` into
@@ -35,6 +39,7 @@ private:
   std::int64_t file_ = -1;
   std::vector<double> times_;
   std::vector<std::size_t> sizes_;
+  std::vector<bool> has_gas_; // per snapshot: gas_velocity and slip written
 };
 
 // Reads particles (sorted by id) from snapshot `index` (-1 = last) of an Elbow HDF5 file.

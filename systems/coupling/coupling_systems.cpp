@@ -3,6 +3,7 @@
 #include "systems/coupling/deposition.hpp"
 #include "systems/coupling/drag.hpp"
 #include "systems/coupling/interpolation.hpp"
+#include "systems/gas/wall_model.hpp"
 #include "systems/outlet.hpp"
 #include "systems/parallel.hpp"
 #include <algorithm>
@@ -81,6 +82,26 @@ void deposit_gas_fraction(const FluidGrid& grid, const CouplingSettings& setting
   report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
 }
 
+// The near-wall diagnostic of one evaluation (components/coupling.hpp, NearWallSeen): the
+// seen wall-parallel speed over the wall law at the particle's wall distance with the gas
+// wall model's u_tau at the particle's own wall point. Integer counts: any thread order.
+void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu, const Vec3& x,
+                          const GasAtPoint& at, NearWallSeen& out) {
+  const double y = at.wall_distance;
+  const Vec3& n = at.wall_normal;
+  const double u_tau = wall_model::gas_friction_velocity(grid, uc, x - y * n, n, nu);
+  const double law = wall_law::speed_at(y, u_tau, nu);
+  if (!(law > 0.0)) {
+    ++out.no_reference;
+    return;
+  }
+  const Vec3 v = at.velocity;
+  const double ratio = (v - v.dot(n) * n).norm() / law;
+  const std::size_t bin = std::min<std::size_t>(NearWallSeen::bins - 1,
+                                                std::size_t(ratio / NearWallSeen::bin_width));
+  ++out.ratio[bin];
+}
+
 } // namespace
 
 void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
@@ -93,11 +114,13 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
   const bool traditional = settings.model == GasModel::traditional;
   if (all) ++report.refreshes;
   const double nu = settings.gas.viscosity / settings.gas.density;
-  std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0};
+  std::atomic<std::uint64_t> wall{0}, no_tau{0}, missing{0}, no_reference{0};
+  std::array<std::atomic<std::uint64_t>, NearWallSeen::bins> seen{};
   for_each_particle_range(
       n, all ? settings.serial_below : std::size_t(-1), refresh_grain,
       [&](std::size_t b, std::size_t e) {
         InterpolationReport c;
+        NearWallSeen local;
         std::int32_t cell[CellStencils::width];
         double weight[CellStencils::width];
         for (std::size_t p = b; p < e; ++p) {
@@ -106,6 +129,8 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
           const GasAtPoint at =
               gas_state_at(grid, *walls.pipe, field.u, field.grad_p, field.u_tau, nu, x, c);
           gs.gas_velocity.set(p, at.velocity);
+          if (at.wall_distance > 0.0)
+            count_near_wall_seen(grid, field.uc, nu, x, at, local);
           gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
           double eps = 1.0;
           if (traditional && cell_stencil(grid, x, cell, weight))
@@ -116,7 +141,13 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
         wall.fetch_add(c.wall_function, std::memory_order_relaxed);
         no_tau.fetch_add(c.no_friction_velocity, std::memory_order_relaxed);
         missing.fetch_add(c.no_fluid_face, std::memory_order_relaxed);
+        no_reference.fetch_add(local.no_reference, std::memory_order_relaxed);
+        for (std::size_t k = 0; k < NearWallSeen::bins; ++k)
+          if (local.ratio[k]) seen[k].fetch_add(local.ratio[k], std::memory_order_relaxed);
       });
+  report.near_wall.no_reference += no_reference.load();
+  for (std::size_t k = 0; k < NearWallSeen::bins; ++k)
+    report.near_wall.ratio[k] += seen[k].load();
   report.wall_function += wall.load();
   report.no_friction_velocity += no_tau.load();
   report.no_fluid_face += missing.load();
@@ -225,9 +256,11 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
 
 void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
                                const GasSolverSettings& gas, const GasVelocity& velocity,
-                               const GasTurbulence& turbulence, const GasPressure& pressure,
-                               const GasVolumeFraction& vf, FrozenGasField& field) {
+                               const GasCellVelocity& centre, const GasTurbulence& turbulence,
+                               const GasPressure& pressure, const GasVolumeFraction& vf,
+                               FrozenGasField& field) {
   field.u = velocity.u;
+  field.uc = centre.uc;
   field.u_tau = turbulence.u_tau;
   face_pressure_gradient(grid, pressure.p, field.grad_p);
   field.eps_g = vf.eps_g;

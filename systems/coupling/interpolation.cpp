@@ -173,7 +173,8 @@ namespace {
 // `second` is given, a second face field from the same block of cell lookups.
 Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
                      const Vec3Array* second, const std::vector<double>& u_tau, double nu,
-                     const Vec3& x, Vec3* second_out, InterpolationReport& counts) {
+                     const Vec3& x, Vec3* second_out, InterpolationReport& counts,
+                     GasAtPoint* wall_out = nullptr) {
   CellBlock block;
   gather_block(g, x, block);
   Vec3 v = interpolate_faces(g, u, second, x, block, second ? second_out : nullptr,
@@ -189,6 +190,10 @@ Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array
   }
   if (near && pipe_wall_query_within(pipe, x, g.h, w)) {
     const double y = -w.signed_distance;
+    if (y > 0.0 && y < g.h && wall_out) {
+      wall_out->wall_distance = y;
+      wall_out->wall_normal = w.normal;
+    }
     if (y > 0.0 && y < g.h) {
       double ut = q >= 0 ? u_tau[q] : 0.0;
       if (!(ut > 0.0) && q >= 0) { // the neighbour towards the wall (-normal)
@@ -243,7 +248,8 @@ GasAtPoint gas_state_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Ar
                         const Vec3Array& face_grad_p, const std::vector<double>& u_tau, double nu,
                         const Vec3& x, InterpolationReport& counts) {
   GasAtPoint out;
-  out.velocity = gas_velocity_at(g, pipe, u, &face_grad_p, u_tau, nu, x, &out.grad_p, counts);
+  out.velocity =
+      gas_velocity_at(g, pipe, u, &face_grad_p, u_tau, nu, x, &out.grad_p, counts, &out);
   return out;
 }
 

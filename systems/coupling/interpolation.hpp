@@ -29,6 +29,8 @@ struct InterpolationReport {
 struct GasAtPoint {
   Vec3 velocity = Vec3::Zero();
   Vec3 grad_p = Vec3::Zero();
+  double wall_distance = -1.0;     // m, within one cell of the wall; -1 farther out
+  Vec3 wall_normal = Vec3::Zero(); // unit, into the fluid (when wall_distance >= 0)
 };
 GasAtPoint gas_state_at(const FluidGrid& grid, const PipeSystem& pipe, const Vec3Array& u,
                         const Vec3Array& face_grad_p, const std::vector<double>& u_tau,

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// The wall model shared by the gas and the particles (docs/gas.md, "Wall model"): the
+// friction velocity u_tau at a wall point is the law of the wall inverted at the resolved
+// gas velocity a fixed distance y_ref = 1.5 h off the wall along the wall normal. There
+// the cell-centre velocities of whole cells carry the field (the 8 cell centres round a
+// point 1.5 h off the wall lie at least ~0.6 h inside the fluid), never a sliver cell's.
+#pragma once
+#include "components/fluid_grid.hpp"
+#include "components/vec3.hpp"
+#include "systems/gas/wall_function.hpp"
+#include <cmath>
+#include <cstdint>
+
+namespace elbow::wall_model {
+
+// y_ref in cell sizes: far enough that no cell below kMinVolumeFraction reaches the
+// trilinear stencil of the reference point, near enough to stay in the log layer of a pipe
+// (1.5 h = 0.3 R on the 5 mm grid of a 50 mm pipe).
+inline constexpr double kReferenceCells = 1.5;
+// Cells with a smaller fluid fraction never carry the reference velocity.
+inline constexpr double kMinVolumeFraction = 0.5;
+
+inline double reference_distance(const FluidGrid& g) {
+  return kReferenceCells * g.h;
+}
+
+// u_tau from the speed u at wall distance y, converged (Newton on u_tau ln(E y u_tau/nu) =
+// kappa u from a fixed start, no history): the same value for the same input in every
+// caller. The viscous sublayer (y+ < 11.225) gives sqrt(nu u / y).
+inline double friction_velocity(double u, double y, double nu) {
+  if (!(u > 0) || !(y > 0)) return 0.0;
+  const double ut_lam = std::sqrt(nu * u / y);
+  if (y * ut_lam / nu < wall_law::yplus_lam) return ut_lam;
+  // f(ut) = ut ln(E y ut / nu) - kappa u is convex and increasing: from ut_lam (below the
+  // root) the first step lands above it, and from there Newton falls monotonically
+  double ut = ut_lam;
+  for (int it = 0; it < 40; ++it) {
+    const double l = std::log(wall_law::E * y * ut / nu);
+    const double next = ut - (ut * l - wall_law::kappa * u) / (l + 1.0);
+    if (std::abs(next - ut) <= 1e-14 * ut) {
+      ut = next;
+      break;
+    }
+    ut = next;
+  }
+  return ut;
+}
+
+// The cell-centre velocity at x: trilinear over the 8 surrounding cell centres, those not
+// stored or below kMinVolumeFraction left out and the weights renormalised. False when none
+// is usable.
+inline bool reference_velocity(const FluidGrid& g, const Vec3Array& uc, const Vec3& x, Vec3& out) {
+  int lo[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    const double s = (x[a] - g.origin[a]) / g.h - 0.5;
+    if (!(std::abs(s) < 1e9)) return false;
+    const double fl = std::floor(s);
+    lo[a] = int(fl);
+    f[a] = s - fl;
+  }
+  double wsum = 0.0;
+  Vec3 sum = Vec3::Zero();
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        int idx[3] = {lo[0] + i, lo[1] + j, lo[2] + k};
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) {
+          if (a == g.periodic_axis) idx[a] = (idx[a] % g.dims[a] + g.dims[a]) % g.dims[a];
+          if (idx[a] < 0 || idx[a] >= g.dims[a]) inside = false;
+        }
+        if (!inside) continue;
+        const std::int32_t q =
+            g.dense[std::size_t(idx[0]) +
+                    std::size_t(g.dims[0]) * (std::size_t(idx[1]) + std::size_t(g.dims[1]) * idx[2])];
+        if (q < 0 || std::size_t(q) >= g.n_fluid || g.volume_fraction[q] < kMinVolumeFraction)
+          continue;
+        const double w = (i ? f[0] : 1 - f[0]) * (j ? f[1] : 1 - f[1]) * (k ? f[2] : 1 - f[2]);
+        if (!(w > 0)) continue;
+        wsum += w;
+        sum += w * uc.get(std::size_t(q));
+      }
+  if (!(wsum > 0)) return false;
+  out = sum / wsum;
+  return true;
+}
+
+// u_tau of the gas at the wall point `foot` with unit normal n (into the fluid): the
+// tangential part of the reference velocity at foot + y_ref n, through the law of the wall.
+// 0 when no cell carries the reference velocity.
+inline double gas_friction_velocity(const FluidGrid& g, const Vec3Array& uc, const Vec3& foot,
+                                    const Vec3& n, double nu) {
+  const double y_ref = reference_distance(g);
+  Vec3 v;
+  if (!reference_velocity(g, uc, foot + y_ref * n, v)) return 0.0;
+  return friction_velocity((v - v.dot(n) * n).norm(), y_ref, nu);
+}
+
+} // namespace elbow::wall_model
