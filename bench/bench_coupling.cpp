@@ -87,7 +87,6 @@ int main(int argc, char** argv) {
     u.z[c] = grid.usable[2][c] ? 0.5 : 0.0;
     p[c] = -100.0 * grid.ci[c] * grid.h;
   }
-  const std::vector<double> u_tau(grid.n_cells, 0.5);
   const Vec3Array x = particles(pipe, n, 1.4e-3);
   const std::vector<double> radius(n, 1.4e-3);
   Vec3Array f, v, grad, at;
@@ -108,13 +107,13 @@ int main(int argc, char** argv) {
   row("build_cell_stencils", best_us(calls, rounds, [&] { build_cell_stencils(grid, x, st); }));
   row("deposit_force", best_us(calls, rounds, [&] { deposit_force(st, f, 0.01, S); }));
   row("interpolate_gas_velocity",
-      best_us(calls, rounds, [&] { interpolate_gas_velocity(grid, pipe, u, u_tau, nu, x, v); }));
+      best_us(calls, rounds, [&] { interpolate_gas_velocity(grid, pipe, u, nu, x, v); }));
   row("drag_force (Schiller-Naumann)", best_us(calls, rounds, [&] {
         for (std::size_t p = 0; p < n; ++p)
           f.set(p, drag_force(DragLaw::schiller_naumann, GasProperties{}, 2.8e-3, 1.0, v.get(p)));
       }));
   row("interpolate_gas_state (u and grad p)", best_us(calls, rounds, [&] {
-        interpolate_gas_state(grid, pipe, u, grad, u_tau, nu, x, v, at);
+        interpolate_gas_state(grid, pipe, u, grad, nu, x, v, at);
       }));
   row("interpolate_face_field (grad p)",
       best_us(calls, rounds, [&] { interpolate_face_field(grid, grad, x, at); }));

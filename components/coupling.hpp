@@ -67,7 +67,6 @@ struct CouplingAccumulator {
 // (DESIGN 3): a copy, so the gas step may advance the live fields meanwhile (overlap).
 struct FrozenGasField {
   Vec3Array u;               // face velocities, m/s
-  std::vector<double> u_tau; // wall cells' friction velocity, m/s
   Vec3Array uc;              // cell-centre velocities (the wall model's reference), m/s
   Vec3Array grad_p;          // (p_c - p_m) / h on the usable faces, Pa/m (for f_B)
   std::vector<double> eps_g; // cell gas volume fraction (traditional model)

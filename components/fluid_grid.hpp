@@ -91,7 +91,9 @@ struct FluidGrid {
 
   std::vector<double> wall_distance;   // cell centre distance to the wall, m (> 0 inside)
   std::vector<double> volume_fraction; // fluid fraction of the cell volume
-  std::vector<std::uint8_t> near_wall; // cell has a closed or absent face neighbour
+  // Wall cells: centre within one cell size of the wall (or outside the fluid), whatever
+  // their face fractions; they get the wall treatment of the turbulence (docs/gas.md).
+  std::vector<std::uint8_t> near_wall;
 
   // Boundary faces: owner cell and axis; sign = +1 when the inflow / outflow direction is
   // +axis.

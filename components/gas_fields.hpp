@@ -39,7 +39,7 @@ struct GasFaceForcing {
 // friction velocity from the law of the wall (m/s; 0 away from the wall).
 struct GasTurbulence {
   std::vector<double> nu_t;
-  std::vector<double> u_tau;
+  std::vector<double> u_tau; // wall cells: the law of the wall at the cell's own speed, m/s
 };
 
 // Gas volume fraction (traditional model), written by the coupling before a gas step;

@@ -474,7 +474,6 @@ void io(Archive& a, GasDragCoefficient& d) {
 }
 void io(Archive& a, FrozenGasField& f) {
   a.field("u", f.u);
-  a.field("u_tau", f.u_tau);
   a.field("uc", f.uc);
   a.field("grad_p", f.grad_p);
   a.field("eps_g", f.eps_g);

@@ -70,7 +70,7 @@ TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law pr
   std::fill(gas.u.z.begin(), gas.u.z.end(), 0.0);
   std::fill(w.get<GasPressure>().p.begin(), w.get<GasPressure>().p.end(), 0.0);
   coupling_freeze_gas_field(w.get<FluidGrid>(), w.get<SimClock>(), w.get<GasSolverSettings>(), gas,
-                            w.get<GasCellVelocity>(), w.get<GasTurbulence>(), w.get<GasPressure>(),
+                            w.get<GasCellVelocity>(), w.get<GasPressure>(),
                             w.get<GasVolumeFraction>(), w.get<FrozenGasField>());
   const double r = 0.0014, m = 1123.0 * sphere_volume(r);
   const GasProperties air{1.225, 1.8e-5};

@@ -187,11 +187,10 @@ TEST_CASE("a uniform gas field is interpolated exactly, from usable faces only")
   const Vec3Array all = particles_in_pipe(b.pipe, 3000, 1.5e-3, 7, false);
   Vec3Array x;
   for (std::size_t p = 0; p < all.size(); ++p)
-    if (-pipe_signed_distance(b.pipe, all.get(p)) >= g.h) x.push_back(all.get(p));
+    if (-pipe_signed_distance(b.pipe, all.get(p)) >= 1.5 * g.h) x.push_back(all.get(p));
   REQUIRE(x.size() > 1000);
   Vec3Array v;
-  const InterpolationReport rep =
-      interpolate_gas_velocity(g, b.pipe, u, std::vector<double>(g.n_cells, 0.5), kNu, x, v);
+  const InterpolationReport rep = interpolate_gas_velocity(g, b.pipe, u, kNu, x, v);
   CHECK(rep.no_fluid_face == 0);
   CHECK(rep.wall_function == 0);
   double worst = 0;
@@ -233,45 +232,54 @@ TEST_CASE("a linear pressure field gives the exact gradient at the particle") {
   // The one-pass form gives the same numbers bit for bit as the two separate calls.
   Vec3Array u, v1, v2, at2;
   u.assign(g.n_cells, 7.0);
-  const std::vector<double> u_tau(g.n_cells, 0.4);
-  interpolate_gas_velocity(g, b.pipe, u, u_tau, kNu, x, v1);
-  interpolate_gas_state(g, b.pipe, u, grad, u_tau, kNu, x, v2, at2);
+  interpolate_gas_velocity(g, b.pipe, u, kNu, x, v1);
+  interpolate_gas_state(g, b.pipe, u, grad, kNu, x, v2, at2);
   CHECK(v1.x == v2.x);
   CHECK(v1.z == v2.z);
   CHECK(at.x == at2.x);
   CHECK(at.y == at2.y);
 }
 
-TEST_CASE("inside the first cell off the wall the gas speed follows the wall law at the particle's "
-          "distance") {
-  // Straight pipe along x, plug flow U on every face, u_tau = 0.6 m/s in every cell. A
-  // particle 1.5 mm from the wall (y+ = 61: log law) gets u_tau ln(9.8 y+)/0.41 = 9.4 m/s
-  // along the axis: not zero (a closed face counted as zero would pull it down), not the
-  // plug value U. At 0.1 mm (y+ = 4) the linear law u_tau y+.
+TEST_CASE("within 1.5 cells of the wall the gas speed follows the wall law at the particle's "
+          "distance, for the u_tau of the resolved velocity 1.5 cells off the wall") {
+  // Straight pipe along x, plug flow U on every usable face: the resolved velocity at the
+  // reference point (7.5 mm off the wall) is U, so u_tau solves U = u_tau ln(E y_ref
+  // u_tau / nu) / kappa (found here by bisection, apart from the engine's Newton). A
+  // particle 1.5 mm from the wall (log law) gets u_tau ln(E y+)/kappa along the axis, one at
+  // 0.1 mm (y+ ~ 4) the linear law u_tau y+; not zero (a closed face counted as zero would
+  // pull it down), not the plug value U. Just inside y_ref it sees ~U: the profile meets
+  // the interpolated field.
   std::vector<PipeSegmentSpec> s(1);
   s[0].length = 0.1;
   const PipeSystem pipe = build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), s, 0);
   const FluidGrid g = build_fluid_grid(pipe, FluidGridOptions{});
-  const double U = 11.9, ut = 0.6;
+  const double U = 11.9, y_ref = 1.5 * g.h;
   Vec3Array u;
   u.assign(g.n_cells);
   for (std::size_t c = 0; c < g.n_cells; ++c)
     u.x[c] = g.usable[0][c] ? U : 0.0;
-  const std::vector<double> u_tau(g.n_cells, ut);
+  double lo = 0.01, hi = 2.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid * std::log(9.8 * y_ref * mid / kNu) / 0.41 < U ? lo : hi) = mid;
+  }
+  const double ut = 0.5 * (lo + hi);
   struct Case {
     double y;
     double expected;
+    double tolerance;
   };
-  const Case cases[] = {{1.5e-3, ut * std::log(9.8 * 1.5e-3 * ut / kNu) / 0.41},
-                        {0.1e-3, ut * ut * 0.1e-3 / kNu}};
+  const Case cases[] = {{1.5e-3, ut * std::log(9.8 * 1.5e-3 * ut / kNu) / 0.41, 1e-10},
+                        {0.1e-3, ut * ut * 0.1e-3 / kNu, 1e-10},
+                        {y_ref * (1 - 1e-9), U, 1e-8}};
   for (const Case& c : cases)
     for (double angle : {0.3, 1.9, 4.0}) { // around the circumference: cut cells of all shapes
       Vec3Array x;
       x.push_back(Vec3(0.05, (0.025 - c.y) * std::cos(angle), (0.025 - c.y) * std::sin(angle)));
       Vec3Array v;
-      const InterpolationReport rep = interpolate_gas_velocity(g, pipe, u, u_tau, kNu, x, v);
+      const InterpolationReport rep = interpolate_gas_velocity(g, pipe, u, kNu, x, v);
       CHECK(rep.wall_function == 1);
-      CHECK(v.x[0] == doctest::Approx(c.expected).epsilon(1e-12));
+      CHECK(v.x[0] == doctest::Approx(c.expected).epsilon(c.tolerance));
       CHECK(std::abs(v.y[0]) + std::abs(v.z[0]) < 1e-12 * U);
     }
   CHECK(cases[0].expected > 0.7 * U); // the log law near the wall: ~0.8 of the bulk

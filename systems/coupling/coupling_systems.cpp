@@ -127,7 +127,7 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
           if (!all && gs.evaluated[p]) continue;
           const Vec3 x = state.position.get(p);
           const GasAtPoint at =
-              gas_state_at(grid, *walls.pipe, field.u, field.grad_p, field.u_tau, nu, x, c);
+              gas_state_at(grid, *walls.pipe, field.u, field.grad_p, nu, x, c);
           gs.gas_velocity.set(p, at.velocity);
           if (at.wall_distance > 0.0)
             count_near_wall_seen(grid, field.uc, nu, x, at, local);
@@ -256,12 +256,10 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
 
 void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
                                const GasSolverSettings& gas, const GasVelocity& velocity,
-                               const GasCellVelocity& centre, const GasTurbulence& turbulence,
-                               const GasPressure& pressure, const GasVolumeFraction& vf,
+                               const GasCellVelocity& centre, const GasPressure& pressure, const GasVolumeFraction& vf,
                                FrozenGasField& field) {
   field.u = velocity.u;
   field.uc = centre.uc;
-  field.u_tau = turbulence.u_tau;
   face_pressure_gradient(grid, pressure.p, field.grad_p);
   field.eps_g = vf.eps_g;
   field.time = double(clock.gas_step) * gas.dt;

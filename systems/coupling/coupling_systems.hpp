@@ -65,12 +65,11 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
                              CouplingReport& report);
 
 // Before the next interval's DEM sub-steps: freezes the gas field they will see (velocity,
-// cell-centre velocity, friction velocity, face pressure gradient for f_B, eps_g) at its
-// time.
+// cell-centre velocity, face pressure gradient for f_B, eps_g) at its time. Nothing of an
+// older gas step: the particles' wall-layer u_tau comes from this velocity itself.
 void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
                                const GasSolverSettings& gas, const GasVelocity& velocity,
-                               const GasCellVelocity& centre, const GasTurbulence& turbulence,
-                               const GasPressure& pressure,
+                               const GasCellVelocity& centre, const GasPressure& pressure,
                                const GasVolumeFraction& volume_fraction, FrozenGasField& field);
 
 // Before the first DEM step: sizes the accumulators and (traditional model) sets eps_g at

@@ -2,6 +2,7 @@
 #include "systems/coupling/interpolation.hpp"
 #include "systems/coupling/kernel.hpp"
 #include "systems/gas/wall_function.hpp"
+#include "systems/gas/wall_model.hpp"
 #include "systems/parallel.hpp"
 #include <algorithm>
 #include <atomic>
@@ -169,61 +170,61 @@ bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<dou
 }
 
 namespace {
-// The gas velocity at x (wall-law profile in the first cell off the wall) and, when
-// `second` is given, a second face field from the same block of cell lookups.
+// The gas velocity at x and, when `second` is given, a second face field from the same block
+// of cell lookups. Within y_ref = 1.5 h of the wall (docs/coupling.md, "The wall layer") the
+// velocity is the law of the wall at the particle's own distance y: the resolved velocity
+// v_ref at the particle's reference point x + (y_ref - y) n, one y_ref off the wall along
+// its own normal, gives u_tau (the law inverted at y_ref, as the gas's wall shear) and the
+// wall-parallel direction; the wall-normal part is v_ref's scaled by y / y_ref. At y = y_ref
+// this is v_ref itself, so the profile meets the interpolated field without a jump.
 Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
-                     const Vec3Array* second, const std::vector<double>& u_tau, double nu,
-                     const Vec3& x, Vec3* second_out, InterpolationReport& counts,
-                     GasAtPoint* wall_out = nullptr) {
+                     const Vec3Array* second, double nu, const Vec3& x, Vec3* second_out,
+                     InterpolationReport& counts, GasAtPoint* wall_out = nullptr) {
   CellBlock block;
   gather_block(g, x, block);
   Vec3 v = interpolate_faces(g, u, second, x, block, second ? second_out : nullptr,
                              counts.no_fluid_face);
+  const double y_ref = wall_model::reference_distance(g);
   // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
-  // bound is below h does the exact wall query run.
+  // bound is below y_ref does the exact wall query run.
   const std::int32_t q = containing_cell(g, x);
   PipeWallPoint w;
   bool near = q < 0;
   if (!near) {
     const Vec3 centre = g.origin + g.h * Vec3(g.ci[q] + 0.5, g.cj[q] + 0.5, g.ck[q] + 0.5);
-    near = g.wall_distance[q] - (x - centre).norm() < g.h;
+    near = g.wall_distance[q] - (x - centre).norm() < y_ref;
   }
-  if (near && pipe_wall_query_within(pipe, x, g.h, w)) {
-    const double y = -w.signed_distance;
-    if (y > 0.0 && y < g.h && wall_out) {
-      wall_out->wall_distance = y;
-      wall_out->wall_normal = w.normal;
-    }
-    if (y > 0.0 && y < g.h) {
-      double ut = q >= 0 ? u_tau[q] : 0.0;
-      if (!(ut > 0.0) && q >= 0) { // the neighbour towards the wall (-normal)
-        int axis = 0;
-        for (int b = 1; b < 3; ++b)
-          if (std::abs(w.normal[b]) > std::abs(w.normal[axis])) axis = b;
-        const std::int32_t r = g.nb[w.normal[axis] > 0 ? dir_minus(axis) : dir_plus(axis)][q];
-        ut = r >= 0 ? u_tau[r] : 0.0;
-      }
-      if (ut > 0.0) {
-        const Vec3& nrm = w.normal;
-        const double normal_part = v.dot(nrm);
-        const Vec3 along = v - normal_part * nrm;
-        const double speed = along.norm();
-        v = (y / g.h) * normal_part * nrm;
-        if (speed > 0.0) v += (wall_law_speed(y, ut, nu) / speed) * along;
-        ++counts.wall_function;
-      } else {
-        ++counts.no_friction_velocity;
-      }
-    }
+  if (!near || !pipe_wall_query_within(pipe, x, y_ref, w)) return v;
+  const double y = -w.signed_distance;
+  if (!(y > 0.0 && y < y_ref)) return v;
+  const Vec3& n = w.normal;
+  if (wall_out && y < g.h) {
+    wall_out->wall_distance = y;
+    wall_out->wall_normal = n;
   }
+  CellBlock ref_block;
+  const Vec3 x_ref = x + (y_ref - y) * n;
+  gather_block(g, x_ref, ref_block);
+  std::uint64_t ref_missing = 0;
+  const Vec3 v_ref = interpolate_faces(g, u, x_ref, ref_block, ref_missing);
+  const double normal_part = v_ref.dot(n);
+  const Vec3 along = v_ref - normal_part * n;
+  const double speed = along.norm();
+  if (ref_missing > 0 || !(speed > 0.0)) {
+    ++counts.no_friction_velocity; // keeps the interpolated velocity
+    return v;
+  }
+  const double u_tau = wall_model::friction_velocity(speed, y_ref, nu);
+  v = (y / y_ref) * normal_part * n + (wall_law_speed(y, u_tau, nu) / speed) * along;
+  ++counts.wall_function;
   return v;
 }
 
 // The gas velocity at each particle and, when `second` is given, a second face field.
 InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
-                                     const Vec3Array* second, const std::vector<double>& u_tau,
-                                     double nu, const Vec3Array& position, Vec3Array& gas_velocity,
-                                     Vec3Array* second_out, std::size_t serial_below) {
+                                     const Vec3Array* second, double nu, const Vec3Array& position,
+                                     Vec3Array& gas_velocity, Vec3Array* second_out,
+                                     std::size_t serial_below) {
   const std::size_t n = position.size();
   gas_velocity.resize(n);
   if (second_out) second_out->resize(n);
@@ -232,8 +233,7 @@ InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe,
     InterpolationReport c;
     for (std::size_t p = begin; p < end; ++p) {
       Vec3 other = Vec3::Zero();
-      gas_velocity.set(p,
-                       gas_velocity_at(g, pipe, u, second, u_tau, nu, position.get(p), &other, c));
+      gas_velocity.set(p, gas_velocity_at(g, pipe, u, second, nu, position.get(p), &other, c));
       if (second) second_out->set(p, other);
     }
     wall.fetch_add(c.wall_function, std::memory_order_relaxed);
@@ -245,28 +245,26 @@ InterpolationReport gas_at_particles(const FluidGrid& g, const PipeSystem& pipe,
 } // namespace
 
 GasAtPoint gas_state_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
-                        const Vec3Array& face_grad_p, const std::vector<double>& u_tau, double nu,
-                        const Vec3& x, InterpolationReport& counts) {
+                        const Vec3Array& face_grad_p, double nu, const Vec3& x,
+                        InterpolationReport& counts) {
   GasAtPoint out;
-  out.velocity =
-      gas_velocity_at(g, pipe, u, &face_grad_p, u_tau, nu, x, &out.grad_p, counts, &out);
+  out.velocity = gas_velocity_at(g, pipe, u, &face_grad_p, nu, x, &out.grad_p, counts, &out);
   return out;
 }
 
 InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,
-                                             const Vec3Array& u, const std::vector<double>& u_tau,
-                                             double nu, const Vec3Array& position,
-                                             Vec3Array& gas_velocity, std::size_t serial_below) {
-  return gas_at_particles(g, pipe, u, nullptr, u_tau, nu, position, gas_velocity, nullptr,
-                          serial_below);
+                                             const Vec3Array& u, double nu,
+                                             const Vec3Array& position, Vec3Array& gas_velocity,
+                                             std::size_t serial_below) {
+  return gas_at_particles(g, pipe, u, nullptr, nu, position, gas_velocity, nullptr, serial_below);
 }
 
 InterpolationReport interpolate_gas_state(const FluidGrid& g, const PipeSystem& pipe,
                                           const Vec3Array& u, const Vec3Array& face_grad_p,
-                                          const std::vector<double>& u_tau, double nu,
-                                          const Vec3Array& position, Vec3Array& gas_velocity,
-                                          Vec3Array& grad_p, std::size_t serial_below) {
-  return gas_at_particles(g, pipe, u, &face_grad_p, u_tau, nu, position, gas_velocity, &grad_p,
+                                          double nu, const Vec3Array& position,
+                                          Vec3Array& gas_velocity, Vec3Array& grad_p,
+                                          std::size_t serial_below) {
+  return gas_at_particles(g, pipe, u, &face_grad_p, nu, position, gas_velocity, &grad_p,
                           serial_below);
 }
 

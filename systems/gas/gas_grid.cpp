@@ -366,7 +366,8 @@ FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) 
       g.walls.normal.push_back(wq.normal);
     }
 
-  // 6. cells: wall distance, volume fraction, near-wall flag, ghost sources
+  // 6. cells: wall distance, volume fraction, wall cells (centre within one cell of the
+  // wall, whatever the face fractions), ghost sources
   g.wall_distance.resize(n);
   g.volume_fraction.resize(n);
   g.near_wall.assign(n, 0);
@@ -375,11 +376,7 @@ FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) 
     const double ph = phic[cand[order[q]]];
     g.wall_distance[q] = std::max(-ph, 0.0);
     g.volume_fraction[q] = volume_fraction(ep, c, h, ph);
-    for (int a = 0; a < 3; ++a) {
-      if (FaceKind(g.face[a][q]) == FaceKind::closed) g.near_wall[q] = 1;
-      const std::int32_t p = g.nb[dir_plus(a)][q];
-      if (p < 0 || FaceKind(g.face[a][p]) == FaceKind::closed) g.near_wall[q] = 1;
-    }
+    if (ph > -h) g.near_wall[q] = 1;
     if (q < g.n_fluid) g.fluid_volume += g.volume_fraction[q] * h * h * h;
   }
   g.ghost_source.assign(n - g.n_fluid, -1);

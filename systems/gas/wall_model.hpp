@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: MIT
-// The wall model shared by the gas and the particles (docs/gas.md, "Wall model"): the
-// friction velocity u_tau at a wall point is the law of the wall inverted at the resolved
-// gas velocity a fixed distance y_ref = 1.5 h off the wall along the wall normal. There
-// the cell-centre velocities of whole cells carry the field (the 8 cell centres round a
-// point 1.5 h off the wall lie at least ~0.6 h inside the fluid), never a sliver cell's.
+// The wall layer's friction velocity (docs/coupling.md, "The wall layer"): u_tau at a wall
+// point is the law of the wall inverted at the resolved gas velocity a fixed distance
+// y_ref = 1.5 h off the wall along the wall normal, where whole cells carry the field (the 8
+// cell centres round such a point lie at least ~0.6 h inside the fluid), never a sliver
+// cell's. The particles take it from the face-interpolated velocity there
+// (systems/coupling/interpolation.cpp); gas_friction_velocity below takes it from the
+// cell-centre velocities, an independent interpolant the near-wall diagnostic checks them
+// against. On a developed pipe flow both give the solver's own wall shear (the momentum
+// balance) within 1.5 % (tests/test_near_wall.cpp).
 #pragma once
 #include "components/fluid_grid.hpp"
 #include "components/vec3.hpp"

@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: MIT
+// Near-wall coupling (docs/coupling.md, "The wall layer"; docs/gas.md, "Wall model"): what a
+// particle next to the wall sees, on the solver's own developed flow, never on a hand-set
+// friction velocity.
+#include "engine/gas_stage.hpp"
+#include "engine/simulation.hpp"
+#include "support.hpp"
+#include "systems/coupling/interpolation.hpp"
+#include "systems/gas/gas_sampling.hpp"
+#include "systems/gas/wall_function.hpp"
+#include "systems/gas/wall_model.hpp"
+#include <cmath>
+#include <doctest/doctest.h>
+#include <numbers>
+
+using namespace elbow;
+
+namespace {
+
+constexpr double kD = 0.05, kR = 0.025;
+
+PipeSystem straight_pipe(double length) {
+  PipeSegmentSpec s;
+  s.kind = PipeSegmentSpec::Kind::straight;
+  s.length = length;
+  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
+}
+
+double blasius_gradient(double U, const GasSolverSettings& s) {
+  const double Re = s.density * U * kD / s.viscosity;
+  return 0.316 * std::pow(Re, -0.25) * s.density * U * U / (2 * kD);
+}
+
+// A periodic straight pipe along x driven by the Blasius gradient at 11.9 m/s, developed
+// from the 1/7 power law over 1.5 s (about 7 relaxation times of the bulk flow).
+struct DevelopedPipe {
+  GasSolverSettings s;
+  PipeSystem pipe = straight_pipe(0.04);
+  double G = 0;
+  std::unique_ptr<GasRig> rig;
+  DevelopedPipe() {
+    s.inlet_velocity = 11.9;
+    G = blasius_gradient(11.9, s);
+    FluidGridOptions o;
+    o.periodic = true;
+    rig = std::make_unique<GasRig>(pipe, s, o);
+    std::fill(rig->source().S.x.begin(), rig->source().S.x.end(), -G);
+    const FluidGrid& g = rig->grid();
+    for (std::size_t c = 0; c < g.n_cells; ++c) {
+      if (!g.active[0][c]) continue;
+      const double y = g.origin[1] + (g.cj[c] + 0.5) * g.h;
+      const double z = g.origin[2] + (g.ck[c] + 0.5) * g.h;
+      rig->velocity().u.x[c] =
+          1.2245 * 11.9 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
+    }
+    rig->steps(3000);
+  }
+  // The wall shear the solver's own momentum balance requires: in developed pipe flow
+  // tau_w = G R / 2, so u_tau = sqrt(G R / (2 rho)).
+  double u_tau() const { return std::sqrt(G * kR / (2 * s.density)); }
+};
+
+const DevelopedPipe& developed_pipe() {
+  static const DevelopedPipe p; // one developed flow for every case of this file
+  return p;
+}
+
+} // namespace
+
+TEST_CASE("near wall: the gas a particle sees in a developed straight pipe follows the law of "
+          "the wall for the solver's own wall shear") {
+  // At y = 1.4, 2 and 3 mm from the wall, 72 angles round it, mid-period. Reference: the
+  // log law u = u_tau (ln(E y+) / kappa) with u_tau from the driving gradient (~0.8 U at
+  // 1.5 mm). 10 %: the log law's own spread against pipe data at y+ = 50-130 (~3 %) plus
+  // the wall function's grid dependence (the friction factor itself is within 10 % of Blasius).
+  const DevelopedPipe& P = developed_pipe();
+  const FluidGrid& g = P.rig->grid();
+  const double nu = P.s.viscosity / P.s.density, ut = P.u_tau();
+  MESSAGE("u_tau from the momentum balance: " << ut << " m/s");
+  for (double y : {0.0014, 0.002, 0.003}) {
+    Vec3Array x;
+    for (int k = 0; k < 72; ++k) {
+      const double th = 2 * std::numbers::pi * (k + 0.5) / 72;
+      x.push_back(Vec3(0.02, (kR - y) * std::cos(th), (kR - y) * std::sin(th)));
+    }
+    Vec3Array v;
+    interpolate_gas_velocity(g, P.pipe, P.rig->velocity().u, nu, x, v);
+    const double law = wall_law::speed_at(y, ut, nu);
+    double worst = 0, mean = 0, lo = 1e9, hi = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double r = v.get(k).norm() / law;
+      worst = std::max(worst, std::abs(r - 1));
+      mean += r / double(x.size());
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+    MESSAGE("y = " << y * 1e3 << " mm: law " << law << " m/s; seen / law mean " << mean
+                   << ", range " << lo << " - " << hi);
+    CHECK(worst < 0.10);
+  }
+  // And the resolved field at the wall model's reference distance (where the law is inverted)
+  for (double cells : {1.0, 1.5, 2.0}) {
+    const double y = cells * g.h;
+    double mean = 0;
+    for (int k = 0; k < 72; ++k) {
+      const double th = 2 * std::numbers::pi * (k + 0.5) / 72;
+      double vx = 0;
+      interpolate_face_component(g, 0, P.rig->velocity().u.x,
+                                 Vec3(0.02, (kR - y) * std::cos(th), (kR - y) * std::sin(th)), vx);
+      mean += vx / 72;
+    }
+    MESSAGE("resolved at " << cells << " h: " << mean << " m/s, law "
+                           << wall_law::speed_at(y, ut, nu));
+  }
+}
+
+
+namespace {
+
+// The wall-parallel speed at x over the law of the wall at x's wall distance, for the
+// u_tau the wall model takes at x's own wall point from the cell-centre velocities (an
+// interpolant independent of the particles' face interpolation). -1 outside [y_lo, y_hi].
+struct WallSample {
+  double y = -1, ratio = -1, law = 0;
+};
+WallSample wall_sample(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& uc,
+                       double nu, const Vec3& x, const Vec3& v, double y_lo, double y_hi) {
+  WallSample s;
+  const PipeWallPoint w = pipe_wall_query(pipe, x);
+  const double y = -w.signed_distance;
+  if (!(y >= y_lo && y <= y_hi)) return s;
+  const Vec3& n = w.normal;
+  const double ut = wall_model::gas_friction_velocity(g, uc, x - y * n, n, nu);
+  s.y = y;
+  s.law = wall_law::speed_at(y, ut, nu);
+  s.ratio = (v - v.dot(n) * n).norm() / s.law;
+  return s;
+}
+
+} // namespace
+
+TEST_CASE("near wall: 3 D past the H-V bend the gas a particle sees follows the wall law for "
+          "the local u_tau") {
+  // The bend's own developed flow (shortened H-V bend, 0.1 m in, 0.3 m out, 0.25 s), at
+  // y = 1.4, 2 and 3 mm, 72 angles round the vertical leg 3 D past the bend exit, where the
+  // profile is skewed towards the outer wall and u_tau varies round the wall. Reference: the
+  // law of the wall at y for the local u_tau of the wall model (the resolved cell-centre
+  // velocity 1.5 h off the wall at the same wall point). 10 %: the two interpolants (face
+  // B-splines for the particle, trilinear cell centres for the reference) differ by up to
+  // ~5 % in the bend's sheared flow.
+  const PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.3);
+  GasSolverSettings s;
+  s.inlet_velocity = 11.9;
+  s.inlet_profile = InletProfile::developed;
+  GasRig gas(pipe, s);
+  gas.steps(500);
+  const FluidGrid& g = gas.grid();
+  const double nu = s.viscosity / s.density;
+  const auto& uc = gas.world().get<GasCellVelocity>().uc;
+  const double xa = 0.15, z = 0.05 + 3 * kD; // outlet leg axis x = 0.15, flow +z
+  double lo = 1e9, hi = 0, ut_lo = 1e9, ut_hi = 0;
+  for (double y : {0.0014, 0.002, 0.003}) {
+    Vec3Array x;
+    for (int k = 0; k < 72; ++k) {
+      const double th = 2 * std::numbers::pi * (k + 0.5) / 72;
+      x.push_back(Vec3(xa + (kR - y) * std::cos(th), (kR - y) * std::sin(th), z));
+    }
+    Vec3Array v;
+    const InterpolationReport rep = interpolate_gas_velocity(g, pipe, gas.velocity().u, nu, x, v);
+    CHECK(rep.wall_function == x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const WallSample w = wall_sample(g, pipe, uc, nu, x.get(k), v.get(k), 0, 1);
+      lo = std::min(lo, w.ratio);
+      hi = std::max(hi, w.ratio);
+      const double ut = w.law / wall_law::speed_at(y, 1.0, nu); // rough: scale of u_tau
+      ut_lo = std::min(ut_lo, ut);
+      ut_hi = std::max(ut_hi, ut);
+    }
+  }
+  MESSAGE("3 D past the bend: seen / wall law " << lo << " - " << hi
+                                                << "; wall-law speed at 1-3 mm varies "
+                                                << ut_hi / ut_lo << "x round the wall");
+  CHECK(ut_hi / ut_lo > 1.2); // a skewed flow: the check is not a uniform one
+  CHECK(lo > 0.9);
+  CHECK(hi < 1.1);
+}
+
+TEST_CASE("near wall: tracers 1-4 mm from the wall move with the wall-law gas in every leg") {
+  // The coupled H-V case with light tracers (radius 0.5 mm, 1 kg/m^3: they follow the gas
+  // within tau_p = rho_p d^2 / (18 mu) = 3 ms), no gravity, 0.002 kg/(m^2 s) (~1,500 tracers), 0.3 s, soft
+  // contacts (G = 1e3 Pa: ~14 steps of 5e-6 s per collision at 15 m/s). At the end every
+  // tracer 1-4 mm from the wall in the inlet leg and past the bend is checked against the
+  // law of the wall at its distance, for the wall model's local u_tau: the gas it sees
+  // (each within 15 %) and its own velocity (the leg's mean within 15 %, none below 0.4:
+  // nothing stalls). Before the near-wall fix 70 % of those past the bend saw less than
+  // 0.4 U.
+  Simulation sim(test::scene(
+      "scenes/hv_bend.toml",
+      {"scene.duration=0.3", "scene.gravity=[0.0, 0.0, 0.0]", "material.particle.density=1",
+       "material.particle.shear_modulus=1e3", "material.wall.shear_modulus=1e3",
+       "inlet.particle_radius=0.0005", "inlet.mass_flux=0.002", "inlet.velocity=10",
+       "probe[0].t_start=0.2", "probe[1].t_start=0.2", "probe[2].t_start=0.2"}));
+  RunOptions options;
+  options.progress = false;
+  options.plots = false;
+  REQUIRE(sim.run(options).completed);
+  const World& w = sim.world();
+  const FluidGrid& g = w.get<FluidGrid>();
+  const PipeSystem& pipe = *w.get<Walls>().pipe;
+  const FrozenGasField& field = w.get<FrozenGasField>();
+  const ParticleState& st = w.get<ParticleState>();
+  const double nu = 1.8e-5 / 1.225;
+  Vec3Array seen;
+  interpolate_gas_velocity(g, pipe, field.u, nu, st.position, seen);
+  struct Leg {
+    std::string name;
+    int count = 0;
+    double seen_lo = 1e9, seen_hi = 0, own_mean = 0, own_lo = 1e9;
+  };
+  Leg legs[2] = {{"inlet leg"}, {"past the bend"}};
+  for (std::size_t p = 0; p < st.size(); ++p) {
+    const Vec3 x = st.position.get(p);
+    const int leg = x.x() < 0.5 && x.z() < 0.03 ? 0 : x.z() > 0.1 ? 1 : -1;
+    if (leg < 0) continue;
+    const WallSample a = wall_sample(g, pipe, field.uc, nu, x, seen.get(p), 1e-3, 4e-3);
+    if (a.y < 0) continue;
+    const WallSample b = wall_sample(g, pipe, field.uc, nu, x, st.velocity.get(p), 1e-3, 4e-3);
+    Leg& l = legs[leg];
+    ++l.count;
+    l.seen_lo = std::min(l.seen_lo, a.ratio);
+    l.seen_hi = std::max(l.seen_hi, a.ratio);
+    l.own_mean += b.ratio;
+    l.own_lo = std::min(l.own_lo, b.ratio);
+  }
+  for (Leg& l : legs) {
+    l.own_mean /= std::max(1, l.count);
+    MESSAGE(l.name << ": " << l.count << " tracers 1-4 mm from the wall; seen / law " << l.seen_lo
+                   << " - " << l.seen_hi << "; own speed / law mean " << l.own_mean << ", lowest "
+                   << l.own_lo);
+    CHECK(l.count >= 50);
+    CHECK(l.seen_lo > 0.85);
+    CHECK(l.seen_hi < 1.15);
+    CHECK(l.own_mean == doctest::Approx(1.0).epsilon(0.15));
+    CHECK(l.own_lo > 0.4);
+  }
+}
