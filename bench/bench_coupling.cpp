@@ -112,9 +112,8 @@ int main(int argc, char** argv) {
         for (std::size_t p = 0; p < n; ++p)
           f.set(p, drag_force(DragLaw::schiller_naumann, GasProperties{}, 2.8e-3, 1.0, v.get(p)));
       }));
-  row("interpolate_gas_state (u and grad p)", best_us(calls, rounds, [&] {
-        interpolate_gas_state(grid, pipe, u, grad, nu, x, v, at);
-      }));
+  row("interpolate_gas_state (u and grad p)",
+      best_us(calls, rounds, [&] { interpolate_gas_state(grid, pipe, u, grad, nu, x, v, at); }));
   row("interpolate_face_field (grad p)",
       best_us(calls, rounds, [&] { interpolate_face_field(grid, grad, x, at); }));
   const int per_gas_step = std::max(1, calls / 20);

@@ -60,6 +60,21 @@ struct FluidGridOptions {
   bool axis_through_cell_centres = false;
 };
 
+// Which face momentum equations receive a cell's momentum source (docs/gas.md, "Momentum
+// sources on faces"), per axis a, as a gather list per face: the a-face owned by cell f
+// receives sum_k weight[k] S_a[cell[k]] per unit volume (k in [offset[f], offset[f+1])),
+// weight = phi_q / (number of active a-faces of q) for the two a-faces of cell q, so
+// sum_f h^3 s_f = sum_q V_q S_q exactly. A cell with no active a-face (a sliver) gives its
+// share to the fullest nearby cell that has one (up to two cells away); `unreachable`
+// counts the fluid cells that have none in reach.
+struct FaceSourceMap {
+  std::array<std::vector<std::uint32_t>, 3> offset; // n_cells + 1 per axis
+  std::array<std::vector<std::int32_t>, 3> cell;
+  std::array<std::vector<double>, 3> weight;
+  std::array<std::size_t, 3> redirected{0, 0, 0};  // sliver cells whose share moved
+  std::array<std::size_t, 3> unreachable{0, 0, 0}; // fluid cells none of whose share lands
+};
+
 // Static grid: geometry, topology, face fractions, wall data. Built once per scene by
 // build_fluid_grid() from the shared PipeSystem.
 struct FluidGrid {
@@ -94,6 +109,7 @@ struct FluidGrid {
   // Wall cells: centre within one cell size of the wall (or outside the fluid), whatever
   // their face fractions; they get the wall treatment of the turbulence (docs/gas.md).
   std::vector<std::uint8_t> near_wall;
+  FaceSourceMap source_map; // cell momentum sources -> face momentum equations
 
   // Boundary faces: owner cell and axis; sign = +1 when the inflow / outflow direction is
   // +axis.

@@ -33,6 +33,11 @@ struct GasPressure {
 // The predictor applies half of it before convection and half after (Strang splitting).
 struct GasFaceForcing {
   Vec3Array a;
+  // What the face momentum equations received of S this step (docs/gas.md, "Momentum
+  // sources on faces"): sum over the active faces of h^3 s_f per axis, N, and the end time of
+  // the coupling interval whose reaction S holds (-1: none).
+  Vec3 received = Vec3::Zero();
+  double interval_end = -1;
 };
 
 // Turbulence model state: turbulent kinematic viscosity (m^2/s) and the wall cells'
@@ -52,13 +57,18 @@ struct GasVolumeFraction {
 // Particle reaction per unit volume, N/m^3 (the momentum equation carries -S), DESIGN §3.
 struct GasMomentumSource {
   Vec3Array S;
+  double interval_end = -1; // s: end of the coupling interval S is the reaction of (-1: none)
 };
 
 // Drag coefficient of the particles per unit volume, kg/(m^3 s): the mean over the DEM
 // sub-steps of sum_p beta_p W_pc / V_c, deposited with S. The gas step treats the drag
-// point-implicitly with it (DESIGN 3): S(u) ~ S + B (u^{n+1} - u^n).
+// point-implicitly with it (docs/coupling.md): S(u) ~ S + B (u^{n+1} - u_ref).
 struct GasDragCoefficient {
   std::vector<double> B;
+  // The face velocity the particles saw while S and B were summed (the frozen field of
+  // their interval): the point the drag is linearised about, S(u) ~ S + B (u - u_ref). With
+  // coupling.overlap the gas step starts one step later than that field (docs/coupling.md).
+  Vec3Array reference_u;
 };
 
 // Effective viscosity at each face, eps_f (nu + nu_t), m^2/s (predictor input).

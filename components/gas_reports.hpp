@@ -77,6 +77,10 @@ struct GasMonitor {
   Vec3 upstream_point{0, 0, 0}, downstream_point{0, 0, 0};
   double station_distance = 0; // centreline distance between them, m
   std::vector<double> time, pressure_drop, inlet_flux, outlet_flux;
+  // Coupled runs, per gas step that took a particle reaction: the interval it came from and
+  // what the face momentum equations received of it (GasFaceForcing::received), N.
+  std::vector<double> exchange_interval_end;
+  std::vector<Vec3> exchange_received;
 };
 
 } // namespace elbow

@@ -409,6 +409,7 @@ void io(Archive& a, GasVolumeFraction& f) {
 }
 void io(Archive& a, GasMomentumSource& s) {
   a.field("S", s.S);
+  a.field("interval_end", s.interval_end);
 }
 void io(Archive& a, GasLimiterCounts& c, const std::string& prefix) {
   a.field((prefix + "nu_t_cap").c_str(), c.nu_t_cap);
@@ -442,6 +443,8 @@ void io(Archive& a, GasMonitor& m) {
   a.field("pressure_drop", m.pressure_drop);
   a.field("inlet_flux", m.inlet_flux);
   a.field("outlet_flux", m.outlet_flux);
+  a.field("exchange_interval_end", m.exchange_interval_end);
+  a.field("exchange_received", m.exchange_received);
   const std::size_t n = m.time.size();
   a.expect(m.pressure_drop.size() == n && m.inlet_flux.size() == n && m.outlet_flux.size() == n,
            a.group(), "histories of different lengths");
@@ -471,6 +474,7 @@ void io(Archive& a, CouplingAccumulator& c) {
 }
 void io(Archive& a, GasDragCoefficient& d) {
   a.field("B", d.B);
+  a.field("reference_u", d.reference_u);
 }
 void io(Archive& a, FrozenGasField& f) {
   a.field("u", f.u);

@@ -28,18 +28,16 @@ nlohmann::json near_wall_summary(const NearWallSeen& s) {
     if (lo >= 0.9 - 1e-9 && lo + NearWallSeen::bin_width <= 1.1 + 1e-9) within += share;
     if (!median_found && total && 2 * (running + s.ratio[k]) >= total) {
       // linear within the bin
-      const double f = s.ratio[k] ? (0.5 * double(total) - double(running)) / double(s.ratio[k]) : 0.0;
+      const double f =
+          s.ratio[k] ? (0.5 * double(total) - double(running)) / double(s.ratio[k]) : 0.0;
       median = lo + f * NearWallSeen::bin_width;
       median_found = true;
     }
     running += s.ratio[k];
   }
-  return json{{"evaluations", total},
-              {"without_reference", s.no_reference},
-              {"bin_lower_edges", edges},
-              {"share_per_bin", shares},
-              {"share_below_0_4", below},
-              {"share_0_9_to_1_1", within},
+  return json{{"evaluations", total},     {"without_reference", s.no_reference},
+              {"bin_lower_edges", edges}, {"share_per_bin", shares},
+              {"share_below_0_4", below}, {"share_0_9_to_1_1", within},
               {"median_ratio", median}};
 }
 
@@ -73,15 +71,25 @@ nlohmann::json coupling_summary(const World& w, double window_start,
     scale = std::max(scale, r.particle_force[k].norm());
   }
   out["exchange_mismatch_relative"] = scale > 0 ? worst / scale : 0.0;
-  // ... and against what the particles felt: the gas receives minus their whole gas force
-  // (simplified: S holds drag + f_B) or minus their drag (traditional: f_B is balanced by
-  // the gas's own -eps_g grad p, DESIGN 3 "model A").
-  double felt_worst = 0.0;
+  // What the gas momentum equations received (the face sources integrated over the active
+  // faces, per gas step) against what the particles felt over the interval whose reaction
+  // it was: minus their whole gas force (simplified: S holds drag + f_B) or minus their drag
+  // (traditional: f_B is balanced by the gas's own -eps_g grad p, docs/coupling.md). A
+  // sliver cell that no face reads, or a deposit that misses the grid, shows here.
   const bool traditional = s.model == GasModel::traditional;
-  for (std::size_t k = 0; k < r.exchange.size(); ++k)
-    felt_worst = std::max(
-        felt_worst, (r.exchange[k] - (traditional ? r.felt_drag[k] : r.felt_force[k])).norm());
-  out["exchange_vs_felt_relative"] = scale > 0 ? felt_worst / scale : 0.0;
+  const GasMonitor& gm = w.get<GasMonitor>();
+  double felt_worst = 0.0;
+  std::size_t paired = 0;
+  for (std::size_t j = 0, k = 0; j < gm.exchange_interval_end.size(); ++j) {
+    while (k < r.time.size() && r.time[k] < gm.exchange_interval_end[j])
+      ++k;
+    if (k == r.time.size() || r.time[k] != gm.exchange_interval_end[j]) continue;
+    const Vec3 felt = traditional ? r.felt_drag[k] : r.felt_force[k];
+    felt_worst = std::max(felt_worst, (gm.exchange_received[j] - felt).norm());
+    ++paired;
+  }
+  out["received_vs_felt_relative"] = scale > 0 ? felt_worst / scale : 0.0;
+  out["received_vs_felt_gas_steps"] = paired;
   // The steady-state window.
   const std::size_t n = r.time.size();
   std::size_t first = 0;

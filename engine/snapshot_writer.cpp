@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/snapshot_writer.hpp"
-#include "engine/quiet_hdf5.hpp"
 #include "engine/params.hpp"
+#include "engine/quiet_hdf5.hpp"
 #include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
@@ -77,8 +77,8 @@ SnapshotWriter::~SnapshotWriter() {
   }
 }
 
-void SnapshotWriter::write(const ParticleState& state, const ParticleProperties& props,
-                           double time, const Vec3Array* gas_velocity) {
+void SnapshotWriter::write(const ParticleState& state, const ParticleProperties& props, double time,
+                           const Vec3Array* gas_velocity) {
   const std::size_t n = state.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -94,7 +94,8 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   };
   std::vector<double> radius(n);
   std::vector<std::uint64_t> id(n);
-  for (std::size_t k = 0; k < n; ++k) radius[k] = props.radius[order[k]], id[k] = props.id[order[k]];
+  for (std::size_t k = 0; k < n; ++k)
+    radius[k] = props.radius[order[k]], id[k] = props.id[order[k]];
 
   QuietHdf5 quiet;
   const std::string name = fmt::format("snapshots/{:06d}", times_.size());
@@ -253,7 +254,8 @@ SnapshotData read_snapshot(const std::string& file, long index) {
     H5Sclose(space);
     if (rank != (comps > 1 ? 2 : 1) || (comps > 1 && dims[1] != comps)) {
       H5Dclose(set);
-      fail(fmt::format("/{}: expected shape (N{})", path, comps > 1 ? fmt::format(", {}", comps) : ""));
+      fail(fmt::format("/{}: expected shape (N{})", path,
+                       comps > 1 ? fmt::format(", {}", comps) : ""));
     }
     out.resize(dims[0] * comps);
     if (!out.empty() && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {

@@ -49,7 +49,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_probes import (DPI, Labels, mean_speed, plt, read_map,  # noqa: E402
+from plot_probes import (DPI, Labels, mean_speed, plt, read_map, uniform_stairs,  # noqa: E402
                          read_stations, window_text)
 
 CASES = {  # distribution stations, velocity stations, map stations, curve (hh)
@@ -209,7 +209,7 @@ def plot_profiles(case, stations, key, ylabel, what, runs, seeds, png):
             bins = len(s["xi"])
             ax.plot(s["xi"], s[key], **style)
         if key == "pct" and bins:
-            ax.axhline(100.0 / bins, color="0.6", ls=":", lw=1, label="uniform")
+            uniform_stairs(ax, bins, color="0.6")
         if empty:
             ax.text(0.99, 0.99, "no data: " + ", ".join(empty), transform=ax.transAxes,
                     ha="right", va="top", fontsize=8, color="0.4")

@@ -234,10 +234,27 @@ def _plot_profiles(stations, labels, png, key, line_label, ylabel, y_floor, titl
     plt.close(fig)
 
 
+def round_pipe_uniform(bins):
+    """Per cent of a round pipe's cross-section in each of `bins` equal strips across its
+    diameter: what a uniform spread of particles gives each bin of the distribution (10
+    bins: 5.2, 9.0, 11.0, 12.1, 12.6 % and mirrored), not 100 / bins."""
+    def strip(u):  # area of the disc left of the chord at u = x / R, in units of R^2
+        u = max(-1.0, min(1.0, u))
+        return u * math.sqrt(1.0 - u * u) + math.asin(u)
+    edges = [-1.0 + 2.0 * k / bins for k in range(bins + 1)]
+    return [100.0 * (strip(edges[k + 1]) - strip(edges[k])) / math.pi for k in range(bins)]
+
+
+def uniform_stairs(ax, bins, color="0.5"):
+    """The round pipe's uniform distribution as steps over the bins."""
+    shares = round_pipe_uniform(bins)
+    ax.stairs(shares, [k / bins for k in range(bins + 1)], color=color, ls=":", lw=1,
+              label="uniform spread (area share)")
+
+
 def plot_distribution(stations, labels, title, png):
     def uniform_line(ax, have):
-        uniform = 100.0 / len(have[0]["xi"])
-        ax.axhline(uniform, color="0.5", ls=":", lw=1, label=f"uniform ({uniform:.3g} %)")
+        uniform_stairs(ax, len(have[0]["xi"]))
 
     _plot_profiles(stations, labels, png, "pct",
                    lambda s: f"{labels.station_label(s)}  ({s['crossings']} crossings)",

@@ -2,6 +2,7 @@
 // Near-wall coupling (docs/coupling.md, "The wall layer"; docs/gas.md, "Wall model"): what a
 // particle next to the wall sees, on the solver's own developed flow, never on a hand-set
 // friction velocity.
+#include "engine/coupling_summary.hpp"
 #include "engine/gas_stage.hpp"
 #include "engine/simulation.hpp"
 #include "support.hpp"
@@ -114,7 +115,6 @@ TEST_CASE("near wall: the gas a particle sees in a developed straight pipe follo
   }
 }
 
-
 namespace {
 
 // The wall-parallel speed at x over the law of the wall at x's wall distance, for the
@@ -123,8 +123,8 @@ namespace {
 struct WallSample {
   double y = -1, ratio = -1, law = 0;
 };
-WallSample wall_sample(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& uc,
-                       double nu, const Vec3& x, const Vec3& v, double y_lo, double y_hi) {
+WallSample wall_sample(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& uc, double nu,
+                       const Vec3& x, const Vec3& v, double y_lo, double y_hi) {
   WallSample s;
   const PipeWallPoint w = pipe_wall_query(pipe, x);
   const double y = -w.signed_distance;
@@ -177,9 +177,9 @@ TEST_CASE("near wall: 3 D past the H-V bend the gas a particle sees follows the 
       ut_hi = std::max(ut_hi, ut);
     }
   }
-  MESSAGE("3 D past the bend: seen / wall law " << lo << " - " << hi
-                                                << "; wall-law speed at 1-3 mm varies "
-                                                << ut_hi / ut_lo << "x round the wall");
+  MESSAGE("3 D past the bend: seen / wall law "
+          << lo << " - " << hi << "; wall-law speed at 1-3 mm varies " << ut_hi / ut_lo
+          << "x round the wall");
   CHECK(ut_hi / ut_lo > 1.2); // a skewed flow: the check is not a uniform one
   CHECK(lo > 0.9);
   CHECK(hi < 1.1);
@@ -187,19 +187,19 @@ TEST_CASE("near wall: 3 D past the H-V bend the gas a particle sees follows the 
 
 TEST_CASE("near wall: tracers 1-4 mm from the wall move with the wall-law gas in every leg") {
   // The coupled H-V case with light tracers (radius 0.5 mm, 1 kg/m^3: they follow the gas
-  // within tau_p = rho_p d^2 / (18 mu) = 3 ms), no gravity, 0.002 kg/(m^2 s) (~1,500 tracers), 0.3 s, soft
-  // contacts (G = 1e3 Pa: ~14 steps of 5e-6 s per collision at 15 m/s). At the end every
+  // within tau_p = rho_p d^2 / (18 mu) = 3 ms), no gravity, 0.002 kg/(m^2 s) (~1,500 tracers), 0.3
+  // s, soft contacts (G = 1e3 Pa: ~14 steps of 5e-6 s per collision at 15 m/s). At the end every
   // tracer 1-4 mm from the wall in the inlet leg and past the bend is checked against the
   // law of the wall at its distance, for the wall model's local u_tau: the gas it sees
   // (each within 15 %) and its own velocity (the leg's mean within 15 %, none below 0.4:
   // nothing stalls). Before the near-wall fix 70 % of those past the bend saw less than
   // 0.4 U.
-  Simulation sim(test::scene(
-      "scenes/hv_bend.toml",
-      {"scene.duration=0.3", "scene.gravity=[0.0, 0.0, 0.0]", "material.particle.density=1",
-       "material.particle.shear_modulus=1e3", "material.wall.shear_modulus=1e3",
-       "inlet.particle_radius=0.0005", "inlet.mass_flux=0.002", "inlet.velocity=10",
-       "probe[0].t_start=0.2", "probe[1].t_start=0.2", "probe[2].t_start=0.2"}));
+  Simulation sim(test::scene("scenes/hv_bend.toml",
+                             {"scene.duration=0.3", "scene.gravity=[0.0, 0.0, 0.0]",
+                              "material.particle.density=1", "material.particle.shear_modulus=1e3",
+                              "material.wall.shear_modulus=1e3", "inlet.particle_radius=0.0005",
+                              "inlet.mass_flux=0.002", "inlet.velocity=10", "probe[0].t_start=0.2",
+                              "probe[1].t_start=0.2", "probe[2].t_start=0.2"}));
   RunOptions options;
   options.progress = false;
   options.plots = false;
@@ -242,5 +242,60 @@ TEST_CASE("near wall: tracers 1-4 mm from the wall move with the wall-law gas in
     CHECK(l.seen_hi < 1.15);
     CHECK(l.own_mean == doctest::Approx(1.0).epsilon(0.15));
     CHECK(l.own_lo > 0.4);
+  }
+}
+
+TEST_CASE("near wall: the face momentum equations receive exactly the force the particles felt, "
+          "in both models, with particles against the wall") {
+  // The coupled H-V case over 0.2 s (particles from 0.1 s: the rope lies on the bottom of the
+  // inlet leg and slides along the bend's outer wall). Per gas step, what the face momentum
+  // equations received of S (integrated over the active faces that carry it) against the
+  // force the particles felt over the interval whose reaction it was. Reference: Newton's
+  // third law. 1e-10 relative: round-off of sums over ~1e4 faces and ~1e3 particles is
+  // ~1e-14; a cell no face reads (a sliver) would lose its share (~1e-3 here).
+  for (const std::string model : {"simplified", "traditional"}) {
+    Simulation sim(
+        test::scene("scenes/hv_bend.toml", {"scene.duration=0.2", "gas.model=" + model}));
+    RunOptions options;
+    options.progress = false;
+    options.plots = false;
+    REQUIRE(sim.run(options).completed);
+    const World& w = sim.world();
+    const FluidGrid& g = w.get<FluidGrid>();
+    const FaceSourceMap& map = g.source_map;
+    MESSAGE(model << ": sliver cells whose share moved to a neighbour (x, y, z): "
+                  << map.redirected[0] << ", " << map.redirected[1] << ", " << map.redirected[2]
+                  << "; unreachable "
+                  << map.unreachable[0] + map.unreachable[1] + map.unreachable[2]);
+    CHECK(map.redirected[0] + map.redirected[1] + map.redirected[2] > 0); // slivers exist
+    std::size_t touching = 0;
+    const WallContacts& wc = w.get<WallContacts>();
+    for (std::size_t p = 0; p < w.get<ParticleState>().size() && p < wc.particles(); ++p)
+      touching += wc.max_overlap[p] > 0.0;
+    CHECK(touching > 10);
+    std::vector<std::string> warnings;
+    const nlohmann::json c = coupling_summary(w, 0.0, warnings);
+    MESSAGE(model << ": " << touching << " particles on the wall at the end; received vs felt "
+                  << c["received_vs_felt_relative"].get<double>() << " over "
+                  << c["received_vs_felt_gas_steps"].get<std::size_t>() << " gas steps");
+    CHECK(c["received_vs_felt_gas_steps"].get<std::size_t>() >= 190);
+    // The check can fail: the former face source, 0.5 (S_c + S_m) on every active face,
+    // reads no sliver and counts a cut cell's source with the face's full volume.
+    const GasMomentumSource& src = w.get<GasMomentumSource>();
+    Vec3 former = Vec3::Zero(), mapped = Vec3::Zero();
+    const double h3 = g.h * g.h * g.h;
+    for (int a = 0; a < 3; ++a)
+      for (std::size_t f = 0; f < g.n_cells; ++f) {
+        if (!g.active[a][f]) continue;
+        const std::int32_t m = g.nb[dir_minus(a)][f];
+        former[a] += h3 * 0.5 * (src.S.component(a)[f] + src.S.component(a)[m]);
+      }
+    for (std::size_t q = 0; q < g.n_fluid; ++q)
+      mapped += g.volume_fraction[q] * h3 * src.S.get(q);
+    const double former_error = (former - mapped).norm() / mapped.norm();
+    MESSAGE(model << ": the former face source received " << former_error
+                  << " (relative) more or less than the deposited S of the last interval");
+    CHECK(former_error > 1e-4);
+    CHECK(c["received_vs_felt_relative"].get<double>() < 1e-10);
   }
 }

@@ -97,8 +97,8 @@ void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu,
   }
   const Vec3 v = at.velocity;
   const double ratio = (v - v.dot(n) * n).norm() / law;
-  const std::size_t bin = std::min<std::size_t>(NearWallSeen::bins - 1,
-                                                std::size_t(ratio / NearWallSeen::bin_width));
+  const std::size_t bin =
+      std::min<std::size_t>(NearWallSeen::bins - 1, std::size_t(ratio / NearWallSeen::bin_width));
   ++out.ratio[bin];
 }
 
@@ -126,11 +126,9 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
         for (std::size_t p = b; p < e; ++p) {
           if (!all && gs.evaluated[p]) continue;
           const Vec3 x = state.position.get(p);
-          const GasAtPoint at =
-              gas_state_at(grid, *walls.pipe, field.u, field.grad_p, nu, x, c);
+          const GasAtPoint at = gas_state_at(grid, *walls.pipe, field.u, field.grad_p, nu, x, c);
           gs.gas_velocity.set(p, at.velocity);
-          if (at.wall_distance > 0.0)
-            count_near_wall_seen(grid, field.uc, nu, x, at, local);
+          if (at.wall_distance > 0.0) count_near_wall_seen(grid, field.uc, nu, x, at, local);
           gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
           double eps = 1.0;
           if (traditional && cell_stencil(grid, x, cell, weight))
@@ -221,16 +219,19 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
 }
 
 void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
-                             const SimClock& clock, const ParticleCounts& counts,
-                             const ParticleState& state, const ParticleProperties& props,
-                             ParticleGasState& gs, CellStencils& stencils, CouplingAccumulator& acc,
+                             const SimClock& clock, const FrozenGasField& field,
+                             const ParticleCounts& counts, const ParticleState& state,
+                             const ParticleProperties& props, ParticleGasState& gs,
+                             CellStencils& stencils, CouplingAccumulator& acc,
                              GasMomentumSource& source, GasDragCoefficient& drag,
                              GasVolumeFraction& vf, CouplingReport& report) {
   pay_all(grid, settings, state, gs, stencils, acc, report);
   const double inv = 1.0 / double(settings.substeps);
   const std::size_t cells = grid.n_cells;
   source.S.resize(cells);
+  source.interval_end = clock.time;
   drag.B.resize(cells);
+  drag.reference_u = field.u; // the velocity this interval's reaction was evaluated at
   Vec3 exchange = Vec3::Zero();
   const double h3 = grid.h * grid.h * grid.h;
   for (std::size_t c = 0; c < cells; ++c) {
@@ -256,8 +257,8 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
 
 void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
                                const GasSolverSettings& gas, const GasVelocity& velocity,
-                               const GasCellVelocity& centre, const GasPressure& pressure, const GasVolumeFraction& vf,
-                               FrozenGasField& field) {
+                               const GasCellVelocity& centre, const GasPressure& pressure,
+                               const GasVolumeFraction& vf, FrozenGasField& field) {
   field.u = velocity.u;
   field.uc = centre.uc;
   face_pressure_gradient(grid, pressure.p, field.grad_p);

@@ -53,16 +53,16 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
 
 // After the interval's DEM sub-steps (before the gas step that takes the reaction, or
 // after the one that ran beside them): closes the interval. Every particle pays its pending sums at
-// its mean position over the interval; S and B become the accumulators over the interval's sub-steps; traditional model: eps_g at the end
-// of the interval from the solids volume (clamped to the floor, counted). Records the momentum
-// exchanged and the particle count.
+// its mean position over the interval; S and B become the accumulators over the interval's
+// sub-steps; traditional model: eps_g at the end of the interval from the solids volume (clamped to
+// the floor, counted). Records the momentum exchanged and the particle count.
 void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
-                             const SimClock& clock, const ParticleCounts& counts,
-                             const ParticleState& state, const ParticleProperties& props,
-                             ParticleGasState& gas_state, CellStencils& stencils,
-                             CouplingAccumulator& accumulator, GasMomentumSource& source,
-                             GasDragCoefficient& drag, GasVolumeFraction& volume_fraction,
-                             CouplingReport& report);
+                             const SimClock& clock, const FrozenGasField& field,
+                             const ParticleCounts& counts, const ParticleState& state,
+                             const ParticleProperties& props, ParticleGasState& gas_state,
+                             CellStencils& stencils, CouplingAccumulator& accumulator,
+                             GasMomentumSource& source, GasDragCoefficient& drag,
+                             GasVolumeFraction& volume_fraction, CouplingReport& report);
 
 // Before the next interval's DEM sub-steps: freezes the gas field they will see (velocity,
 // cell-centre velocity, face pressure gradient for f_B, eps_g) at its time. Nothing of an

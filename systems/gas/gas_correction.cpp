@@ -79,7 +79,11 @@ void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
                         const GasTurbulenceReport& turbulence,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
                         const GasPressureReport& solve, const GasFluxReport& f,
-                        GasMonitor& monitor) {
+                        const GasFaceForcing& forcing, GasMonitor& monitor) {
+  if (forcing.interval_end >= 0) {
+    monitor.exchange_interval_end.push_back(forcing.interval_end);
+    monitor.exchange_received.push_back(forcing.received);
+  }
   GasStepReport& r = monitor.last;
   r.poisson_iterations = solve.iterations;
   r.poisson_residual = solve.residual;

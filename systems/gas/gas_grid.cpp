@@ -389,6 +389,7 @@ FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) 
     const std::int32_t s = g.nb[dir][q];
     if (s >= 0 && std::size_t(s) < g.n_fluid) g.ghost_source[q - g.n_fluid] = s;
   }
+  build_face_source_map(g);
   return g;
 }
 

@@ -10,4 +10,8 @@ namespace elbow {
 // legs are not straight (the grid is aligned with them).
 FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& options);
 
+// Fills grid.source_map from the active faces and volume fractions (called by
+// build_fluid_grid; systems/gas/face_source_map.cpp).
+void build_face_source_map(FluidGrid& grid);
+
 } // namespace elbow

@@ -34,24 +34,39 @@ void gas_face_forcing(const FluidGrid& grid, const GasSolverSettings& s,
                       const GasMomentumSource& source, GasFaceForcing& forcing) {
   const bool trad = s.model == GasModel::traditional;
   const double rho = s.density, k = 1.0 / (s.density * grid.h);
+  const double h3 = grid.h * grid.h * grid.h;
   const std::vector<double>& p = pressure.p;
-  gas::parallel_blocks(grid.n_cells, [&](std::size_t b, std::size_t e) {
-    for (int a = 0; a < 3; ++a) {
-      double* fa = forcing.a.component(a);
-      const double* Sa = source.S.component(a);
-      const double ga = s.gravity[a];
-      for (std::size_t c = b; c < e; ++c) {
-        const auto fk = FaceKind(grid.face[a][c]);
-        if (fk != FaceKind::interior && fk != FaceKind::outlet) {
-          fa[c] = 0.0;
-          continue;
+  const FaceSourceMap& map = grid.source_map;
+  forcing.received = gas::deterministic_reduce<Vec3>(
+      grid.n_cells, Vec3::Zero(),
+      [&](std::size_t b, std::size_t e) {
+        Vec3 received = Vec3::Zero();
+        for (int a = 0; a < 3; ++a) {
+          double* fa = forcing.a.component(a);
+          const double* Sa = source.S.component(a);
+          const std::uint32_t* off = map.offset[a].data();
+          const std::int32_t* cell = map.cell[a].data();
+          const double* weight = map.weight[a].data();
+          const double ga = s.gravity[a];
+          for (std::size_t c = b; c < e; ++c) {
+            const auto fk = FaceKind(grid.face[a][c]);
+            if (fk != FaceKind::interior && fk != FaceKind::outlet) {
+              fa[c] = 0.0;
+              continue;
+            }
+            const std::int32_t m = grid.nb[dir_minus(a)][c];
+            const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
+            double sf = 0.0; // the face's share of the cells' sources, N/m^3
+            for (std::uint32_t j = off[c]; j < off[c + 1]; ++j)
+              sf += weight[j] * Sa[cell[j]];
+            received[a] += h3 * sf;
+            fa[c] = -k * (p[c] - p[m]) + ga - sf / (ef * rho);
+          }
         }
-        const std::int32_t m = grid.nb[dir_minus(a)][c];
-        const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
-        fa[c] = -k * (p[c] - p[m]) + ga - 0.5 * (Sa[c] + Sa[m]) / (ef * rho);
-      }
-    }
-  });
+        return received;
+      },
+      [](const Vec3& x, const Vec3& y) { return Vec3(x + y); });
+  forcing.interval_end = source.interval_end;
 }
 
 void gas_advecting_velocity(const FluidGrid& grid, const GasVelocity& velocity,
@@ -283,23 +298,32 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
     std::swap(cur, nxt);
   }
   if (cur != &predicted.u_star) std::swap(predicted.u_star, predicted.scratch);
-  // Point-implicit drag (DESIGN 3): with the particle reaction linearised in the gas
-  // velocity, S(u) ~ S + B (u^{n+1} - u^n), the step's increment is divided by
-  // 1 + dt B_f / (eps_f rho), so a rope cell cannot overshoot the particles' speed.
+  // Point-implicit drag (docs/coupling.md): with the particle reaction linearised in the gas
+  // velocity about the velocity u_ref the particles saw, S(u) ~ S + B (u^{n+1} - u_ref),
+  // u^{n+1} = u_ref + (u*_explicit - u_ref) / (1 + dt B_f / (eps_f rho)), so a rope cell
+  // cannot overshoot the particles' speed. Without overlap u_ref = u^n.
   if (drag.B.size() == grid.n_cells) {
     const double k = dt / s.density;
+    const FaceSourceMap& map = grid.source_map;
     gas::parallel_blocks(n, [&](std::size_t b, std::size_t e) {
       for (int a = 0; a < 3; ++a) {
         double* us = predicted.u_star.component(a);
         const double* un = velocity.u.component(a);
+        // linearised about the velocity the particles saw (u^n without overlap)
+        const double* ur = drag.reference_u.size() == n ? drag.reference_u.component(a) : un;
+        const std::uint32_t* off = map.offset[a].data();
+        const std::int32_t* cell = map.cell[a].data();
+        const double* weight = map.weight[a].data();
         for (std::size_t c = b; c < e; ++c) {
           const auto fk = FaceKind(grid.face[a][c]);
           if (!grid.active[a][c] || (fk != FaceKind::interior && fk != FaceKind::outlet)) continue;
           const std::int32_t m = grid.nb[dir_minus(a)][c];
-          const double bf = 0.5 * (drag.B[c] + drag.B[std::size_t(m)]);
+          double bf = 0.0; // the face's share of the cells' drag coefficients, as S
+          for (std::uint32_t j = off[c]; j < off[c + 1]; ++j)
+            bf += weight[j] * drag.B[std::size_t(cell[j])];
           if (bf <= 0.0) continue;
           const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
-          us[c] = un[c] + (us[c] - un[c]) / (1.0 + k * bf / ef);
+          us[c] = ur[c] + (us[c] - ur[c]) / (1.0 + k * bf / ef);
         }
       }
     });

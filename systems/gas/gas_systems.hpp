@@ -106,6 +106,6 @@ void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
                         const GasTurbulenceReport& turbulence,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
                         const GasPressureReport& solve, const GasFluxReport& fluxes,
-                        GasMonitor& monitor);
+                        const GasFaceForcing& forcing, GasMonitor& monitor);
 
 } // namespace elbow

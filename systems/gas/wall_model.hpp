@@ -75,9 +75,9 @@ inline bool reference_velocity(const FluidGrid& g, const Vec3Array& uc, const Ve
           if (idx[a] < 0 || idx[a] >= g.dims[a]) inside = false;
         }
         if (!inside) continue;
-        const std::int32_t q =
-            g.dense[std::size_t(idx[0]) +
-                    std::size_t(g.dims[0]) * (std::size_t(idx[1]) + std::size_t(g.dims[1]) * idx[2])];
+        const std::int32_t q = g.dense[std::size_t(idx[0]) +
+                                       std::size_t(g.dims[0]) *
+                                           (std::size_t(idx[1]) + std::size_t(g.dims[1]) * idx[2])];
         if (q < 0 || std::size_t(q) >= g.n_fluid || g.volume_fraction[q] < kMinVolumeFraction)
           continue;
         const double w = (i ? f[0] : 1 - f[0]) * (j ? f[1] : 1 - f[1]) * (k ? f[2] : 1 - f[2]);
