@@ -12,6 +12,7 @@
 #include "systems/gas/wall_model.hpp"
 #include <cmath>
 #include <doctest/doctest.h>
+#include <hdf5.h>
 #include <numbers>
 
 using namespace elbow;
@@ -298,4 +299,48 @@ TEST_CASE("near wall: the face momentum equations receive exactly the force the 
     CHECK(former_error > 1e-4);
     CHECK(c["received_vs_felt_relative"].get<double>() < 1e-10);
   }
+}
+
+TEST_CASE("near wall: the particle snapshots of a coupled run carry the gas each particle sees "
+          "and the slip") {
+  // What a user colours by in ParaView: gas_velocity (from the particle's last gas-state
+  // evaluation) and slip = gas_velocity - velocity, in particles.h5 and its XDMF index.
+  const std::string out = test::temp_dir("near_wall_snapshots");
+  Simulation sim(test::scene("scenes/hv_bend.toml", {"scene.duration=0.15"}));
+  RunOptions options;
+  options.out_dir = out;
+  options.progress = false;
+  options.plots = false;
+  REQUIRE(sim.run(options).completed);
+  const std::string xdmf = test::read_file(out + "/particles.xdmf");
+  CHECK(xdmf.find("Attribute Name=\"gas_velocity\"") != std::string::npos);
+  CHECK(xdmf.find("Attribute Name=\"slip\"") != std::string::npos);
+  const hid_t f = H5Fopen((out + "/particles.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  auto read = [&](const char* name) {
+    std::vector<double> v;
+    const hid_t set = H5Dopen2(f, (std::string("snapshots/000002/") + name).c_str(), H5P_DEFAULT);
+    if (set < 0) return v;
+    const hid_t space = H5Dget_space(set);
+    v.resize(std::size_t(H5Sget_simple_extent_npoints(space)));
+    H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Sclose(space);
+    H5Dclose(set);
+    return v;
+  };
+  const std::vector<double> gas = read("gas_velocity"), slip = read("slip"), v = read("velocity");
+  H5Fclose(f);
+  REQUIRE(!v.empty());
+  REQUIRE(gas.size() == v.size());
+  REQUIRE(slip.size() == v.size());
+  double worst = 0, mean_gas = 0;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    worst = std::max(worst, std::abs(slip[k] - (gas[k] - v[k])));
+    if (k % 3 == 0) mean_gas += gas[k] / double(v.size() / 3);
+  }
+  CHECK(worst == 0.0);
+  const std::size_t count = v.size() / 3;
+  MESSAGE(count << " particles at t = 0.15 s (the last snapshot), mean gas velocity seen along x "
+                << mean_gas);
+  CHECK(mean_gas > 5.0); // they see the gas (11.9 m/s bulk), not zeros
 }
