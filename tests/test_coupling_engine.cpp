@@ -195,7 +195,7 @@ TEST_CASE("coupled runs: 1 and 2 threads give bitwise-identical results on the p
       CAPTURE(model);
       CAPTURE(overlap);
       std::vector<Vec3> position[2];
-      std::vector<double> source[2];
+      std::vector<double> source[2], seen[2], received[2];
       std::size_t threads_seen[2] = {0, 0}, groups[2] = {0, 0};
       std::uint64_t helper_chunks[2] = {0, 0}, parallel_loops[2] = {0, 0};
       for (int k = 0; k < 2; ++k) {
@@ -212,6 +212,9 @@ TEST_CASE("coupled runs: 1 and 2 threads give bitwise-identical results on the p
         for (std::size_t p = 0; p < w.get<ParticleState>().size(); ++p)
           position[k].push_back(w.get<ParticleState>().position.get(p));
         source[k] = w.get<GasMomentumSource>().S.x;
+        seen[k] = w.get<ParticleGasState>().gas_velocity.z; // the wall layer included
+        for (const Vec3& r : w.get<GasMonitor>().exchange_received)
+          received[k].push_back(r.x());
         threads_seen[k] = w.get<CouplingReport>().max_threads;
         groups[k] = w.get<CouplingReport>().max_concurrent_groups;
         helper_chunks[k] = w.get<DemSettings>().parallel.helper_chunks.load();
@@ -220,6 +223,8 @@ TEST_CASE("coupled runs: 1 and 2 threads give bitwise-identical results on the p
       REQUIRE(position[0].size() > 200);
       CHECK(position[0] == position[1]);
       CHECK(source[0] == source[1]);
+      CHECK(seen[0] == seen[1]);
+      CHECK(received[0] == received[1]);
       // The parallel paths ran at both thread counts: the deposition's concurrent slab groups
       // and the DEM's parallel loops. Whether the second thread took a share depends on the
       // machine's load (with overlap it is busy with the gas step), so that is reported, not
