@@ -15,7 +15,7 @@ cmake --build build-asan -j"$(nproc)" --target elbow elbow_tests
 # The long physics runs (gas solver, bends and scenes, pipe DEM, restart, determinism, the
 # harness) are left to
 # the Release pass: under the sanitizers they take minutes each.
-slow='test_gas_solver|test_gas_bend|test_gas_scene|test_pipe_dem|test_checkpoint|test_determinism|bench_harness_quick|bench_growth_quick'
+slow='test_near_wall|test_gas_solver|test_gas_bend|test_gas_scene|test_pipe_dem|test_checkpoint|test_determinism|bench_harness_quick|bench_growth_quick'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -j"$(nproc)" --output-on-failure -E "$slow"
