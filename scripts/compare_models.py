@@ -1,106 +1,81 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
-""
-    "Compare two CFD-DEM models on one bend case's probes, next to the seed-to-seed noise.
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Compare two CFD-DEM models on one bend case's probes, next to the seed-to-seed noise.
 
-    usage : compare_models.py-- case hv |
-    vh | hh-- run LABEL =
-    DIR[--run LABEL = DIR...][--seeds DIR_A DIR_B]-- out OUTDIR
+usage: compare_models.py --case hv|vh|hh --run LABEL=DIR [--run LABEL=DIR ...]
+                         [--seeds DIR_A DIR_B] --out OUTDIR
 
-        The first
-            two-- run's are compared (normally simplified and traditional); more runs are plotted and
-    listed only.--seeds : two runs of one model with different seeds,
-                  whose difference is the noise the model difference is held against(Du et al.2015,
-                                                                                     Figs.6 - 9)
-                      .
+The first two --run's are compared (normally simplified and traditional); more runs are
+plotted and listed only. --seeds: two runs of one model with different seeds, whose
+difference is the noise the model difference is held against (Du et al. 2015, Figs. 6-9).
 
-                  Inputs,
-                  per run folder(written by the engine; see scripts / plot_probes.py)
-    : probes.csv required;
-per probe and bin : probe,
-                    station_D,
-                    bin,
-                    xi_lo,
-                    xi_hi,
-                    mass_percent,
-                    mean_speed_m_s,
-                    ...(blank speed
-                        : empty bin) summary.json required;
-wall_time, coupling.steady_state.{particles_in_pipe_mean, outlet_over_inlet}, gas.pressure_drop_Pa,
-    model(null if missing) probe_map_NAME.csv(hh, optional) '#' line,
-    then rows inner(0)->outer(1) wall of columns binormal - 0.5->0.5 D,
-    mass percent per cell Stations(s / D downstream of the bend exit) per case : hv
-    : distribution at 3 and
-      5,
-    velocity at 10 vh : distribution at 1 and 3,
-    velocity at 10(xi runs bottom(0)->top(1))hh : maps at 0, 7, 9;
-mass - weighted mean speed against station 0..10
+Inputs, per run folder (written by the engine; see scripts/plot_probes.py):
+  probes.csv          required; per probe and bin: probe,station_D,bin,xi_lo,xi_hi,
+                      mass_percent,mean_speed_m_s,... (blank speed: empty bin)
+  summary.json        required; wall_time, coupling.steady_state.{particles_in_pipe_mean,
+                      outlet_over_inlet}, gas.pressure_drop_Pa, model (null if missing)
+  probe_map_NAME.csv  (hh, optional) '#' line, then rows inner (0) -> outer (1) wall of
+                      columns binormal -0.5 -> 0.5 D, mass percent per cell
+Stations (s/D downstream of the bend exit) per case:
+  hv: distribution at 3 and 5, velocity at 10
+  vh: distribution at 1 and 3, velocity at 10 (xi runs bottom (0) -> top (1))
+  hh: maps at 0, 7, 9; mass-weighted mean speed against station 0..10
 
-    Outputs in
-    OUTDIR(created),
-    prefixed with the case (e.g.hv_)
-    : CASE_distribution.png mass percent per bin at each distribution station(hv, vh)
-          CASE_velocity.png mean particle speed per bin at the velocity
-      station(hv, vh) CASE_maps.png cross
-        - section maps,
-rows = runs,
-cols = stations(hh) CASE_mean_velocity.png mean particle speed against
-       station(hh) CASE_comparison.json the metrics below
-       and per - run summary numbers CASE_comparison.md the same as a markdown
-                 table(also printed to stdout)
+Outputs in OUTDIR (created), prefixed with the case (e.g. hv_):
+  CASE_distribution.png   mass percent per bin at each distribution station (hv, vh)
+  CASE_velocity.png       mean particle speed per bin at the velocity station (hv, vh)
+  CASE_maps.png           cross-section maps, rows = runs, cols = stations (hh)
+  CASE_mean_velocity.png  mean particle speed against station (hh)
+  CASE_comparison.json    the metrics below and per-run summary numbers
+  CASE_comparison.md      the same as a markdown table (also printed to stdout)
 
-                     Metrics(models = first two runs, seeds = the-- seeds pair)
-    : L1 distance of two distributions p,
-q(mass percent per bin or per map cell)
-    : sum_b | p_b - q_b | / 100,
-in[0, 2] : 0 = identical, 2 = no overlap at all.velocity : mean | speed_1 - speed_2 |
-                              over bins non - empty in both runs[m / s].hh mean
-                                  - speed curve : max over stations of
-                              | mean speed_1 - mean speed_2 |
-                              [m / s].Verdict(with-- seeds)
-    : "within noise" if models <= 1.5 x seeds,
-           else "beyond noise".
+Metrics (models = first two runs, seeds = the --seeds pair):
+  L1 distance of two distributions p, q (mass percent per bin or per map cell):
+      sum_b |p_b - q_b| / 100, in [0, 2]: 0 = identical, 2 = no overlap at all.
+  velocity: mean |speed_1 - speed_2| over bins non-empty in both runs [m/s].
+  hh mean-speed curve: max over stations of |mean speed_1 - mean speed_2| [m/s].
+Verdict (with --seeds): "within noise" if models <= 1.5 x seeds, else "beyond noise".
 
-           Exit status : 0(also when a station has no crossings
-                           : the tables say so),
-           1 if a plot failed,
-           2 on bad arguments
-               or missing files.Use a Python with numpy and
-                      matplotlib(Debian
-                                 : / usr / bin / python3)
-                          .""
-                           "
-                      import argparse import json import math import os import sys
+Exit status: 0 (also when a station has no crossings: the tables say so), 1 if a plot
+failed, 2 on bad arguments or missing files. Use a Python with numpy and matplotlib
+(Debian: /usr/bin/python3).
+"""
+import argparse
+import json
+import math
+import os
+import sys
 
-                      import numpy as np
+import numpy as np
 
-                      sys.path.insert(0,
-                                      os.path.dirname(os.path.abspath(__file__))) from plot_probes
-                      import(DPI, Labels, mean_speed, plt, read_map, uniform_stairs, #noqa
-                             : E402 read_stations, window_text)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_probes import (DPI, Labels, mean_speed, plt, read_map, uniform_stairs,  # noqa: E402
+                         read_stations, window_text)
 
-                          CASES = {
-             #distribution stations,
-             velocity stations,
-             map stations,
-             curve(hh) "hv" : {"dist" : [ 3.0, 5.0 ], "vel" : [10.0], "maps" : [], "curve" : False},
-             "vh" : {"dist" : [ 1.0, 3.0 ], "vel" : [10.0], "maps" : [], "curve" : False},
-             "hh" : {"dist" : [], "vel" : [], "maps" : [ 0.0, 7.0, 9.0 ], "curve" : True},
-           } NOISE_FACTOR = 1.5
+CASES = {  # distribution stations, velocity stations, map stations, curve (hh)
+    "hv": {"dist": [3.0, 5.0], "vel": [10.0], "maps": [], "curve": False},
+    "vh": {"dist": [1.0, 3.0], "vel": [10.0], "maps": [], "curve": False},
+    "hh": {"dist": [], "vel": [], "maps": [0.0, 7.0, 9.0], "curve": True},
+}
+NOISE_FACTOR = 1.5
 
-           class Fail(Exception)
-    : ""
-      "Bad arguments or missing files: one line, exit 2."
-      ""
 
-      class Parser(argparse.ArgumentParser)
-    : def error(self, message) : raise Fail(message)
+class Fail(Exception):
+    """Bad arguments or missing files: one line, exit 2."""
 
-def load_run(label, directory)
-    : csv_path = os.path.join(directory, "probes.csv") if not os.path.isfile(csv_path)
-    : raise Fail(f "{csv_path} not found") run =
-          {"label" : label, "dir" : directory, "stations" : read_stations(csv_path)} try : with
-      open(os.path.join(directory, "summary.json")) as f:
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise Fail(message)
+
+
+def load_run(label, directory):
+    csv_path = os.path.join(directory, "probes.csv")
+    if not os.path.isfile(csv_path):
+        raise Fail(f"{csv_path} not found")
+    run = {"label": label, "dir": directory, "stations": read_stations(csv_path)}
+    try:
+        with open(os.path.join(directory, "summary.json")) as f:
             summary = json.load(f)
     except (OSError, ValueError) as e:
         raise Fail(f"{label}: cannot read summary.json: {e}")
@@ -139,8 +114,8 @@ def station_map(run, s_d):
     grid = np.array(read_map(path), dtype=float)
     return (grid, None) if grid.size else (None, f"empty map in {run['label']}")
 
-#-- -                                                                                              \
-    metrics -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -
+
+# --- metrics -------------------------------------------------------------------------
 
 def l1(p, q):
     p, q = np.nan_to_num(np.ravel(p)), np.nan_to_num(np.ravel(q))
@@ -162,9 +137,8 @@ def speed_diff(s1, s2):
 def curve(run):
     """{station: mass-weighted mean speed} over the stations with crossings."""
     pts = {s["station"]: mean_speed(s) for s in run["stations"] if s["crossings"] > 0}
-    return {
-  k: v for k, v in pts.items() if not math.isnan(v)
-  }
+    return {k: v for k, v in pts.items() if not math.isnan(v)}
+
 
 def pair_metric(kind, s_d, pair):
     """(value, note) of one metric for a pair of runs."""
@@ -202,8 +176,8 @@ def metrics(case, models, seeds):
         out.append(m)
     return out
 
-#-- -                                                                                              \
-    plots -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -
+
+# --- plots ---------------------------------------------------------------------------
 
 def _styles(runs, seeds):
     """(run, plot kwargs): runs solid in tab10 colours, seeds thin and dashed."""
@@ -314,8 +288,8 @@ def plot_curve(case, runs, seeds, png):
     fig.savefig(png, dpi=DPI)
     plt.close(fig)
 
-#-- -                                                                                              \
-    report -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- --
+
+# --- report --------------------------------------------------------------------------
 
 def _fmt(value, unit, note):
     if value is None:
@@ -407,6 +381,7 @@ def main(argv):
 
 if __name__ == "__main__":
     try:
-        sys
-.exit(main(sys.argv)) except Fail as e
-    : print(f "compare_models: {e}", file = sys.stderr) sys.exit(2)
+        sys.exit(main(sys.argv))
+    except Fail as e:
+        print(f"compare_models: {e}", file=sys.stderr)
+        sys.exit(2)

@@ -1,5 +1,5 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Pressure drop of gas runs in a pipe beside a Blasius + bend-loss estimate, and where
 the loss is made (the loss breakdown of summary.json: per pipe section the pressure drop
 against Blasius friction and rho g dz, and the section's momentum balance).

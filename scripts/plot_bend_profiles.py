@@ -1,5 +1,5 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Axial gas velocity across the outlet leg of the H-V bend at 1, 3 and 5 D past the bend,
 along the bend plane (inner -> outer wall) and across it (side to side), from an Elbow gas
 run, beside a reference CSV (station_D,line,coordinate_m,r_over_D,u_axial_m_s).

@@ -1,28 +1,22 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
-""
-    "Plots of Elbow's cross-section probes, shaped like Du et al. 2015 Figs. 6-9.
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Plots of Elbow's cross-section probes, shaped like Du et al. 2015 Figs. 6-9.
 
-    usage : plot_probes.py DIR TITLE
+usage: plot_probes.py DIR TITLE
 
-                Reads what engine /
-    probe_output.cpp writes : DIR / probes.csv probe,
-    station_D, bin, xi_lo, xi_hi, mass_percent, mean_speed_m_s, mean_axial_velocity_m_s,
-    crossings_total, window_start_s,
-    window_end_s(blank speed
-                 : empty bin;
-                 blank window end
-                 : end of the run) DIR
-        / probe_map_NAME.csv '#' comment,
-    then rows inner(0)->outer(1) wall, columns binormal - 0.5->0.5 D,
-    mass percent per cell and writes DIR / probes_distribution.png
-        % of the particle mass flux per bin,
-    one line per station DIR / probes_velocity.png mean particle speed per bin,
-    one line per station DIR / probe_map_NAME.png 2D cross
-        - section map on the pipe disk(inner wall marked) DIR / probes_mean_velocity.png mass -
-        weighted mean speed against station(>= 4 stations)
+Reads what engine/probe_output.cpp writes:
+  DIR/probes.csv            probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,
+                            mean_axial_velocity_m_s,crossings_total,window_start_s,window_end_s
+                            (blank speed: empty bin; blank window end: end of the run)
+  DIR/probe_map_NAME.csv    '#' comment, then rows inner (0) -> outer (1) wall, columns
+                            binormal -0.5 -> 0.5 D, mass percent per cell
+and writes
+  DIR/probes_distribution.png    % of the particle mass flux per bin, one line per station
+  DIR/probes_velocity.png        mean particle speed per bin, one line per station
+  DIR/probe_map_NAME.png         2D cross-section map on the pipe disk (inner wall marked)
+  DIR/probes_mean_velocity.png   mass-weighted mean speed against station (>= 4 stations)
 
-            Stations without crossings are listed as such and left out of the lines; the script still
+Stations without crossings are listed as such and left out of the lines; the script still
 exits 0 and writes every plot it has data for. Run it with a Python that has matplotlib
 (Debian: /usr/bin/python3 with python3-matplotlib).
 
@@ -95,8 +89,8 @@ def read_map(path):
     width = max((len(r) for r in rows), default=0)
     return [r + [math.nan] * (width - len(r)) for r in rows]
 
-#-- - orientation from the scene file(                                                             \
-    optional) -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- --
+
+# --- orientation from the scene file (optional) --------------------------------------
 
 def _norm(v):
     n = math.sqrt(sum(c * c for c in v))
@@ -131,7 +125,7 @@ def scene_frame(title):
             turn = [float(c) for c in seg["turn"]]
             turn = _norm([t - _dot(turn, axis) * a for t, a in zip(turn, axis)])
             angle = math.radians(float(seg["angle"]))
-#centre = start + R turn; radial(centre->point) = -cos(a) turn + sin(a) axis
+            # centre = start + R turn; radial (centre -> point) = -cos(a) turn + sin(a) axis
             radial = [-math.cos(angle) * t + math.sin(angle) * a for t, a in zip(turn, axis)]
             axis = [math.cos(angle) * a + math.sin(angle) * t for t, a in zip(turn, axis)]
         if radial is None:
@@ -179,8 +173,8 @@ def window_text(stations):
         parts.append(f"t = {lo:g} s to {'end' if math.isnan(hi) else f'{hi:g} s'}")
     return "averaged over " + "; ".join(parts) if parts else "averaging window not recorded"
 
-#-- -                                                                                              \
-    plots -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -
+
+# --- plots ---------------------------------------------------------------------------
 
 def _no_data_note(ax, empty, labels):
     if empty:
@@ -312,15 +306,15 @@ def plot_map(grid, station, labels, title, png):
 
     values = np.array(grid, dtype=float)  # [radial row][binormal column]
     nr, nc = values.shape
-#Horizontal : radial, inner wall(-0.5)->outer wall(+0.5).Vertical : binormal, flipped
-#where needed so that "up" is up.
+    # Horizontal: radial, inner wall (-0.5) -> outer wall (+0.5). Vertical: binormal, flipped
+    # where needed so that "up" is up.
     u_edges = np.linspace(-0.5, 0.5, nr + 1)
     w_edges = np.linspace(-0.5, 0.5, nc + 1) * labels.binormal_sign
     data = values.T  # rows: binormal, columns: radial
     if labels.binormal_sign < 0:
         w_edges = w_edges[::-1]
         data = data[::-1, :]
-#Cells are clipped to the pipe disk below(no masking : edge cells stay whole inside).
+    # Cells are clipped to the pipe disk below (no masking: edge cells stay whole inside).
     masked = np.ma.masked_invalid(data)
 
     fig, ax = plt.subplots(figsize=(5.8, 4.6), layout="constrained")

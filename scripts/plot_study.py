@@ -1,5 +1,5 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Plots of Elbow's Section 3 studies, shaped like Du et al. 2015 Figs. 1 and 3.
 
 usage: plot_study.py overlap|timestep STUDY.csv OUT.png
@@ -79,8 +79,8 @@ def plot_timestep(rows, png):
         for c, colour in zip(fractions, colours):
             pts = [r for r in sel if float(r["C"]) == c]
             x = [int(r["collision"]) for r in pts]
-#The running maximum : what the acceptance(max error < 0.05 %) is judged on; the
-#raw error swings from one collision to the next and hides the other curves.
+            # The running maximum: what the acceptance (max error < 0.05 %) is judged on; the
+            # raw error swings from one collision to the next and hides the other curves.
             y, worst = [], 0.0
             for r in pts:
                 worst = max(worst, float(r["error_percent"]))

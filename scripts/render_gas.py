@@ -1,5 +1,5 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Pictures of an Elbow gas field (DIR/gas_grid.h5 + the last DIR/gas_NNNNN.h5).
 
   OUT_plane.png     velocity magnitude on the cell layer nearest to --plane (the bend plane)
@@ -128,7 +128,7 @@ def layer(centres, ijk, spec):
     name, value = spec.split("=")
     a = AXES[name]
     value = float(value)
-#The layer of cells whose centres are nearest to the plane.
+    # The layer of cells whose centres are nearest to the plane.
     d = np.abs(centres[:, a] - value)
     k = ijk[np.argmin(d), a]
     sel = ijk[:, a] == k
@@ -186,8 +186,8 @@ def main():
     fig.colorbar(im, ax=ax, label=f"axial velocity u_{names[a]} [m/s]")
     ins = inside[sel]
     uu, vv = u[sel][ins][:, others[0]], u[sel][ins][:, others[1]]
-#A fixed arrow scale with a key : an arrow of the reference speed is 1.5 cells long.The
-#key sits in a corner of the picture, outside the pipe(blank there).
+    # A fixed arrow scale with a key: an arrow of the reference speed is 1.5 cells long. The
+    # key sits in a corner of the picture, outside the pipe (blank there).
     ref = nice(float(np.percentile(np.hypot(uu, vv), 95)) if len(uu) else 1.0)
     cell = float(np.min(np.diff(np.unique(c[:, others[0]])))) if len(c) > 1 else 1.0
     q = ax.quiver(c[ins][:, others[0]], c[ins][:, others[1]], uu, vv, color="w", angles="xy",
@@ -204,9 +204,13 @@ def main():
     scene = args.scene
     summary = os.path.join(args.dir, "summary.json")
     if scene is None and os.path.exists(summary):
-        with open(summary)
-as f : scene = json.load(f).get("scene_file") if scene and os.path.exists(scene)
-    : plot_pressure(centres, inside, pressure, time, scene, args.out + "_pressure.png") else
-    : print("render_gas: no scene file (--scene): pressure plot not written")
+        with open(summary) as f:
+            scene = json.load(f).get("scene_file")
+    if scene and os.path.exists(scene):
+        plot_pressure(centres, inside, pressure, time, scene, args.out + "_pressure.png")
+    else:
+        print("render_gas: no scene file (--scene): pressure plot not written")
 
-          if __name__ == "__main__" : main()
+
+if __name__ == "__main__":
+    main()

@@ -1,5 +1,5 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """A picture of the particles of an Elbow snapshot file, coloured by speed.
 
 usage: render_particles.py H5 PNG [--snapshot -1] [--plane auto|xz|xy|yz] [--no-zoom]
@@ -28,8 +28,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
-#-- -                                                                                              \
-    scene -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -
+
+# --- scene ---------------------------------------------------------------------------
 
 def parse_config(text):
     """The resolved scene (flat dotted keys plus [[array]] tables) as nested dicts."""
@@ -39,7 +39,7 @@ def parse_config(text):
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError:
         pass
-#Tolerant fallback : one 'key = value' per line, [[name]] opens an array element.
+    # Tolerant fallback: one 'key = value' per line, [[name]] opens an array element.
     root, current = {}, None
     for line in text.splitlines():
         line = line.strip()
@@ -123,8 +123,8 @@ def auto_plane(pipe):
     drop = int(np.argmax(normal))
     return {0: "yz", 1: "xz", 2: "xy"}[drop]
 
-#-- -                                                                                              \
-    drawing -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -
+
+# --- drawing -------------------------------------------------------------------------
 
 def ring(c, t, radius, ia, ib, k=97):
     """The pipe's cross-section circle at centre c, tangent t, projected on (ia, ib)."""
@@ -138,9 +138,9 @@ def ring(c, t, radius, ia, ib, k=97):
 
 def draw_pipe(ax, pipe, ia, ib, ic):
     pts, tans, radius = pipe[0], pipe[1], pipe[2]
-#Silhouette : the centreline offset by + -radius perpendicular to its projected tangent
-#(exact where the view plane holds the tangent, as on the bend plane).Where the pipe
-#runs along the view direction it is seen end - on : its cross - section circle is drawn.
+    # Silhouette: the centreline offset by +-radius perpendicular to its projected tangent
+    # (exact where the view plane holds the tangent, as on the bend plane). Where the pipe
+    # runs along the view direction it is seen end-on: its cross-section circle is drawn.
     tp = tans[:, [ia, ib]]
     tn = np.linalg.norm(tp, axis=1)
     ok = tn > 0.3
@@ -231,7 +231,7 @@ def main(argv):
     speed = np.linalg.norm(vel, axis=1) if len(vel) else np.zeros(0)
     scene_name = config.get("scene", {}).get("name", "") if isinstance(config.get("scene"), dict) else ""
 
-#Extent : the pipe if there is one, else the particles.
+    # Extent: the pipe if there is one, else the particles.
     if pipe is not None:
         ext = np.concatenate([pipe[0][:, [ia, ib]] - pipe[2], pipe[0][:, [ia, ib]] + pipe[2]])
         lo, hi = ext.min(axis=0), ext.max(axis=0)
@@ -242,7 +242,7 @@ def main(argv):
     else:
         lo, hi, pad = np.zeros(2), np.ones(2), 0.0
 
-#Zoom on the last bend : the pipe from 1.5 D before it to 1.5 D after it.
+    # Zoom on the last bend: the pipe from 1.5 D before it to 1.5 D after it.
     zoom = None
     if pipe is not None and pipe[3] and not args.no_zoom:
         bend, r = pipe[3][-1], pipe[2]
@@ -252,7 +252,7 @@ def main(argv):
         if float((hi - lo).max()) > 2.5 * float((zhi - zlo).max()):
             zoom = (zlo, zhi)
 
-#Panels of equal height, each to scale.
+    # Panels of equal height, each to scale.
     span = hi - lo + 2 * pad
     aspect = span[1] / span[0]
     if aspect >= 1.0:

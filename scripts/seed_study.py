@@ -1,29 +1,21 @@
-#!/ usr / bin / env python3
-#SPDX - License - Identifier : MIT
-""
-    "The coupled bend cases over several seeds per model, and two sets of runs side by side.
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""The coupled bend cases over several seeds per model, and two sets of runs side by side.
 
-    usage : seed_study.py-- set
-                LABEL = DIR[--set LABEL = DIR...][--case hv | vh | hh...]-- out FILE.md
+usage: seed_study.py --set LABEL=DIR [--set LABEL=DIR ...] [--case hv|vh|hh ...] --out FILE.md
 
-                            Each DIR holds run folders named CASE_MODEL_sSEED(e.g.hv_simplified_s2),
-                as
-`elbow run scenes / CASE_bend.toml-- set gas.model = MODEL-- set scene.seed = SEED-- out...` writes
-                                                                                   them.Per case,
-                model and set,
-                over the seeds(mean, and min - max)
-    : particles in the pipe(steady mean), residence time(mean, s), pressure drop(Pa);
-the near - wall seen gas speed over the wall law(summary coupling.near_wall
-                                                 : share below 0.4, share within 10 %, median;
-                                                 missing in runs that predate it);
-the share of particles within 5 mm of the wall 10 D past the
-    bend(from the snapshots at t >= 1 s, particle centres in the slab 9.5 - 10.5 D;
-         a uniform spread gives 28 %
-         : the annulus 5 mm deep of the disc the centres of 1.4 mm particles can reach)
-        .And the models against the noise
-    : the mean L1 distance between the distributions of two
-      runs(sum | p - q | / 100) over the pairs of seeds within a model("seeds") and
-    over the pairs across the models("models"); H-H also the mean-speed curve (max over stations of the
+Each DIR holds run folders named CASE_MODEL_sSEED (e.g. hv_simplified_s2), as
+`elbow run scenes/CASE_bend.toml --set gas.model=MODEL --set scene.seed=SEED --out ...`
+writes them. Per case, model and set, over the seeds (mean, and min-max):
+  particles in the pipe (steady mean), residence time (mean, s), pressure drop (Pa);
+  the near-wall seen gas speed over the wall law (summary coupling.near_wall: share below
+  0.4, share within 10 %, median; missing in runs that predate it);
+  the share of particles within 5 mm of the wall 10 D past the bend (from the snapshots at
+  t >= 1 s, particle centres in the slab 9.5-10.5 D; a uniform spread gives 28 %: the
+  annulus 5 mm deep of the disc the centres of 1.4 mm particles can reach).
+And the models against the noise: the mean L1 distance between the distributions of two
+runs (sum |p - q| / 100) over the pairs of seeds within a model ("seeds") and over the pairs
+across the models ("models"); H-H also the mean-speed curve (max over stations of the
 difference of the seed-averaged curves, against the same for seeds within a model) and the
 station of its minimum. A model difference counts as resolved when "models" exceeds "seeds"
 by more than 1.5x (as scripts/compare_models.py). Use a Python with numpy and h5py (Debian:
@@ -45,7 +37,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_probes import mean_speed, read_stations  # noqa: E402
 
 D, R, PARTICLE_R = 0.05, 0.025, 0.0014
-#bend exit and outlet axis of the shipped scenes(inlet at the origin, 0.5 m leg, R / D = 1)
+# bend exit and outlet axis of the shipped scenes (inlet at the origin, 0.5 m leg, R/D = 1)
 OUTLET = {"hv": ((0.55, 0.0, 0.05), (0.0, 0.0, 1.0)),
           "vh": ((0.05, 0.0, 0.55), (1.0, 0.0, 0.0)),
           "hh": ((0.55, 0.05, 0.0), (0.0, 1.0, 0.0))}
@@ -121,7 +113,8 @@ def noise_rows(case, sets):
             continue
         for sd in DIST[case]:
             within = [l1(x["dist"][sd], y["dist"][sd]) for group in (a, b)
-                      for x, y in itertools.combinations(group, 2) if sd in x["dist"] and sd in y["dist"]]
+                      for x, y in itertools.combinations(group, 2)
+                      if sd in x["dist"] and sd in y["dist"]]
             across = [l1(x["dist"][sd], y["dist"][sd]) for x in a for y in b
                       if sd in x["dist"] and sd in y["dist"]]
             if within and across:
@@ -129,13 +122,14 @@ def noise_rows(case, sets):
                 rows.append((label, f"distribution L1, s/D = {sd:g}", f"{c:.3f}", f"{w:.3f}",
                              "resolved" if c > 1.5 * w else "within noise"))
         if case == "hh":
-            def curve_mean(group):
-                st = sorted(group[0]["curve"])
-                return st, np.array([[g["curve"][k] for k in st] for g in group]).mean(axis=0)
-            st, ca = curve_mean(a)
-            _, cb = curve_mean(b)
-            within = [np.nanmax(np.abs(np.array([x["curve"][k] for k in st]) -
-                                       np.array([y["curve"][k] for k in st])))
+            st = sorted(a[0]["curve"])
+
+            def curve(g):
+                return np.array([g["curve"].get(k, math.nan) for k in st])
+
+            ca = np.nanmean([curve(g) for g in a], axis=0)
+            cb = np.nanmean([curve(g) for g in b], axis=0)
+            within = [float(np.nanmax(np.abs(curve(x) - curve(y))))
                       for group in (a, b) for x, y in itertools.combinations(group, 2)]
             diff = float(np.nanmax(np.abs(ca - cb)))
             w = float(np.mean(within)) if within else math.nan
@@ -143,9 +137,9 @@ def noise_rows(case, sets):
                          f"{w:.3f}", "resolved" if diff > 1.5 * w else "within noise"))
             rows.append((label, "station of the speed minimum (x/D): simplified / traditional",
                          f"{st[int(np.nanargmin(ca))]:g} / {st[int(np.nanargmin(cb))]:g}", "", ""))
+            mid = [i for i, k in enumerate(st) if 4 <= k <= 6]
             rows.append((label, "traditional minus simplified mean speed, x/D = 4-6 (m/s)",
-                         f"{np.nanmean([cb[i] - ca[i] for i, k in enumerate(st) if 4 <= k <= 6]):+.3f}",
-                         "", ""))
+                         f"{np.nanmean(cb[mid] - ca[mid]):+.3f}", "", ""))
     return rows
 
 
@@ -164,9 +158,11 @@ def main(argv):
         sets[label] = {k: [run_figures(r, k[0]) for r in v] for k, v in runs_in(directory).items()}
     cases = a.case or ["hv", "vh", "hh"]
     keys = [("particles", "particles in pipe"), ("residence_s", "residence time [s]"),
-            ("dp_Pa", "Δp [Pa]"), ("wall_share_10D", f"within 5 mm of the wall at 10 D (uniform {UNIFORM_5MM:.2f})"),
+            ("dp_Pa", "Δp [Pa]"),
+            ("wall_share_10D", f"within 5 mm of the wall at 10 D (uniform {UNIFORM_5MM:.2f})"),
             ("seen_below_0_4", "near wall: seen < 0.4 of the law"),
-            ("seen_within_10pct", "near wall: seen within 10 %"), ("seen_median", "near wall: median seen / law")]
+            ("seen_within_10pct", "near wall: seen within 10 %"),
+            ("seen_median", "near wall: median seen / law")]
     lines = ["<!-- written by scripts/seed_study.py -->", ""]
     for case in cases:
         lines += [f"### {case.upper()}", "",
