@@ -76,8 +76,8 @@ struct FrozenGasField {
 // What the particles within one cell of the wall see, against the gas's wall model at their
 // own wall point (docs/outputs.md, "near_wall"): the seen wall-parallel gas speed over the
 // law of the wall at the particle's wall distance, for the u_tau the gas model takes there.
-// Counted at every gas-state evaluation, in bins of 0.1 from 0 to 2 (the last bin: 2 and
-// above).
+// Counted at the first gas-state evaluation of each gas interval, in bins of 0.1 from 0 to 2
+// (the last bin: 2 and above).
 struct NearWallSeen {
   static constexpr std::size_t bins = 21;
   static constexpr double bin_width = 0.1;

@@ -12,7 +12,8 @@ writes them. Per case, model and set, over the seeds (mean, and min-max):
   0.4, share within 10 %, median; missing in runs that predate it);
   the share of particles within 5 mm of the wall 10 D past the bend (from the snapshots at
   t >= 1 s, particle centres in the slab 9.5-10.5 D; a uniform spread gives 28 %: the
-  annulus 5 mm deep of the disc the centres of 1.4 mm particles can reach).
+  annulus 5 mm deep of the disc the centres of 1.4 mm particles can reach), and the mean
+  axial particle speed there of those within 5 mm and of the others;
 And the models against the noise: the mean L1 distance between the distributions of two
 runs (sum |p - q| / 100) over the pairs of seeds within a model ("seeds") and over the pairs
 across the models ("models"); H-H also the mean-speed curve (max over stations of the
@@ -55,9 +56,11 @@ def runs_in(directory):
 
 
 def wall_share(run, case, station=10.0, t_start=1.0):
-    """Share of particle centres within 5 mm of the wall in the slab station +- 0.5 D."""
+    """In the slab station +- 0.5 D, snapshots from t_start: the share of particle centres
+    within 5 mm of the wall, the mean axial particle speed of those and of the others."""
     exit_point, axis = (np.array(v) for v in OUTLET[case])
     near = total = 0
+    speed_near, speed_core = [], []
     with h5py.File(os.path.join(run, "particles.h5"), "r") as f:
         for name in f["snapshots"]:
             g = f["snapshots"][name]
@@ -67,9 +70,14 @@ def wall_share(run, case, station=10.0, t_start=1.0):
             s = x @ axis
             radial = np.linalg.norm(x - np.outer(s, axis), axis=1)
             sel = np.abs(s - station * D) < 0.5 * D
+            wall = sel & (R - radial < 0.005)
             total += int(sel.sum())
-            near += int((R - radial[sel] < 0.005).sum())
-    return near / total if total else math.nan
+            near += int(wall.sum())
+            axial = g["velocity"][:] @ axis
+            speed_near += list(axial[wall])
+            speed_core += list(axial[sel & ~wall])
+    mean = lambda v: float(np.mean(v)) if v else math.nan  # noqa: E731
+    return (near / total if total else math.nan), mean(speed_near), mean(speed_core)
 
 
 def run_figures(run, case):
@@ -78,8 +86,8 @@ def run_figures(run, case):
     fig = {"particles": s["coupling"]["steady_state"].get("particles_in_pipe_mean", math.nan),
            "residence_s": (s["particles"].get("residence_time") or {}).get("mean", math.nan),
            "dp_Pa": s["gas"]["pressure_drop_Pa"],
-           "wall_share_10D": wall_share(run, case),
            "wall_time_s": s.get("wall_time", math.nan)}
+    fig["wall_share_10D"], fig["speed_wall_10D"], fig["speed_core_10D"] = wall_share(run, case)
     nw = s["coupling"].get("near_wall")
     fig["seen_below_0_4"] = nw["share_below_0_4"] if nw else math.nan
     fig["seen_within_10pct"] = nw["share_0_9_to_1_1"] if nw else math.nan
@@ -160,6 +168,8 @@ def main(argv):
     keys = [("particles", "particles in pipe"), ("residence_s", "residence time [s]"),
             ("dp_Pa", "Δp [Pa]"),
             ("wall_share_10D", f"within 5 mm of the wall at 10 D (uniform {UNIFORM_5MM:.2f})"),
+            ("speed_wall_10D", "axial speed there, within 5 mm [m/s]"),
+            ("speed_core_10D", "axial speed there, the others [m/s]"),
             ("seen_below_0_4", "near wall: seen < 0.4 of the law"),
             ("seen_within_10pct", "near wall: seen within 10 %"),
             ("seen_median", "near wall: median seen / law")]

@@ -111,6 +111,9 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
   const std::size_t n = state.size();
   if (n == 0 || !walls.pipe) return;
   const bool all = coupling_refresh_step(settings, clock);
+  // the near-wall diagnostic samples the first refresh of each gas interval (it costs
+  // another interpolation and the law's inversion per near-wall particle)
+  const bool sample = all && (clock.step - 1) % settings.substeps == 0;
   const bool traditional = settings.model == GasModel::traditional;
   if (all) ++report.refreshes;
   const double nu = settings.gas.viscosity / settings.gas.density;
@@ -128,7 +131,8 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
           const Vec3 x = state.position.get(p);
           const GasAtPoint at = gas_state_at(grid, *walls.pipe, field.u, field.grad_p, nu, x, c);
           gs.gas_velocity.set(p, at.velocity);
-          if (at.wall_distance > 0.0) count_near_wall_seen(grid, field.uc, nu, x, at, local);
+          if (sample && at.wall_distance > 0.0)
+            count_near_wall_seen(grid, field.uc, nu, x, at, local);
           gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
           double eps = 1.0;
           if (traditional && cell_stencil(grid, x, cell, weight))
