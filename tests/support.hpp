@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Helpers shared by the tests: scene paths, temporary directories, running the CLI.
 #pragma once
+#include "components/pipe_geometry.hpp"
 #include "engine/params.hpp"
 #include <string>
 #include <vector>
@@ -9,6 +10,14 @@ namespace elbow::test {
 
 inline std::string source_path(const std::string& relative) {
   return std::string(ELBOW_SOURCE_DIR) + "/" + relative;
+}
+
+// A straight pipe along +x from the origin.
+inline PipeSystem straight_pipe(double diameter, double length) {
+  PipeSegmentSpec s;
+  s.kind = PipeSegmentSpec::Kind::straight;
+  s.length = length;
+  return build_pipe(diameter, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
 }
 
 inline Params scene(const std::string& relative, const std::vector<std::string>& overrides = {}) {

@@ -6,6 +6,7 @@
 // 5 mm cells, dt = 5e-4 s and 16 m/s, i.e. the same CFL number (1.6) and cut-cell
 // geometry as the full case at a fifth of its cost.
 #include "engine/gas_stage.hpp"
+#include "support.hpp"
 #include "systems/gas/gas_grid.hpp"
 #include "systems/gas/gas_sampling.hpp"
 #include <cmath>
@@ -22,10 +23,7 @@ namespace {
 constexpr double kD = 0.05, kR = 0.025;
 
 PipeSystem straight_pipe(double length) {
-  PipeSegmentSpec s;
-  s.kind = PipeSegmentSpec::Kind::straight;
-  s.length = length;
-  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
+  return test::straight_pipe(kD, length);
 }
 
 PipeSystem short_hv_bend() {

@@ -22,10 +22,15 @@ namespace {
 constexpr double kD = 0.05, kR = 0.025;
 
 PipeSystem straight_pipe(double length) {
-  PipeSegmentSpec s;
-  s.kind = PipeSegmentSpec::Kind::straight;
-  s.length = length;
-  return build_pipe(kD, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
+  return test::straight_pipe(kD, length);
+}
+
+// Runs a scene to its end with no files, progress or plots.
+bool run_in_memory(Simulation& sim) {
+  RunOptions options;
+  options.progress = false;
+  options.plots = false;
+  return sim.run(options).completed;
 }
 
 double blasius_gradient(double U, const GasSolverSettings& s) {
@@ -201,10 +206,7 @@ TEST_CASE("near wall: tracers 1-4 mm from the wall move with the wall-law gas in
                               "material.wall.shear_modulus=1e3", "inlet.particle_radius=0.0005",
                               "inlet.mass_flux=0.002", "inlet.velocity=10", "probe[0].t_start=0.2",
                               "probe[1].t_start=0.2", "probe[2].t_start=0.2"}));
-  RunOptions options;
-  options.progress = false;
-  options.plots = false;
-  REQUIRE(sim.run(options).completed);
+  REQUIRE(run_in_memory(sim));
   const World& w = sim.world();
   const FluidGrid& g = w.get<FluidGrid>();
   const PipeSystem& pipe = *w.get<Walls>().pipe;
@@ -257,10 +259,7 @@ TEST_CASE("near wall: the face momentum equations receive exactly the force the 
   for (const std::string model : {"simplified", "traditional"}) {
     Simulation sim(
         test::scene("scenes/hv_bend.toml", {"scene.duration=0.2", "gas.model=" + model}));
-    RunOptions options;
-    options.progress = false;
-    options.plots = false;
-    REQUIRE(sim.run(options).completed);
+    REQUIRE(run_in_memory(sim));
     const World& w = sim.world();
     const FluidGrid& g = w.get<FluidGrid>();
     const FaceSourceMap& map = g.source_map;
