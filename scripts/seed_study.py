@@ -85,8 +85,7 @@ def run_figures(run, case):
         s = json.load(f)
     fig = {"particles": s["coupling"]["steady_state"].get("particles_in_pipe_mean", math.nan),
            "residence_s": (s["particles"].get("residence_time") or {}).get("mean", math.nan),
-           "dp_Pa": s["gas"]["pressure_drop_Pa"],
-           "wall_time_s": s.get("wall_time", math.nan)}
+           "dp_Pa": s["gas"]["pressure_drop_Pa"]}
     fig["wall_share_10D"], fig["speed_wall_10D"], fig["speed_core_10D"] = wall_share(run, case)
     nw = s["coupling"].get("near_wall")
     fig["seen_below_0_4"] = nw["share_below_0_4"] if nw else math.nan
