@@ -11,6 +11,27 @@
 namespace elbow {
 
 namespace {
+
+// The index of "name[N]" in an override key (the "[N]" part): decimal digits only, as in
+// `--set probe[0].t_start=0.2` (the first [[probe]] table). The keys reference writes
+// `probe[].t_start` for "each table"; an override names one.
+// `at`: where "name[...]" starts in the key.
+std::size_t table_index(const std::string& origin, const std::string& key, std::size_t at,
+                        const std::string& array_name, const std::string& brackets) {
+  const std::string form = fmt::format("{}{}[0]{}", key.substr(0, at), array_name,
+                                       key.substr(at + array_name.size() + brackets.size()));
+  const std::string digits =
+      brackets.size() >= 2 && brackets.back() == ']' ? brackets.substr(1, brackets.size() - 2) : "";
+  const bool decimal =
+      !digits.empty() && digits.size() <= 6 &&
+      std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!decimal)
+    throw InputError(
+        fmt::format("{}: {}: name one [[{}]] table by its number from 0, as {} (the first table)",
+                    origin, key, array_name, form));
+  return std::size_t(std::stoul(digits));
+}
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return "";
@@ -38,7 +59,8 @@ struct ParamsBuilder {
     for (std::size_t i = 0; i < key.size(); ++i) {
       s += key[i];
       if (key[i] == '[') {
-        while (i + 1 < key.size() && key[i + 1] != ']') ++i;
+        while (i + 1 < key.size() && key[i + 1] != ']')
+          ++i;
       }
     }
     return s;
@@ -46,7 +68,8 @@ struct ParamsBuilder {
 
   static std::string suggestion(const std::string& name) {
     std::vector<std::string_view> names;
-    for (const auto& k : scene_keys()) names.push_back(k.name);
+    for (const auto& k : scene_keys())
+      names.push_back(k.name);
     const std::string best = nearest_name(name, names);
     return best.empty() ? "" : fmt::format(" (did you mean {}?)", best);
   }
@@ -127,11 +150,13 @@ struct ParamsBuilder {
       if (!a || a->size() != 3)
         fail(loc, key, fmt::format("expected an array of 3 numbers, got {}", node_type(node)));
       Vec3 v;
-      for (int c = 0; c < 3; ++c) v[c] = number(*a->get(std::size_t(c)), "component");
+      for (int c = 0; c < 3; ++c)
+        v[c] = number(*a->get(std::size_t(c)), "component");
       if (spec.nonzero && v.norm() == 0.0) fail(loc, key, "must not be the zero vector");
       return v;
     }
-    case KeyType::table_array: break;
+    case KeyType::table_array:
+      break;
     }
     fail(loc, key, "internal: unexpected key type");
   }
@@ -139,12 +164,18 @@ struct ParamsBuilder {
   static std::string node_type(const toml::node& n) {
     if (n.is_array() && n.as_array()) return fmt::format("an array of {}", n.as_array()->size());
     switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
     }
   }
 
@@ -158,7 +189,8 @@ struct ParamsBuilder {
 
   void walk(const toml::table& table, const std::string& prefix) {
     for (auto&& [k, node] : table) {
-      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      const std::string key =
+          prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       const std::string name = spec_name(key);
       const KeySpec* spec = find_key(name);
       const std::string loc = where(key, node);
@@ -184,8 +216,9 @@ struct ParamsBuilder {
       }
       if (node.is_table() || (node.is_array() && node.as_array()->is_array_of_tables())) {
         const bool array = node.is_array();
-        fail(loc, key, fmt::format("unknown section {}{}{}{}", array ? "[[" : "[", key,
-                                   array ? "]]" : "]", section_suggestion(name)));
+        fail(loc, key,
+             fmt::format("unknown section {}{}{}{}", array ? "[[" : "[", key, array ? "]]" : "]",
+                         section_suggestion(name)));
       }
       fail(loc, key, "unknown key" + suggestion(name));
     }
@@ -210,7 +243,8 @@ struct ParamsBuilder {
         fail(loc, key, "required key is missing");
       }
       auto doc = toml::parse(fmt::format("v = {}", spec.default_value));
-      out.entries_[key] = ParamEntry{convert(spec, *doc.get("v"), key, "default"), "default", false};
+      out.entries_[key] =
+          ParamEntry{convert(spec, *doc.get("v"), key, "default"), "default", false};
     }
   }
 
@@ -238,7 +272,8 @@ struct ParamsBuilder {
       try {
         parsed = toml::parse(fmt::format("v = \"{}\"", raw));
       } catch (const toml::parse_error& e) {
-        throw InputError(fmt::format("{}: {}: cannot parse value: {}", origin, key, e.description()));
+        throw InputError(
+            fmt::format("{}: {}: cannot parse value: {}", origin, key, e.description()));
       }
     }
     // Walk "a.b[2].c", creating tables as needed.
@@ -257,7 +292,7 @@ struct ParamsBuilder {
       const auto bracket = part.find('[');
       if (bracket != std::string::npos) {
         const std::string array_name = part.substr(0, bracket);
-        const std::size_t index = std::stoul(part.substr(bracket + 1));
+        const std::size_t index = table_index(origin, key, pos, array_name, part.substr(bracket));
         auto* arr = table->get_as<toml::array>(array_name);
         if (!arr || index >= arr->size() || !arr->get(index)->is_table())
           throw InputError(fmt::format("{}: {}: there is no [[{}]] table number {} in {}", origin,
@@ -282,11 +317,13 @@ Params Params::load(const std::string& file, const std::vector<std::string>& ove
     root = toml::parse_file(file);
   } catch (const toml::parse_error& e) {
     const auto line = e.source().begin.line;
-    if (line == 0) throw InputError(fmt::format("{}: cannot read scene file: {}", file, e.description()));
+    if (line == 0)
+      throw InputError(fmt::format("{}: cannot read scene file: {}", file, e.description()));
     throw InputError(fmt::format("{}:{}: parse error: {}", file, line, e.description()));
   }
   ParamsBuilder b{p, {}, {}};
-  for (const auto& o : overrides) b.apply_override(root, o);
+  for (const auto& o : overrides)
+    b.apply_override(root, o);
   b.walk(root, "");
   b.fill_defaults("", "");
   for (const auto& spec : scene_keys()) {
@@ -305,16 +342,24 @@ const ParamEntry& Params::at(const std::string& key) const {
   return it->second;
 }
 
-double Params::real(const std::string& key) const { return std::get<double>(at(key).value); }
+double Params::real(const std::string& key) const {
+  return std::get<double>(at(key).value);
+}
 std::int64_t Params::integer(const std::string& key) const {
   return std::get<std::int64_t>(at(key).value);
 }
-bool Params::boolean(const std::string& key) const { return std::get<bool>(at(key).value); }
+bool Params::boolean(const std::string& key) const {
+  return std::get<bool>(at(key).value);
+}
 const std::string& Params::text(const std::string& key) const {
   return std::get<std::string>(at(key).value);
 }
-Vec3 Params::vec3(const std::string& key) const { return std::get<Vec3>(at(key).value); }
-bool Params::has(const std::string& key) const { return entries_.count(key) > 0; }
+Vec3 Params::vec3(const std::string& key) const {
+  return std::get<Vec3>(at(key).value);
+}
+bool Params::has(const std::string& key) const {
+  return entries_.count(key) > 0;
+}
 bool Params::given(const std::string& key) const {
   auto it = entries_.find(key);
   return it != entries_.end() && it->second.given;
@@ -378,7 +423,8 @@ std::string Params::resolved_toml() const {
       const std::string prefix = fmt::format("{}[{}].", array, i);
       for (auto it = entries_.lower_bound(prefix);
            it != entries_.end() && it->first.rfind(prefix, 0) == 0; ++it)
-        out += fmt::format("{} = {}\n", it->first.substr(prefix.size()), toml_literal(it->second.value));
+        out += fmt::format("{} = {}\n", it->first.substr(prefix.size()),
+                           toml_literal(it->second.value));
     }
   }
   return out;

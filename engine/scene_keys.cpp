@@ -65,15 +65,15 @@ KeySpec restart_safe(KeySpec k) {
 }
 
 // Material keys (Du et al. 2015, Tables 3-4). Walls use the same six keys.
-#define ELBOW_MATERIAL_KEYS(prefix, what)                                                   \
-  positive(prefix ".density", "kg/m^3", "1123", "Density of the " what "."),              \
-      positive(prefix ".shear_modulus", "Pa", "1e7",                                        \
-               "Shear modulus G; Young's modulus is E = 2(1+nu)G (Table 1)."),              \
-      real(prefix ".poisson", "-", "0.3", -1.0, 0.5, true, true, "Poisson ratio nu."),    \
-      real(prefix ".restitution", "-", "0.4", 0.0, 1.0, true, false,                        \
-           "Coefficient of restitution e; the pair value is the mean of both materials."), \
-      non_negative(prefix ".friction", "-", "0.3", "Static (Coulomb) friction mu_s."),     \
-      non_negative(prefix ".rolling_friction", "-", "0.005",                                \
+#define ELBOW_MATERIAL_KEYS(prefix, what)                                                          \
+  positive(prefix ".density", "kg/m^3", "1123", "Density of the " what "."),                       \
+      positive(prefix ".shear_modulus", "Pa", "1e7",                                               \
+               "Shear modulus G; Young's modulus is E = 2(1+nu)G (Table 1)."),                     \
+      real(prefix ".poisson", "-", "0.3", -1.0, 0.5, true, true, "Poisson ratio nu."),             \
+      real(prefix ".restitution", "-", "0.4", 0.0, 1.0, true, false,                               \
+           "Coefficient of restitution e; the pair value is the mean of both materials."),         \
+      non_negative(prefix ".friction", "-", "0.3", "Static (Coulomb) friction mu_s."),             \
+      non_negative(prefix ".rolling_friction", "-", "0.005",                                       \
                    "Rolling friction mu_r of the constant directional torque model.")
 
 const std::array keys{
@@ -138,16 +138,19 @@ const std::array keys{
     non_negative("inlet.mass_flux", "kg/(m^2 s)", "0",
                  "Solids mass flux G_s inserted over the inlet face (0: no inlet)."),
     positive("inlet.particle_radius", "m", "0.0015", "Radius of inserted particles."),
-    non_negative("inlet.velocity", "m/s", "7.0", "Speed of inserted particles along the inlet axis."),
+    non_negative("inlet.velocity", "m/s", "7.0",
+                 "Speed of inserted particles along the inlet axis."),
     non_negative("inlet.start", "s", "0", "Time the inlet opens."),
     optional(positive("inlet.end", "s", "", "Time the inlet closes (default: never).")),
     typed("probe", KeyType::table_array, "-", "",
           "Cross-section probes on the outlet leg, one [[probe]] table each."),
     typed("probe[].name", KeyType::text, "-", "\"\"",
           "Label (default: sD and the station, e.g. sD3)."),
-    non_negative("probe[].station", "-", "", "Distance downstream of the bend exit in pipe diameters."),
+    non_negative("probe[].station", "-", "",
+                 "Distance downstream of the bend exit in pipe diameters."),
     non_negative("probe[].t_start", "s", "0", "Start of the averaging window."),
-    optional(positive("probe[].t_end", "s", "", "End of the averaging window (default: end of run).")),
+    optional(
+        positive("probe[].t_end", "s", "", "End of the averaging window (default: end of run).")),
     integer("probe[].bins", "10", 1, 1000, "Bins from the inner (0) to the outer (1) wall."),
     integer("probe[].map_bins", "0", 0, 200,
             "Bins per side of a 2D cross-section map (0: no map)."),
@@ -157,7 +160,8 @@ const std::array keys{
     positive("gas.density", "kg/m^3", "1.225", "Gas density rho_g."),
     positive("gas.viscosity", "Pa s", "1.8e-5", "Gas dynamic viscosity mu_g."),
     non_negative("gas.inlet_velocity", "m/s", "11.9", "Bulk gas velocity at the inlet face."),
-    positive("gas.dt", "s", "5e-4", "Gas time step (a whole multiple of dem.dt when particles move)."),
+    positive("gas.dt", "s", "5e-4",
+             "Gas time step (a whole multiple of dem.dt when particles move)."),
     positive("gas.cell_size", "m", "0.005", "Edge of the cubic gas cells."),
     choice("gas.turbulence", "\"mixing_length\"", "mixing_length|laminar",
            "Turbulence model: algebraic mixing length with wall functions, or none."),
@@ -345,8 +349,12 @@ std::string format_number(double v) {
 
 } // namespace
 
-std::span<const KeySpec> scene_keys() { return keys; }
-std::span<const SceneRule> scene_rules() { return rules; }
+std::span<const KeySpec> scene_keys() {
+  return keys;
+}
+std::span<const SceneRule> scene_rules() {
+  return rules;
+}
 void check_scene_rules(const Params& params) {
   for (const auto& r : rules)
     r.check(params);
@@ -360,13 +368,20 @@ const KeySpec* find_key(std::string_view name) {
 
 std::string_view key_type_name(KeyType t) {
   switch (t) {
-  case KeyType::real: return "number";
-  case KeyType::integer: return "integer";
-  case KeyType::boolean: return "boolean";
-  case KeyType::text: return "string";
-  case KeyType::vec3: return "array of 3 numbers";
-  case KeyType::choice: return "string";
-  case KeyType::table_array: return "array of tables";
+  case KeyType::real:
+    return "number";
+  case KeyType::integer:
+    return "integer";
+  case KeyType::boolean:
+    return "boolean";
+  case KeyType::text:
+    return "string";
+  case KeyType::vec3:
+    return "array of 3 numbers";
+  case KeyType::choice:
+    return "string";
+  case KeyType::table_array:
+    return "array of tables";
   }
   return "?";
 }
@@ -388,12 +403,15 @@ std::string scene_keys_markdown() {
       "# Scene keys\n\n"
       "Generated by `elbow keys` from the one declaration in engine/scene_keys.cpp; a test\n"
       "keeps this page in sync. A key with no default is required, unless marked optional.\n"
-      "`name[]` keys belong to each table of an array of tables (`[[name]]`).\n\n"
+      "`name[]` keys belong to each table of an array of tables (`[[name]]`); on the command\n"
+      "line `--set` names one table by its number from 0, e.g. `--set probe[0].t_start=0.2`\n"
+      "for the first `[[probe]]`.\n\n"
       "| key | type | unit | default | range | description |\n"
       "|---|---|---|---|---|---|\n";
   for (const auto& k : keys) {
     std::string def(k.default_value);
-    if (def.empty()) def = k.optional ? "(optional)" : (k.type == KeyType::table_array ? "" : "(required)");
+    if (def.empty())
+      def = k.optional ? "(optional)" : (k.type == KeyType::table_array ? "" : "(required)");
     out += fmt::format("| `{}` | {} | {} | {} | {} | {}{} |\n", k.name, key_type_name(k.type),
                        k.unit, def, describe_range(k), k.description,
                        k.restart_safe ? " May change on `--restart`." : "");
@@ -411,8 +429,8 @@ std::string scene_keys_text(std::string_view prefix) {
   std::string out;
   for (const auto& k : keys) {
     const std::string_view n = k.name;
-    const bool match = n == p || n.substr(0, p.size() + 1) == p + "." ||
-                       n.substr(0, p.size() + 3) == p + "[].";
+    const bool match =
+        n == p || n.substr(0, p.size() + 1) == p + "." || n.substr(0, p.size() + 3) == p + "[].";
     if (!match) continue;
     std::string def(k.default_value);
     if (def.empty())

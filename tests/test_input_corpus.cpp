@@ -133,7 +133,8 @@ std::vector<Case> corpus() {
         "{file}:6: dem.skin_steps: expected an integer, got a number");
   scene("grain_zero.toml", replace(base, "dt = 1e-7", "dt = 1e-7\nparallel_grain = 0"),
         "{file}:6: dem.parallel_grain: 0 is out of range");
-  scene("huge_exponent_vector.toml", replace(base, "velocity = [0.0, 0.0, -1.0]", "velocity = [0.0, 0.0, -1e999]"),
+  scene("huge_exponent_vector.toml",
+        replace(base, "velocity = [0.0, 0.0, -1.0]", "velocity = [0.0, 0.0, -1e999]"),
         "{file}:10: ");
   // Negative and zero sizes.
   scene("negative_radius.toml", replace(base, "radius = 0.002", "radius = -0.002"),
@@ -261,4 +262,49 @@ TEST_CASE(
     CHECK(r.output.rfind("elbow: ", 0) == 0);
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   }
+}
+
+TEST_CASE("--set forms: every malformed key or index is refused in one line with exit 2") {
+  // The reference pages write `particle[].radius` ("each table"); an override names one
+  // table by its number. Each malformed form must name the accepted one, never crash
+  // (the 20-digit index once escaped as an uncaught std::out_of_range from stoul).
+  const std::string dir = test::temp_dir("setforms");
+  const std::string path = dir + "/base.toml";
+  std::ofstream(path) << base;
+  const std::string accepted = "as particle[0].radius (the first table)";
+  const std::vector<std::pair<std::string, std::string>> forms = {
+      {"particle[].radius=0.001", accepted},
+      {"particle[x].radius=0.001", accepted},
+      {"particle[-1].radius=0.001", accepted},
+      {"particle[+1].radius=0.001", accepted},
+      {"particle[1e0].radius=0.001", accepted},
+      {"particle[ 0].radius=0.001", "a key has no spaces inside"},
+      {"particle[0.radius=0.001", accepted},
+      {"particle[0]x.radius=0.001", accepted},
+      {"particle[99999999999999999999].radius=0.001", accepted},
+      {"particle[1].radius=0.001", "there is no [[particle]] table number 1"},
+      {"particle[0].radius[0]=0.001", "malformed key"},
+      {"wall[].normal=[0,0,1]", "as wall[0].normal (the first table)"},
+      {"geometry.segment[].length=2", "as geometry.segment[0].length (the first table)"},
+      {"particle[0]..radius=1", "malformed key"},
+      {".dem.dt=1e-7", "malformed key"},
+      {"=1", "expected key=value"},
+      {"dem.dt", "expected key=value"},
+      {"dem.dt=", "dem.dt: expected a number"},
+  };
+  for (const auto& [form, expected] : forms) {
+    const auto r = test::run_elbow(fmt::format("graph '{}' --set '{}'", path, form), 60);
+    CAPTURE(form);
+    CAPTURE(r.output);
+    CHECK(r.exit_code == exit_bad_input);
+    CHECK(r.output.find(expected) != std::string::npos);
+    CHECK(r.output.find("internal error") == std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  }
+  // The accepted form takes effect (the first particle's radius, as `graph` reports it
+  // valid: exit 0).
+  const auto ok =
+      test::run_elbow(fmt::format("graph '{}' --set 'particle[0].radius=0.0015'", path));
+  CAPTURE(ok.output);
+  CHECK(ok.exit_code == 0);
 }
