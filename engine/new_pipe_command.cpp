@@ -69,8 +69,12 @@ int run_new_pipe_command(NewPipeCommand& c, const std::string& command_line) {
     f << text;
     if (!f.good()) throw InputError(fmt::format("--out {}: cannot write {}", c.out, part));
   }
-  try { // the scene written must load: checked before it takes its name
-    Simulation check(Params::load(part, {"dem.allow_unstable=true"}));
+  try { // the scene written must load: checked before it takes its name, and messages
+        // name that name (with the line in the text it would have had)
+    Simulation check(Params::load(part, {"dem.allow_unstable=true"}, c.out));
+  } catch (const InputError& e) {
+    std::filesystem::remove(part);
+    throw InputError(fmt::format("{} (not written)", e.what()));
   } catch (...) {
     std::filesystem::remove(part);
     throw;

@@ -309,12 +309,14 @@ struct ParamsBuilder {
   }
 };
 
-Params Params::load(const std::string& file, const std::vector<std::string>& overrides) {
+Params Params::load(const std::string& path, const std::vector<std::string>& overrides,
+                    const std::string& shown_as) {
   Params p;
+  const std::string& file = shown_as.empty() ? path : shown_as;
   p.file_ = file;
   toml::table root;
   try {
-    root = toml::parse_file(file);
+    root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     const auto line = e.source().begin.line;
     if (line == 0)

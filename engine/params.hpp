@@ -29,7 +29,10 @@ class Params {
 public:
   // Parses and validates FILE with the overrides ("key=value", value in TOML syntax; a
   // bare word is taken as a string). Throws InputError on any problem.
-  static Params load(const std::string& file, const std::vector<std::string>& overrides);
+  // `shown_as`: the name messages give the file (default: `file`), e.g. the scene a user
+  // asked for while its unfinished copy `file` is checked.
+  static Params load(const std::string& file, const std::vector<std::string>& overrides,
+                     const std::string& shown_as = "");
 
   double real(const std::string& key) const;
   std::int64_t integer(const std::string& key) const;

@@ -344,6 +344,17 @@ TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads 
   CHECK(has(r.output,
             "elbow: --bend up:0.02: bend radius 0.02 m must exceed the pipe radius 0.025 m"));
   CHECK_FALSE(std::filesystem::exists(dir + "/x.toml"));
+  // A scene that would not load names the file asked for, never its unfinished copy
+  // (x.toml.part, as it once did), and leaves neither behind.
+  r = test::run_elbow(fmt::format(
+      "new pipe --diameter 0.05 --leg 0.5 --bend up --leg 0.5 --probe 100 --out '{}/x.toml'", dir));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, fmt::format("elbow: {}/x.toml:", dir)));
+  CHECK(has(r.output, "probe[0].station: 100 D lies past the outlet"));
+  CHECK(has(r.output, "(not written)\n"));
+  CHECK_FALSE(has(r.output, ".part"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/x.toml"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/x.toml.part"));
   // The V-H case with gas: a vertical inlet; "left" is not defined on a vertical pipe.
   r = test::run_elbow(fmt::format(
       "new pipe --diameter 0.05 --inlet-axis up --leg 0.5 --bend left --out '{}/x.toml'", dir));
