@@ -4,6 +4,7 @@
 #include "engine/quiet_hdf5.hpp"
 #include "engine/scene_keys.hpp"
 #include "engine/simulation.hpp"
+#include "systems/hdf5_files.hpp"
 #include <array>
 #include <fcntl.h>
 #include <filesystem>
@@ -686,8 +687,16 @@ void write_checkpoint(const Simulation& sim, const std::string& path) {
   const std::string part = path + ".part";
   {
     Handle f(H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (f.id < 0) throw InputError(fmt::format("{}: cannot create restart file", part));
-    Archive a(f.id, true, part);
+    if (f.id < 0) throw InputError(fmt::format("{}: cannot create restart file", path));
+    // An unfinished file is removed (the previous checkpoint, if any, stays in place).
+    struct Unfinished {
+      Handle& f;
+      const std::string& part;
+      ~Unfinished() {
+        if (f.id >= 0) abandon_hdf5_file(f.id, part), f.id = -1;
+      }
+    } unfinished{f, part};
+    Archive a(f.id, true, path);
     // The archive only reads the components when writing; the World is not changed.
     World& world = const_cast<World&>(sim.world());
     bool set_up = sim.is_set_up();
@@ -703,11 +712,13 @@ void write_checkpoint(const Simulation& sim, const std::string& path) {
     write_attr(f.id, "time", sim.world().get<SimClock>().time);
     write_attr(f.id, "content_hash", a.hash());
     if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0)
-      throw InputError(fmt::format("{}: cannot write restart file (disk full?)", part));
+      throw InputError(fmt::format("{}: cannot write restart file (disk full?)", path));
     const herr_t closed = H5Fclose(f.id);
     f.id = -1;
-    if (closed < 0)
-      throw InputError(fmt::format("{}: cannot write restart file (disk full?)", part));
+    if (closed < 0) {
+      std::remove(part.c_str());
+      throw InputError(fmt::format("{}: cannot write restart file (disk full?)", path));
+    }
   }
   fsync_path(part, O_RDONLY);
   std::error_code ec;

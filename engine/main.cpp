@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fmt/format.h>
+#include <hdf5.h>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <thread>
@@ -297,6 +298,11 @@ int run_main(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  // Elbow reports HDF5 failures itself, in one line; and it closes every file it opens, so
+  // HDF5's exit handler has nothing to do (it crashed on a file whose close had failed:
+  // docs/outputs.md, "When an output cannot be written").
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
     return run_main(argc, argv);
   } catch (const elbow::InputError& e) {

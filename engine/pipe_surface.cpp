@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/pipe_surface.hpp"
+#include "engine/params.hpp"
+#include "systems/hdf5_files.hpp"
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -73,12 +75,13 @@ PipeSurface pipe_surface(const PipeSystem& pipe, int around, double bend_step) {
 
 namespace {
 
-void write_h5(const PipeSurface& s, const std::string& path) {
+// Written as `part`; messages name `shown` (the file the user will look for).
+void write_h5(const PipeSurface& s, const std::string& part, const std::string& shown) {
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_obj_track_times(fcpl, false);
-  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  const hid_t file = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
   H5Pclose(fcpl);
-  if (file < 0) throw std::runtime_error("cannot create " + path);
+  if (file < 0) throw InputError(shown + ": cannot create the pipe surface file");
   std::vector<double> xyz;
   for (const Vec3& p : s.points)
     xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
@@ -99,15 +102,21 @@ void write_h5(const PipeSurface& s, const std::string& path) {
   };
   dataset("points", H5T_NATIVE_DOUBLE, xyz.data(), s.points.size(), 3);
   dataset("quads", H5T_NATIVE_INT64, idx.data(), s.quads.size(), 4);
-  ok = H5Fclose(file) >= 0 && ok;
-  if (!ok) throw std::runtime_error("cannot write " + path);
+  if (!ok) {
+    abandon_hdf5_file(file, part);
+    throw InputError(shown + ": cannot write (disk full?)");
+  }
+  if (H5Fclose(file) < 0) {
+    std::remove(part.c_str());
+    throw InputError(shown + ": cannot write (disk full?)");
+  }
 }
 
 } // namespace
 
 void write_pipe_surface(const PipeSurface& s, const std::string& dir) {
   const std::string h5 = dir + "/pipe.h5", xdmf = dir + "/pipe.xdmf";
-  write_h5(s, h5 + ".part");
+  write_h5(s, h5 + ".part", h5);
   {
     std::ofstream f(xdmf + ".part");
     f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
@@ -122,11 +131,16 @@ void write_pipe_surface(const PipeSurface& s, const std::string& dir) {
                      "Format=\"HDF\">pipe.h5:/points</DataItem>\n",
                      s.points.size())
       << "   </Geometry>\n  </Grid>\n </Domain>\n</Xdmf>\n";
-    if (!f.good()) throw std::runtime_error("cannot write " + xdmf + ".part");
+    f.flush();
+    if (!f.good()) {
+      std::remove((h5 + ".part").c_str());
+      std::remove((xdmf + ".part").c_str());
+      throw InputError(xdmf + ": cannot write (disk full?)");
+    }
   }
   if (std::rename((h5 + ".part").c_str(), h5.c_str()) != 0 ||
       std::rename((xdmf + ".part").c_str(), xdmf.c_str()) != 0)
-    throw std::runtime_error("cannot rename the pipe surface files in " + dir);
+    throw InputError("cannot rename the pipe surface files into place in " + dir);
 }
 
 } // namespace elbow

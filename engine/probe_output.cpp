@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/probe_output.hpp"
+#include "engine/params.hpp"
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,7 +19,8 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
          "crossings_total,window_start_s,window_end_s\n";
     for (const Probe& p : probes.probes) {
       double total = 0;
-      for (double m : p.mass) total += m;
+      for (double m : p.mass)
+        total += m;
       nlohmann::json percent = nlohmann::json::array();
       for (int b = 0; b < p.bins; ++b) {
         const double m = p.mass[std::size_t(b)];
@@ -37,8 +39,10 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
         if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
       const nlohmann::json window_end =
           p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json(); // null: end of the run
-      nlohmann::json entry{{"probe", p.name},       {"station_D", p.station},
-                           {"crossings", p.crossings}, {"window", {p.t_start, window_end}},
+      nlohmann::json entry{{"probe", p.name},
+                           {"station_D", p.station},
+                           {"crossings", p.crossings},
+                           {"window", {p.t_start, window_end}},
                            {"mass_percent", percent}};
       if (total > 0)
         entry["peak"] = {{"bin", peak},
@@ -49,7 +53,8 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
       if (p.map_bins > 0) {
         const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
         std::ofstream g(map_path + ".part");
-        g << "# rows: inner (0) -> outer (1) wall; columns: binormal -0.5 -> 0.5 (D); mass percent\n";
+        g << "# rows: inner (0) -> outer (1) wall; columns: binormal -0.5 -> 0.5 (D); mass "
+             "percent\n";
         for (int r = 0; r < p.map_bins; ++r) {
           for (int c = 0; c < p.map_bins; ++c) {
             const double m = p.map_mass[std::size_t(r) * std::size_t(p.map_bins) + std::size_t(c)];
@@ -58,11 +63,21 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
           g << "\n";
         }
         g.close();
-        std::rename((map_path + ".part").c_str(), map_path.c_str());
+        if (!g || std::rename((map_path + ".part").c_str(), map_path.c_str()) != 0) {
+          std::remove((map_path + ".part").c_str());
+          std::remove((path + ".part").c_str());
+          throw InputError(fmt::format("{}: cannot write (disk full?)", map_path));
+        }
       }
     }
+    f.close();
+    if (!f) {
+      std::remove((path + ".part").c_str());
+      throw InputError(fmt::format("{}: cannot write (disk full?)", path));
+    }
   }
-  std::rename((path + ".part").c_str(), path.c_str());
+  if (std::rename((path + ".part").c_str(), path.c_str()) != 0)
+    throw InputError(fmt::format("{}: cannot rename the finished file into place", path));
   return digest;
 }
 
@@ -93,7 +108,8 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
       plots.push_back("probe_map_" + probe.name + ".png");
     }
   }
-  for (const auto& png : plots) std::filesystem::remove(dir + "/" + png);
+  for (const auto& png : plots)
+    std::filesystem::remove(dir + "/" + png);
   if (plot && any_window_open) plot_probes(dir, title); // no plot of windows that never opened
   for (const auto& png : plots)
     if (std::filesystem::exists(dir + "/" + png)) files.push_back(dir + "/" + png);
@@ -103,10 +119,24 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
 bool plot_probes(const std::string& dir, const std::string& title) {
   const std::string cmd = fmt::format("/usr/bin/python3 '{}/scripts/plot_probes.py' '{}' '{}'",
                                       ELBOW_SOURCE_DIR, dir, title);
-  if (std::system(cmd.c_str()) != 0) {
-    fmt::print(stderr, "note: probe plots not written ({} failed)\n", cmd);
+  // The script's own messages go into the one note line (a full disk would otherwise print
+  // one line per plot before the run's error).
+  std::FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) {
+    fmt::print(stderr, "note: probe plots not written (cannot start {})\n", cmd);
     return false;
   }
+  std::string said;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe) != nullptr)
+    said += line;
+  if (::pclose(pipe) != 0) {
+    std::string first = said.substr(0, said.find('\n'));
+    if (first.empty()) first = cmd + " failed";
+    fmt::print(stderr, "note: probe plots not written ({})\n", first);
+    return false;
+  }
+  if (!said.empty()) fmt::print(stderr, "{}", said); // a warning of a successful run
   return true;
 }
 

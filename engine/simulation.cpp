@@ -526,9 +526,13 @@ RunResult Simulation::run(const RunOptions& options) {
   FluidOutputSeries gas_series;
   gas_series.dir = options.out_dir;
   auto write_gas = [&] {
-    if (info_.gas && !options.out_dir.empty())
+    if (!info_.gas || options.out_dir.empty()) return;
+    try {
       write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), clock.time,
                          gas_series);
+    } catch (const GasOutputError& e) { // an output, not the solver: bad-input exit
+      throw InputError(e.what());
+    }
   };
   auto checkpoint = [&] {
     if (checkpoint_every == 0 || checkpoint_path.empty()) return;
@@ -562,8 +566,13 @@ RunResult Simulation::run(const RunOptions& options) {
       }
       if (first == 0)
         write_gas();
-      else if (info_.gas) // a restart: continue the gas series already in the folder
-        resume_fluid_output(gas_series, clock.time);
+      else if (info_.gas) { // a restart: continue the gas series already in the folder
+        try {
+          resume_fluid_output(gas_series, clock.time);
+        } catch (const GasOutputError& e) {
+          throw InputError(e.what());
+        }
+      }
       if (const auto& pipe = world_.get<Walls>().pipe)
         write_pipe_surface(pipe_surface(*pipe), options.out_dir);
     }

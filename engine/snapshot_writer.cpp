@@ -2,6 +2,7 @@
 #include "engine/snapshot_writer.hpp"
 #include "engine/params.hpp"
 #include "engine/quiet_hdf5.hpp"
+#include "systems/hdf5_files.hpp"
 #include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
@@ -71,10 +72,13 @@ SnapshotWriter::SnapshotWriter(std::string dir, std::string stem,
 }
 
 SnapshotWriter::~SnapshotWriter() {
-  if (file_ >= 0) {
-    H5Fclose(hid_t(file_));
-    std::remove((h5_path() + ".part").c_str()); // unfinished: leave nothing behind
-  }
+  if (file_ >= 0) abandon_hdf5_file(hid_t(file_), h5_path() + ".part"); // unfinished
+}
+
+void SnapshotWriter::abandon(const std::string& what) {
+  abandon_hdf5_file(hid_t(file_), h5_path() + ".part");
+  file_ = -1;
+  throw InputError(fmt::format("{}: {} (disk full?)", h5_path(), what));
 }
 
 void SnapshotWriter::write(const ParticleState& state, const ParticleProperties& props, double time,
@@ -102,8 +106,7 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   const hid_t gcpl = untimed(H5P_GROUP_CREATE);
   const hid_t g = H5Gcreate2(hid_t(file_), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
-  if (g < 0)
-    throw InputError(fmt::format("{}.part: cannot write /{} (disk full?)", h5_path(), name));
+  if (g < 0) abandon(fmt::format("cannot write snapshot /{} at t = {:.6g} s", name, time));
   write_double_attribute(g, "time", time);
   const auto p = pack(state.position), v = pack(state.velocity), w = pack(state.angular_velocity);
   const bool gas = gas_velocity && gas_velocity->size() == n;
@@ -122,7 +125,7 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   }
   ok = ok && H5Fflush(hid_t(file_), H5F_SCOPE_LOCAL) >= 0;
   H5Gclose(g);
-  if (!ok) throw InputError(fmt::format("{}.part: cannot write /{} (disk full?)", h5_path(), name));
+  if (!ok) abandon(fmt::format("cannot write snapshot /{} at t = {:.6g} s", name, time));
   times_.push_back(time);
   sizes_.push_back(n);
   has_gas_.push_back(gas);
@@ -150,7 +153,7 @@ void SnapshotWriter::carry_over(const std::string& file, double time) {
     if (H5Ocopy(src, name.c_str(), hid_t(file_),
                 fmt::format("snapshots/{:06d}", times_.size()).c_str(), H5P_DEFAULT,
                 H5P_DEFAULT) < 0)
-      throw InputError(fmt::format("{}.part: cannot copy /{} from {}", h5_path(), name, file));
+      abandon(fmt::format("cannot copy /{} from {}", name, file));
     times_.push_back(d.time);
     sizes_.push_back(d.radius.size());
     has_gas_.push_back(H5Lexists(src, (name + "/gas_velocity").c_str(), H5P_DEFAULT) > 0);
@@ -159,9 +162,16 @@ void SnapshotWriter::carry_over(const std::string& file, double time) {
 
 void SnapshotWriter::finish() {
   if (file_ < 0) return;
+  { // what the close would write, written first: a failure leaves the file still open
+    QuietHdf5 quiet;
+    if (H5Fflush(hid_t(file_), H5F_SCOPE_LOCAL) < 0) abandon("cannot write");
+  }
   const bool closed = H5Fclose(hid_t(file_)) >= 0;
   file_ = -1;
-  if (!closed) throw InputError(fmt::format("{}.part: cannot write (disk full?)", h5_path()));
+  if (!closed) {
+    std::remove((h5_path() + ".part").c_str());
+    throw InputError(fmt::format("{}: cannot write (disk full?)", h5_path()));
+  }
   if (std::rename((h5_path() + ".part").c_str(), h5_path().c_str()) != 0)
     throw InputError(
         fmt::format("{}: cannot rename the finished snapshot file into place", h5_path()));
@@ -211,8 +221,10 @@ void SnapshotWriter::finish() {
   std::ofstream out(xdmf + ".part");
   out << x;
   out.close();
-  if (!out || std::rename((xdmf + ".part").c_str(), xdmf.c_str()) != 0)
+  if (!out || std::rename((xdmf + ".part").c_str(), xdmf.c_str()) != 0) {
+    std::remove((xdmf + ".part").c_str());
     throw InputError(fmt::format("{}: cannot write (disk full?)", xdmf));
+  }
 }
 
 SnapshotData read_snapshot(const std::string& file, long index) {

@@ -35,6 +35,8 @@ public:
   std::string h5_path() const { return dir_ + "/" + stem_ + ".h5"; }
 
 private:
+  // Removes the unfinished file and throws "particles.h5: WHAT (disk full?)".
+  [[noreturn]] void abandon(const std::string& what);
   std::string dir_, stem_;
   std::int64_t file_ = -1;
   std::vector<double> times_;

@@ -230,8 +230,7 @@ def _plot_profiles(stations, labels, png, key, line_label, ylabel, y_floor, titl
     if note:
         ax.text(0.01, 0.01, note, transform=ax.transAxes, fontsize=7, color="0.4", va="bottom")
     _no_data_note(ax, empty, labels)
-    fig.savefig(png, dpi=DPI)
-    plt.close(fig)
+    save_figure(fig, png)
 
 
 def round_pipe_uniform(bins):
@@ -297,8 +296,7 @@ def plot_mean_velocity(stations, labels, title, png):
                  f"{window_text(stations)}", fontsize=10)
     ax.grid(True, alpha=0.3)
     _no_data_note(ax, empty, labels)
-    fig.savefig(png, dpi=DPI)
-    plt.close(fig)
+    save_figure(fig, png)
 
 
 def plot_map(grid, station, labels, title, png):
@@ -342,8 +340,21 @@ def plot_map(grid, station, labels, title, png):
                  fontsize=10)
     if station is not None and station["crossings"] == 0:
         ax.text(0, 0, "no crossings", ha="center", va="center", fontsize=11, color="w")
-    fig.savefig(png, dpi=DPI)
-    plt.close(fig)
+    save_figure(fig, png)
+
+
+def save_figure(fig, png):
+    """Writes png whole or not at all (a full disk leaves no empty or cut file)."""
+    part = png + ".part"
+    try:
+        fig.savefig(part, dpi=DPI, format="png")
+        os.replace(part, png)
+    except BaseException:
+        if os.path.exists(part):
+            os.remove(part)
+        raise
+    finally:
+        plt.close(fig)
 
 
 def main(argv):

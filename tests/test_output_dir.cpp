@@ -81,3 +81,59 @@ TEST_CASE("a summary that cannot be written is one line and exit 2, never a cras
   check_one_line_error(r, "summary.json: cannot write");
   CHECK_FALSE(fs::exists(out + "/summary.json"));
 }
+
+namespace {
+// `elbow ARGS` with every file it writes limited to `kib` KiB (RLIMIT_FSIZE, SIGXFSZ
+// ignored): a write past the limit fails with EFBIG, as on a full disk (ENOSPC) — the
+// same failed write(2) for HDF5 and the streams, without mounting a small filesystem.
+test::CliResult run_with_file_limit(int kib, const std::string& args) {
+  const std::string cmd = fmt::format("bash -c \"trap '' XFSZ; ulimit -f {}; exec '{}' {}\" 2>&1",
+                                      kib, ELBOW_BINARY, args);
+  test::CliResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0)
+    r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// What a run that ran out of room leaves: one line, exit 2 (once: ~100 lines of
+// HDF5-DIAG, then a segmentation fault in HDF5's exit handler, exit 139), no
+// diagnostics, a summary that says why, no unfinished file.
+void check_out_of_room(const test::CliResult& r, const std::string& out,
+                       const std::string& expected, const std::string& unfinished) {
+  check_one_line_error(r, expected);
+  CHECK(r.output.find("HDF5-DIAG") == std::string::npos);
+  const auto s = nlohmann::json::parse(test::read_file(out + "/summary.json"));
+  CHECK(s["status"] == "failed");
+  CHECK(s["failure"].get<std::string>().find(expected) != std::string::npos);
+  CHECK_FALSE(fs::exists(out + "/" + unfinished));
+  CHECK_FALSE(fs::exists(out + "/" + unfinished + ".part"));
+  for (const auto& e : fs::directory_iterator(out)) {
+    CAPTURE(e.path().string());
+    CHECK(e.path().string().find(".part") == std::string::npos);
+  }
+}
+} // namespace
+
+TEST_CASE("a disk that fills up during the run: one line, exit 2, the summary says so") {
+  // The dry H-V bend writes 460 KB of snapshots in 0.3 s: the sixth does not fit in 300 KiB.
+  const std::string out = test::temp_dir("fullsnap");
+  const auto r = run_with_file_limit(
+      300, fmt::format("run '{}' --quiet --force --out '{}' --set scene.duration=0.3",
+                       test::source_path("scenes/hv_bend_dry.toml"), out));
+  check_out_of_room(r, out, "particles.h5: cannot write snapshot /snapshots/", "particles.h5");
+}
+
+TEST_CASE("a gas output that does not fit: one line, exit 2, no half-written gas file") {
+  // The H-V gas grid file is 2.4 MB: it cannot be written under a 1 MiB limit.
+  const std::string out = test::temp_dir("fullgas");
+  const auto r = run_with_file_limit(
+      1024, fmt::format("run '{}' --quiet --force --out '{}' --set scene.duration=0.002",
+                        test::source_path("scenes/hv_bend_gas.toml"), out));
+  check_out_of_room(r, out, "gas_grid.h5: cannot write /", "gas_grid.h5");
+}

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // HDF5 + XDMF output of the gas fields (see gas_io.hpp).
 #include "systems/gas/gas_io.hpp"
+#include "systems/hdf5_files.hpp"
 #include <cstdio>
 #include <fstream>
 #include <hdf5.h>
@@ -10,21 +11,36 @@
 namespace elbow {
 namespace {
 
+// A gas output file written under `path`.part and renamed into place by finish(); one
+// left unfinished (an exception on the way) is removed (systems/hdf5_files.hpp).
 struct H5File {
   hid_t id = -1;
-  explicit H5File(const std::string& path) {
-    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (id < 0) throw std::runtime_error("gas output: cannot create " + path);
+  std::string path, part;
+  explicit H5File(std::string p) : path(std::move(p)), part(path + ".part") {
+    id = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (id < 0) throw GasOutputError(path + ": cannot create the gas output file");
+  }
+  void finish() {
+    const bool closed = H5Fclose(id) >= 0;
+    if (!closed) {
+      std::remove(part.c_str());
+      id = -1;
+      throw GasOutputError(path + ": cannot write (disk full?)");
+    }
+    id = -1;
+    if (std::rename(part.c_str(), path.c_str()) != 0)
+      throw GasOutputError(path + ": cannot rename the finished file into place");
   }
   ~H5File() {
-    if (id >= 0) H5Fclose(id);
+    if (id >= 0) abandon_hdf5_file(id, part);
   }
   H5File(const H5File&) = delete;
   H5File& operator=(const H5File&) = delete;
 };
 
 template <class T>
-void write(hid_t file, const char* name, const T* data, hsize_t rows, hsize_t cols) {
+void write(const H5File& f, const char* name, const T* data, hsize_t rows, hsize_t cols) {
+  const hid_t file = f.id;
   const hid_t type = std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT32;
   hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
@@ -32,7 +48,7 @@ void write(hid_t file, const char* name, const T* data, hsize_t rows, hsize_t co
   herr_t st = set >= 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : -1;
   if (set >= 0) H5Dclose(set);
   H5Sclose(space);
-  if (st < 0) throw std::runtime_error(std::string("gas output: cannot write dataset ") + name);
+  if (st < 0) throw GasOutputError(f.path + ": cannot write /" + name + " (disk full?)");
 }
 
 std::string attribute(const std::string& name, const std::string& type, const std::string& file,
@@ -77,11 +93,12 @@ void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double tim
       }
     }
     H5File f(s.dir + "/" + grid_name);
-    write(f.id, "nodes", nodes.data(), nodes.size() / 3, 3);
-    write(f.id, "topology", topo.data(), n, 8);
-    write(f.id, "ijk", ijk.data(), n, 3);
-    write(f.id, "volume_fraction", g.volume_fraction.data(), n, 1);
-    write(f.id, "wall_distance", g.wall_distance.data(), n, 1);
+    write(f, "nodes", nodes.data(), nodes.size() / 3, 3);
+    write(f, "topology", topo.data(), n, 8);
+    write(f, "ijk", ijk.data(), n, 3);
+    write(f, "volume_fraction", g.volume_fraction.data(), n, 1);
+    write(f, "wall_distance", g.wall_distance.data(), n, 1);
+    f.finish();
     s.n_nodes = nodes.size() / 3;
     s.grid_written = true;
   }
@@ -97,13 +114,14 @@ void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double tim
       }
     }
     H5File f(s.dir + "/" + file);
-    write(f.id, "velocity", vel.data(), n, 3);
-    write(f.id, "pressure", c.pressure.p.data(), n, 1);
-    write(f.id, "nu_t", c.turbulence.nu_t.data(), n, 1);
-    write(f.id, "u_tau", c.turbulence.u_tau.data(), n, 1);
-    write(f.id, "eps_g", c.volume_fraction.eps_g.data(), n, 1);
-    write(f.id, "S", S.data(), n, 3);
-    write(f.id, "time", &time, 1, 1);
+    write(f, "velocity", vel.data(), n, 3);
+    write(f, "pressure", c.pressure.p.data(), n, 1);
+    write(f, "nu_t", c.turbulence.nu_t.data(), n, 1);
+    write(f, "u_tau", c.turbulence.u_tau.data(), n, 1);
+    write(f, "eps_g", c.volume_fraction.eps_g.data(), n, 1);
+    write(f, "S", S.data(), n, 3);
+    write(f, "time", &time, 1, 1);
+    f.finish();
   }
   s.times.push_back(time);
   s.files.push_back(file);
@@ -133,10 +151,14 @@ void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double tim
       x << "    </Grid>\n";
     }
     x << "  </Grid>\n  </Domain>\n</Xdmf>\n";
-    if (!x) throw std::runtime_error("gas output: cannot write " + xdmf);
+    x.flush();
+    if (!x) {
+      std::remove((xdmf + ".tmp").c_str());
+      throw GasOutputError(xdmf + ": cannot write (disk full?)");
+    }
   }
   if (std::rename((xdmf + ".tmp").c_str(), xdmf.c_str()) != 0)
-    throw std::runtime_error("gas output: cannot write " + xdmf);
+    throw GasOutputError(xdmf + ": cannot rename the finished file into place");
 }
 
 namespace {
@@ -170,7 +192,8 @@ long dataset_rows(const std::string& path, const char* name, double* first_value
 void resume_fluid_output(FluidOutputSeries& s, double time) {
   const std::string grid = s.dir + "/" + s.stem + "_grid.h5";
   const long nodes = dataset_rows(grid, "nodes");
-  if (nodes < 0) throw std::runtime_error("gas output: cannot continue the series: no " + grid);
+  if (nodes < 0)
+    throw GasOutputError(grid + ": cannot continue the gas series: the grid file cannot be read");
   s.grid_written = true;
   s.n_nodes = std::size_t(nodes);
   s.times.clear();

@@ -6,10 +6,17 @@
 #pragma once
 #include "components/fluid_grid.hpp"
 #include "components/gas_fields.hpp"
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace elbow {
+
+// A gas output file that cannot be written or read back ("FILE: what went wrong"); the
+// unfinished file is removed first.
+struct GasOutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // What has been written so far (the caller keeps it between snapshots).
 struct FluidOutputSeries {
@@ -26,7 +33,8 @@ struct FluidOutputSeries {
 //   nu_t (m^2/s), u_tau (m/s), eps_g, S (N/m^3, N x 3); once, in the grid file: nodes,
 //   topology (N x 8, VTK hexahedron order), ijk (dense index), volume_fraction,
 //   wall_distance (m).
-// Throws std::runtime_error when a file cannot be written.
+// Throws GasOutputError when a file cannot be written (each file is written as FILE.part
+// and renamed into place when complete).
 struct GasOutputFields {
   const GasCellVelocity& centre;
   const GasPressure& pressure;
@@ -39,7 +47,7 @@ void write_fluid_output(const FluidGrid& grid, const GasOutputFields& fields, do
 
 // Continues the series already in series.dir (a restarted run): its grid file and the
 // snapshots up to `time` are taken over, so the next snapshot gets the next number and the
-// XDMF lists them all. Throws std::runtime_error when the files cannot be read.
+// XDMF lists them all. Throws GasOutputError when the files cannot be read.
 void resume_fluid_output(FluidOutputSeries& series, double time);
 
 } // namespace elbow
