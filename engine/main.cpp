@@ -198,14 +198,23 @@ int run_main(int argc, char** argv) {
     }
 
     if (*check) overrides.push_back("dem.allow_unstable=true"); // check reports, never refuses
+    double restart_time = -1; // s, the checkpoint's time when continuing a run
     if (*run && !restart.empty()) {
       const CheckpointHeader header = read_checkpoint_header(restart); // refuses a bad file
       if (scene.empty()) scene = header.scene_file;
       // The saved run's overrides first; the ones given now may change restart-safe keys.
       overrides.insert(overrides.begin(), header.overrides.begin(), header.overrides.end());
+      restart_time = header.time;
     }
     if (scene.empty()) throw InputError("run: a scene file is required (or --restart FILE)");
     const Params params = Params::load(scene, overrides);
+    // A checkpoint at or past the end has nothing to continue: refused before any output
+    // is touched (it once "completed", rewriting the folder's summary and series).
+    if (restart_time >= 0 && !(restart_time < params.real("scene.duration") * (1 - 1e-12)))
+      throw InputError(fmt::format(
+          "{}: the run it holds is at t = {:.6g} s, already at the end (scene.duration = {:.6g} "
+          "s): nothing to continue; extend it with --set scene.duration=T (T > {:.6g})",
+          restart, restart_time, params.real("scene.duration"), restart_time));
     Simulation sim(params);
     if (*graph) {
       fmt::print("scene {} ({}), model {}\n", sim.info().name, scene, sim.info().model);

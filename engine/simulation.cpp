@@ -572,6 +572,9 @@ RunResult Simulation::run(const RunOptions& options) {
         } catch (const GasOutputError& e) {
           throw InputError(e.what());
         }
+        // as the particles: the one due at the restart time (the earlier run's last one,
+        // written at its end off the interval, is not part of the continued series)
+        if (snapshot_every && first % snapshot_every == 0) write_gas();
       }
       if (const auto& pipe = world_.get<Walls>().pipe)
         write_pipe_surface(pipe_surface(*pipe), options.out_dir);

@@ -7,6 +7,7 @@
 #include "engine/simulation.hpp"
 #include "engine/snapshot_writer.hpp"
 #include "tests/support.hpp"
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <doctest/doctest.h>
@@ -365,5 +366,63 @@ TEST_CASE("restart with gas: the gas fields, the coupling and the particles carr
       }
     }
     CHECK(test::read_file(dir + "/full/gas.xdmf") == test::read_file(dir + "/part/gas.xdmf"));
+  }
+}
+
+namespace {
+// The times of a particle snapshot file's snapshots, in order.
+std::vector<double> particle_snapshot_times(const std::string& file) {
+  std::vector<double> times;
+  for (long s = 0;; ++s) {
+    try {
+      times.push_back(read_snapshot(file, s).time);
+    } catch (const InputError&) {
+      break;
+    }
+  }
+  return times;
+}
+} // namespace
+
+TEST_CASE(
+    "restart after a run that ended off the snapshot interval: one series, as uninterrupted") {
+  // 0.01 s with snapshots every 0.004 s ends with one at 0.01 (the end), off the interval.
+  // Continued to 0.02 s, both series must read as the uninterrupted run's: 0, 0.004, ...,
+  // 0.02 (the gas series once kept the 0.01 snapshot, the particle series did not). Then a
+  // restart of a checkpoint already at the end is refused before it touches the folder
+  // (it once "completed", rewriting the summary and cutting the series short).
+  const std::string dir = test::temp_dir("restart_offgrid");
+  const std::string scene = test::source_path("tests/scenes/pipe_inlet.toml");
+  const std::string set =
+      "--set gas.model=simplified --set gas.inlet_velocity=11.9 --set gas.dt=5e-4 "
+      "--set output.snapshot_interval=0.004";
+  auto r = test::run_elbow(fmt::format(
+      "run '{}' --quiet --out '{}/full' {} --set scene.duration=0.02", scene, dir, set));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  r = test::run_elbow(fmt::format(
+      "run '{}' --quiet --out '{}/part' {} --set scene.duration=0.01 --checkpoint-every 0.01",
+      scene, dir, set));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  // The checkpoint is at the end of its run: nothing to continue.
+  const std::string summary_before = test::read_file(dir + "/part/summary.json");
+  r = test::run_elbow(fmt::format("run --restart '{}/part/checkpoint.h5'", dir));
+  CAPTURE(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("checkpoint.h5: the run it holds is at t = 0.01 s, already at the end "
+                      "(scene.duration = 0.01 s): nothing to continue; extend it with --set "
+                      "scene.duration=T") != std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  CHECK(test::read_file(dir + "/part/summary.json") == summary_before);
+  r = test::run_elbow(fmt::format(
+      "run --restart '{}/part/checkpoint.h5' --quiet {} --set scene.duration=0.02", dir, set));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  const std::vector<double> times = particle_snapshot_times(dir + "/part/particles.h5");
+  CHECK(times == particle_snapshot_times(dir + "/full/particles.h5"));
+  REQUIRE(times.size() == 6); // 0, 0.004, 0.008, 0.012, 0.016, 0.02
+  CHECK(test::read_file(dir + "/full/gas.xdmf") == test::read_file(dir + "/part/gas.xdmf"));
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const std::string name = fmt::format("/gas_{:05d}.h5", k);
+    CAPTURE(name);
+    CHECK(read_dataset(dir + "/part" + name, "time") == std::vector<double>{times[k]});
   }
 }

@@ -203,7 +203,7 @@ void resume_fluid_output(FluidOutputSeries& s, double time) {
     std::snprintf(buf, sizeof buf, "%s_%05zu.h5", s.stem.c_str(), k);
     double t = 0;
     if (dataset_rows(s.dir + "/" + buf, "time", &t) < 1) break;
-    if (t > time * (1 + 1e-12) + 1e-15) break; // written after the restart time
+    if (!(t < time)) break; // written at or after the restart time (as the particles')
     s.times.push_back(t);
     s.files.push_back(buf);
   }

@@ -46,8 +46,8 @@ void write_fluid_output(const FluidGrid& grid, const GasOutputFields& fields, do
                         FluidOutputSeries& series);
 
 // Continues the series already in series.dir (a restarted run): its grid file and the
-// snapshots up to `time` are taken over, so the next snapshot gets the next number and the
-// XDMF lists them all. Throws GasOutputError when the files cannot be read.
+// snapshots before `time` are taken over (as the particle series), so the next snapshot gets
+// the next number and the XDMF lists them all. Throws GasOutputError when the files cannot be read.
 void resume_fluid_output(FluidOutputSeries& series, double time);
 
 } // namespace elbow
