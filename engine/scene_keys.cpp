@@ -305,6 +305,25 @@ void rule_gas_cell_fits(const Params& p) {
     p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m",
                                         p.real("gas.cell_size"), quarter_diameter(p)));
 }
+// The gas solver is incompressible: valid to Mach 0.3, here in air at 20 °C (c = 343 m/s).
+constexpr double kSpeedOfSound = 343.0;     // m/s
+constexpr double kIncompressibleMach = 0.3; // density changes below ~5 %
+void rule_gas_conveys(const Params& p) {
+  if (has_gas(p) && p.real("inlet.mass_flux") > 0 && !(p.real("gas.inlet_velocity") > 0))
+    p.fail("gas.inlet_velocity",
+           fmt::format("0 m/s with an inlet of particles (inlet.mass_flux = {:g} kg/(m^2 s)): no "
+                       "gas conveys them; give the superficial gas velocity (the paper's bends: "
+                       "11.9 and 16 m/s)",
+                       p.real("inlet.mass_flux")));
+}
+void rule_gas_incompressible(const Params& p) {
+  const double u = p.real("gas.inlet_velocity"), limit = kIncompressibleMach * kSpeedOfSound;
+  if (has_gas(p) && u > limit)
+    p.fail("gas.inlet_velocity",
+           fmt::format("{:g} m/s is Mach {:.2g} in air at 20 °C: the gas solver is "
+                       "incompressible, valid to Mach {:g} ({:.0f} m/s)",
+                       u, u / kSpeedOfSound, kIncompressibleMach, limit));
+}
 
 const std::array rules{
     SceneRule{"dem_dt", "dem.dt <= scene.duration.", &rule_dem_dt},
@@ -328,6 +347,12 @@ const std::array rules{
               &rule_gas_needs_pipe},
     SceneRule{"gas_cell_fits", "gas.cell_size <= geometry.diameter / 4.", &rule_gas_cell_fits},
     SceneRule{"gas_dt", "gas.dt <= scene.duration (with gas).", &rule_gas_dt},
+    SceneRule{"gas_conveys", "With gas and an inlet of particles, gas.inlet_velocity > 0.",
+              &rule_gas_conveys},
+    SceneRule{"gas_incompressible",
+              "With gas, gas.inlet_velocity <= 103 m/s: Mach 0.3 in air at 20 °C (the gas "
+              "solver is incompressible).",
+              &rule_gas_incompressible},
     SceneRule{"nothing_to_simulate", "A scene needs particles, an inlet or a gas phase.",
               &rule_nothing},
     SceneRule{"gas_dt_multiple", "With gas and particles, gas.dt is a whole multiple of dem.dt.",

@@ -620,8 +620,17 @@ RunResult Simulation::run(const RunOptions& options) {
     result.completed = result.failure.empty() && !result.interrupted;
     result.summary = make_summary(*this, result, options);
     const ProbeSet& probes = world_.get<ProbeSet>();
-    for (const auto& w : probe_window_warnings(probes, result.simulated_time))
-      result.summary["stability"]["warnings"].push_back(w);
+    // A scene without particles (a gas-only run of a conveying scene, inlet.mass_flux = 0)
+    // has nothing for its probes: one note instead of a line and a warning per probe.
+    const bool probes_unused = !info_.dem && !probes.probes.empty();
+    if (probes_unused)
+      result.summary["stability"]["notes"].push_back(fmt::format(
+          "the scene has no particles (inlet.mass_flux = 0 and no [[particle]]): its {} "
+          "probe(s) are not sampled or written",
+          probes.probes.size()));
+    else
+      for (const auto& w : probe_window_warnings(probes, result.simulated_time))
+        result.summary["stability"]["warnings"].push_back(w);
     if (!options.out_dir.empty()) {
       std::vector<std::string> files;
       auto wrote = [&](const std::string& name) { files.push_back(options.out_dir + "/" + name); };
@@ -638,8 +647,10 @@ RunResult Simulation::run(const RunOptions& options) {
       }
       if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
       if (!result.checkpoint.empty()) files.push_back(result.checkpoint);
-      result.summary["probes"] = write_probe_outputs(probes, options.out_dir, info_.name,
-                                                     options.plots, result.simulated_time, files);
+      result.summary["probes"] =
+          probes_unused ? nlohmann::json::array()
+                        : write_probe_outputs(probes, options.out_dir, info_.name, options.plots,
+                                              result.simulated_time, files);
       result.summary["files"] = files;
       if (keep_snapshots) snapshots->finish();
       snapshots.reset(); // an unfinished file is removed

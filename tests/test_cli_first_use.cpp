@@ -475,3 +475,36 @@ TEST_CASE("probe plots: the cross-pipe coordinate is xi, the station s/D, the wi
                "s/D = 3\n"
                "averaged over t = 0.2 s to end; t = 1 s to 3 s\n");
 }
+
+TEST_CASE("a gas-only run of a conveying scene: no probe lines, one note; gas that conveys "
+          "nothing or is not incompressible is refused") {
+  const std::string hv = test::source_path("scenes/hv_bend.toml");
+  const std::string dir = test::temp_dir("gasonly");
+  // inlet.mass_flux = 0: the scene has no particles. Before: three "0 crossings" lines and
+  // three "averaging window never opened" warnings.
+  auto r = test::run_elbow(fmt::format(
+      "run '{}' --quiet --force --out '{}/run' --set inlet.mass_flux=0 --set scene.duration=0.01",
+      hv, dir));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_FALSE(has(r.output, "crossings"));
+  CHECK_FALSE(has(r.output, "warning: probe"));
+  CHECK(has(r.output, "note: the scene has no particles (inlet.mass_flux = 0 and no "
+                      "[[particle]]): its 3 probe(s) are not sampled or written\n"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/run/probes.csv"));
+  CHECK(has(r.output, "gas: pressure drop"));
+  // Particles and no gas velocity: before, "gas verdict: ok (CFL 0)".
+  r = test::run_elbow(fmt::format("check '{}' --set gas.inlet_velocity=0", hv));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "gas.inlet_velocity: 0 m/s with an inlet of particles (inlet.mass_flux = "
+                      "31.1 kg/(m^2 s)): no gas conveys them"));
+  // 1,000 m/s: before, only time-step advice.
+  r = test::run_elbow(fmt::format("check '{}' --set gas.inlet_velocity=1000", hv));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "gas.inlet_velocity: 1000 m/s is Mach 2.9 in air at 20 °C: the gas solver "
+                      "is incompressible, valid to Mach 0.3 (103 m/s)"));
+  // The limit itself passes the rule.
+  r = test::run_elbow(
+      fmt::format("graph '{}' --set gas.inlet_velocity=100 --set dem.allow_unstable=true", hv));
+  CHECK(r.exit_code == 0);
+}
