@@ -278,9 +278,8 @@ int run_main(int argc, char** argv) {
     if (continuing && !options.continued_snapshots.empty())
       std::filesystem::remove(options.continued_snapshots);
     // --quiet hides the progress lines only: the results, notes, warnings and errors still show.
-    fmt::print("{}: {} steps, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n",
-               sim.info().name, result.steps, result.simulated_time, result.wall_seconds,
-               n_threads);
+    fmt::print("{}: {}, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n", sim.info().name,
+               steps_text(result.summary), result.simulated_time, result.wall_seconds, n_threads);
     fmt::print("{}", run_report(result.summary));
     fmt::print("time per system:\n{}", sim.profiler().table(result.wall_seconds));
     std::fflush(stdout);

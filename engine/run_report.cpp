@@ -25,10 +25,23 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::string& ou
 
 } // namespace
 
+std::string steps_text(const nlohmann::json& s) {
+  const auto& t = s.at("time_steps");
+  auto stage = [](const nlohmann::json& j, const char* what) {
+    return fmt::format("{} {} steps of {:g} s", j.at("steps").get<std::uint64_t>(), what,
+                       j.at("dt").get<double>());
+  };
+  if (t.contains("gas") && t.contains("dem"))
+    return stage(t["gas"], "gas") + " (" + stage(t["dem"], "DEM") + ")";
+  if (t.contains("gas")) return stage(t["gas"], "gas");
+  if (t.contains("dem")) return stage(t["dem"], "DEM");
+  return fmt::format("{} steps", s.at("ticks").get<std::uint64_t>());
+}
+
 std::string run_report(const nlohmann::json& s) {
   std::string out;
   const auto& p = s.at("particles");
-  if (s.contains("dt")) {
+  if (s.contains("time_steps") && s["time_steps"].contains("dem")) {
     const char* where = p.contains("mass_flux_requested") ? "in the pipe" : "in the scene";
     out += fmt::format(
         "particles: {} inserted, {} removed ({} at the outlet, {} back out of the "

@@ -11,4 +11,8 @@ namespace elbow {
 
 std::string run_report(const nlohmann::json& summary);
 
+// Which steps the run took, of which stage: "6000 gas steps of 0.0005 s (600000 DEM steps of
+// 5e-06 s)", "600000 DEM steps of 5e-06 s" or "2000 gas steps of 0.0005 s".
+std::string steps_text(const nlohmann::json& summary);
+
 } // namespace elbow

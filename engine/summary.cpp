@@ -85,6 +85,21 @@ nlohmann::json particle_counts(const Simulation& sim) {
   return j;
 }
 
+// Each stage's step and count (docs/outputs.md): a tick of the run loop is a DEM step, or
+// with gas one gas step and its DEM sub-steps.
+nlohmann::json time_steps(const Simulation& sim, const RunResult& result) {
+  const SceneInfo& info = sim.info();
+  const World& w = sim.world();
+  nlohmann::json t = nlohmann::json::object();
+  const std::uint64_t sub = info.gas ? info.dem_steps_per_gas_step : 1;
+  if (info.dem) t["dem"] = {{"dt", w.get<DemSettings>().dt}, {"steps", result.steps * sub}};
+  if (info.gas) t["gas"] = {{"dt", w.get<GasSolverSettings>().dt}, {"steps", result.steps}};
+  t["tick"] = !info.gas  ? "one DEM step"
+              : info.dem ? fmt::format("one gas step and its {} DEM steps", sub)
+                         : "one gas step";
+  return t;
+}
+
 nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
                               const RunOptions& options) {
   using nlohmann::json;
@@ -236,8 +251,8 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
       {"parallel_loops", w.get<DemSettings>().parallel.parallel_loops.load()},
       {"parallel_chunks_on_helper_threads", w.get<DemSettings>().parallel.helper_chunks.load()},
       {"threads", options.threads},
-      {"steps", result.steps},
-      {"dt", w.get<DemSettings>().dt},
+      {"ticks", result.steps},
+      {"time_steps", time_steps(sim, result)},
       {"simulated_time", result.simulated_time},
       {"wall_time", result.wall_seconds},
       {"profile", profile},
@@ -279,9 +294,7 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
 
 nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                             const RunOptions& options) {
-  nlohmann::json s = summary_fields(sim, result, options);
-  if (!sim.info().dem) s.erase("dt"); // "dt" is the DEM step: a gas-only run has none
-  return s;
+  return summary_fields(sim, result, options);
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {

@@ -63,7 +63,8 @@ void check_same_snapshots(const std::string& a, const std::string& b) {
 }
 
 void check_same_results(const nlohmann::json& a, const nlohmann::json& b) {
-  CHECK(a["steps"] == b["steps"]);
+  CHECK(a["ticks"] == b["ticks"]);
+  CHECK(a["time_steps"] == b["time_steps"]);
   CHECK(a["simulated_time"] == b["simulated_time"]);
   CHECK(a["particles"] == b["particles"]);
   CHECK(a["stability"] == b["stability"]);

@@ -252,7 +252,14 @@ TEST_CASE("run: progress lines, the results before the profiler, every file writ
   CHECK(s["overrides"] == nlohmann::json::array({"scene.duration=0.02"}));
   CHECK(s["probes"][0]["probe"] == "sD3");
   CHECK(s["probes"][0]["station_D"] == 3.0);
-  CHECK(s["dt"] == 5e-6);
+  // Each stage's step and count, and the report's first line says which steps (a coupled
+  // run's "steps" once were gas steps beside the DEM "dt").
+  CHECK(s["ticks"] == 4000);
+  CHECK(s["time_steps"]["dem"] == nlohmann::json{{"dt", 5e-6}, {"steps", 4000}});
+  CHECK(s["time_steps"]["tick"] == "one DEM step");
+  CHECK_FALSE(s["time_steps"].contains("gas"));
+  CHECK_FALSE(s.contains("dt"));
+  CHECK(has(r.output, "hv_bend_dry: 4000 DEM steps of 5e-06 s, 0.02 s simulated in "));
   CHECK(has(test::read_file(out + "/probes.csv"), "probe,station_D,bin,"));
   for (const auto& f : s["files"])
     CHECK_MESSAGE(std::filesystem::exists(f.get<std::string>()), f);
@@ -493,6 +500,19 @@ TEST_CASE("a gas-only run of a conveying scene: no probe lines, one note; gas th
                       "[[particle]]): its 3 probe(s) are not sampled or written\n"));
   CHECK_FALSE(std::filesystem::exists(dir + "/run/probes.csv"));
   CHECK(has(r.output, "gas: pressure drop"));
+  CHECK(has(r.output, "hv_bend: 20 gas steps of 0.0005 s, 0.01 s simulated in "));
+  // Coupled: gas steps and their DEM sub-steps, each with its own step.
+  r = test::run_elbow(fmt::format(
+      "run '{}' --quiet --force --out '{}/coupled' --set scene.duration=0.002", hv, dir));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(has(r.output, "hv_bend: 4 gas steps of 0.0005 s (400 DEM steps of 5e-06 s), 0.002 s "
+                      "simulated in "));
+  const auto coupled = nlohmann::json::parse(test::read_file(dir + "/coupled/summary.json"));
+  CHECK(coupled["ticks"] == 4);
+  CHECK(coupled["time_steps"]["dem"] == nlohmann::json{{"dt", 5e-6}, {"steps", 400}});
+  CHECK(coupled["time_steps"]["gas"] == nlohmann::json{{"dt", 5e-4}, {"steps", 4}});
+  CHECK(coupled["time_steps"]["tick"] == "one gas step and its 100 DEM steps");
   // Particles and no gas velocity: before, "gas verdict: ok (CFL 0)".
   r = test::run_elbow(fmt::format("check '{}' --set gas.inlet_velocity=0", hv));
   CHECK(r.exit_code == 2);

@@ -51,7 +51,7 @@ TEST_CASE("an earlier run's folder is not overwritten unless --force") {
   r = test::run_elbow(
       fmt::format("run '{}' --quiet --force --out '{}' --set scene.duration=2e-5", impact, out));
   CHECK_MESSAGE(r.exit_code == 0, r.output);
-  CHECK(nlohmann::json::parse(test::read_file(out + "/summary.json"))["steps"] == 200);
+  CHECK(nlohmann::json::parse(test::read_file(out + "/summary.json"))["ticks"] == 200);
   // An empty existing folder is fine without --force.
   const std::string empty = test::temp_dir("empty_out");
   r = test::run_elbow(
