@@ -431,6 +431,24 @@ std::vector<std::string> walkthrough_commands() {
 }
 } // namespace
 
+namespace {
+// The lines of the output block in the walkthrough's step 4 ("Read the results").
+std::vector<std::string> readme_run_output() {
+  const std::string readme = test::read_file(test::source_path("README.md"));
+  const auto step = readme.find("**4. Read the results.**");
+  const auto open = readme.find("```\n", step);
+  const auto close = readme.find("\n```", open + 4);
+  std::vector<std::string> lines;
+  std::size_t pos = open + 4;
+  while (pos < close) {
+    const auto eol = readme.find('\n', pos);
+    lines.push_back(readme.substr(pos, eol - pos));
+    pos = eol + 1;
+  }
+  return lines;
+}
+} // namespace
+
 TEST_CASE("README walkthrough: every command it shows runs, in an empty folder") {
   const auto commands = walkthrough_commands();
   REQUIRE(commands.size() == 3); // new pipe, check, run
@@ -452,11 +470,18 @@ TEST_CASE("README walkthrough: every command it shows runs, in an empty folder")
   }
   CHECK(has(results[0].output, "wrote my_pipe.toml: 3 pieces"));
   CHECK(has(results[1].output, "verdict: "));
-  // The run prints the lines the README quotes (their figures are of one run on one machine;
-  // the form is what is checked), and writes what step 5 opens in ParaView.
-  CHECK(has(results[2].output, "particles: "));
-  CHECK(has(results[2].output, "mass flux: requested 30 kg/(m^2 s), achieved "));
-  CHECK(has(results[2].output, "probe sD3 (3 D after the bend, window 0 s to end): "));
+  // The run prints the lines the README quotes, figures and all (the run is deterministic,
+  // and the README's figures once went stale: 237 crossings shown, 243 given), except the
+  // wall time of the first line; and it writes what step 5 opens in ParaView.
+  const std::vector<std::string> shown = readme_run_output();
+  REQUIRE(shown.size() >= 5);
+  for (const std::string& line : shown) {
+    CAPTURE(line);
+    if (line.find(" s wall on ") != std::string::npos)
+      CHECK(has(results[2].output, line.substr(0, line.find(" simulated in ") + 14)));
+    else if (line.find("...") == std::string::npos)
+      CHECK(has(results[2].output, line + "\n"));
+  }
   CHECK(has(results[2].output, "files written:\n  out/my_pipe/summary.json\n"));
   for (const char* f :
        {"particles.xdmf", "pipe.xdmf", "summary.json", "probes.csv", "probes_distribution.png"})
