@@ -208,13 +208,7 @@ int run_main(int argc, char** argv) {
     }
     if (scene.empty()) throw InputError("run: a scene file is required (or --restart FILE)");
     const Params params = Params::load(scene, overrides);
-    // A checkpoint at or past the end has nothing to continue: refused before any output
-    // is touched (it once "completed", rewriting the folder's summary and series).
-    if (restart_time >= 0 && !(restart_time < params.real("scene.duration") * (1 - 1e-12)))
-      throw InputError(fmt::format(
-          "{}: the run it holds is at t = {:.6g} s, already at the end (scene.duration = {:.6g} "
-          "s): nothing to continue; extend it with --set scene.duration=T (T > {:.6g})",
-          restart, restart_time, params.real("scene.duration"), restart_time));
+
     Simulation sim(params);
     if (*graph) {
       fmt::print("scene {} ({}), model {}\n", sim.info().name, scene, sim.info().model);
@@ -249,6 +243,13 @@ int run_main(int argc, char** argv) {
     bool continuing = false;
     if (!restart.empty()) {
       read_checkpoint(sim, params, restart);
+      // A checkpoint at or past the end has nothing to continue: refused before any output
+      // is touched (it once "completed", rewriting the folder's summary and series).
+      if (restart_time >= 0 && !(restart_time < params.real("scene.duration") * (1 - 1e-12)))
+        throw InputError(fmt::format(
+            "{}: the run it holds is at t = {:.6g} s, already at the end (scene.duration = {:.6g} "
+            "s): nothing to continue; extend it with --set scene.duration=T (T > {:.6g})",
+            restart, restart_time, params.real("scene.duration"), restart_time));
       const std::filesystem::path from = std::filesystem::path(restart).parent_path();
       const std::string from_dir = from.empty() ? "." : from.string();
       if (out_dir.empty()) out_dir = from_dir;

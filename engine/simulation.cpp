@@ -212,8 +212,8 @@ void Simulation::build_world(const Params& p) {
 }
 
 // The largest expected impact speed: check.impact_speed if given, else the largest of the
-// initial particle speeds, the inlet velocity and, with gas, the gas speed next to the bend's
-// inner wall (gas_impact_overspeed x the bulk inlet velocity), which carries the particles.
+// initial particle speeds, the inlet velocity and, with gas, the normal impact speed of the
+// gas-carried particles (gas_impact_fraction x the bulk inlet velocity, engine/timestep_check.hpp).
 void Simulation::set_impact_speed(const Params& p, double initial_speed) {
   if (p.real("check.impact_speed") > 0) {
     info_.impact_speed = p.real("check.impact_speed");
@@ -227,12 +227,12 @@ void Simulation::set_impact_speed(const Params& p, double initial_speed) {
     info_.impact_speed = inlet.velocity;
     info_.impact_source = "inlet.velocity";
   }
-  const double gas = gas_impact_overspeed * world_.get<GasSolverSettings>().inlet_velocity;
+  const double gas = gas_impact_fraction * world_.get<GasSolverSettings>().inlet_velocity;
   if (info_.gas && gas > info_.impact_speed) {
     info_.impact_speed = gas;
-    info_.impact_source = fmt::format("{:g} x gas.inlet_velocity: the gas overspeed at the bend's "
-                                      "inner wall carries the particles",
-                                      gas_impact_overspeed);
+    info_.impact_source = fmt::format("{:g} x gas.inlet_velocity: the normal impact speed of the "
+                                      "gas-carried particles in the shipped bends",
+                                      gas_impact_fraction);
   }
 }
 

@@ -4,6 +4,7 @@
 #include "engine/params.hpp"
 #include "engine/particle_fit.hpp"
 #include "engine/simulation.hpp"
+#include "engine/timestep_check.hpp"
 #include "systems/gas/gas_loss.hpp"
 #include <cmath>
 #include <cstdio>
@@ -148,11 +149,11 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
   if (d.overlap_warnings > 0) {
     const auto& o = d.worst_overlap;
     warnings.push_back(fmt::format(
-        "overlap above {:.3g} of the radius in {} contact-steps, worst {:.3g} (particle {} on {} "
-        "at t = {:.6g} s, {:.3g} m/s); raise the shear modulus or accept the overlap via "
-        "dem.overlap_warning",
-        w.get<DemSettings>().overlap_warning, d.overlap_warnings, o.value, o.particle_id, o.where,
-        o.time, o.velocity.norm()));
+        "overlap above {:.3g} % of the diameter (dem.overlap_warning) in {} contact-steps, worst "
+        "{:.3g} % (particle {} on {} at t = {:.6g} s, {:.3g} m/s); raise the shear modulus or "
+        "accept the overlap via dem.overlap_warning",
+        overlap_percent_of_diameter(w.get<DemSettings>().overlap_warning), d.overlap_warnings,
+        overlap_percent_of_diameter(o.value), o.particle_id, o.where, o.time, o.velocity.norm()));
   }
   if (d.max_energy_growth > w.get<DemSettings>().energy_growth_limit)
     warnings.push_back(fmt::format("energy grew by {:.3g} % of the kinetic energy in a closed "

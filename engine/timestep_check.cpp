@@ -16,6 +16,18 @@ double hertz_collision_time(double m_eff, double r_eff, double e_eff, double spe
   return 2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * speed), 0.2);
 }
 
+namespace {
+// The shear moduli that bring the elastic Hertz overlap `ratio` (of the radius) down to the
+// warning limit: delta ~ E*^(-2/5) at a given speed, so both moduli times (ratio/limit)^(5/2).
+std::string stiffer_advice(const TimestepCheckInput& in, double ratio) {
+  const double k = std::pow(ratio / in.overlap_limit, 2.5);
+  return fmt::format(
+      "raise both shear moduli {:.3g}x (material.particle.shear_modulus = {:.2g} Pa, "
+      "material.wall.shear_modulus = {:.2g} Pa) to meet it",
+      k, k * in.particle.shear_modulus, k * in.wall.shear_modulus);
+}
+} // namespace
+
 TimestepReport check_timestep(const TimestepCheckInput& in) {
   TimestepReport r;
   r.dt = in.dt;
@@ -48,7 +60,8 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
   if (in.pairs) add("particle-particle", particle, 0.5 * radius, 0.5 * mass);
 
   double sqrt_mk = 1e300, t_c = 1e300;
-  const ContactTimescales* worst = &r.contacts.front(); // fewest steps per collision, else largest C
+  const ContactTimescales* worst =
+      &r.contacts.front(); // fewest steps per collision, else largest C
   for (const auto& c : r.contacts) {
     sqrt_mk = std::min(sqrt_mk, c.sqrt_m_over_k);
     r.fraction = std::max(r.fraction, c.fraction);
@@ -60,9 +73,9 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
   r.steps_per_collision = t_c < 1e300 ? t_c / in.dt : 0;
   // The strict bound: enough steps per collision when the impact speed is known (and C <= 2),
   // else the paper's rule with Elbow's C = 0.9.
-  r.recommended_dt = t_c < 1e300 ? std::min(t_c / strict_steps_per_collision,
-                                            max_time_step_fraction * sqrt_mk)
-                                 : accepted_time_step_fraction * sqrt_mk;
+  r.recommended_dt =
+      t_c < 1e300 ? std::min(t_c / strict_steps_per_collision, max_time_step_fraction * sqrt_mk)
+                  : accepted_time_step_fraction * sqrt_mk;
 
   const ContactTimescales* wall = in.walls || !in.pairs ? &r.contacts.front() : nullptr;
   const std::string at = fmt::format("at {:g} m/s ({})", v, in.impact_source);
@@ -78,14 +91,18 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
     r.dt_limited = true;
   } else if (wall && wall->overlap_ratio >= 1.0) {
     r.verdict = "unstable";
-    r.reason = fmt::format("particle-wall: the elastic Hertz overlap {} is {:.3g} radii: the "
-                           "particle passes through the wall; raise the shear modulus",
-                           at, wall->overlap_ratio);
+    r.reason = fmt::format("particle-wall: the elastic Hertz overlap {} is {:.3g} % of the "
+                           "diameter: the particle passes through the wall; {}",
+                           at, overlap_percent_of_diameter(wall->overlap_ratio),
+                           stiffer_advice(in, wall->overlap_ratio));
   } else if (r.overlap_ratio > in.overlap_limit) {
     r.verdict = "warning";
-    r.reason = fmt::format("expect overlaps up to {:.2g} of the radius {} (dem.overlap_warning = "
-                           "{:g}): raise the shear modulus, or accept them via dem.overlap_warning",
-                           r.overlap_ratio, at, in.overlap_limit);
+    r.reason = fmt::format("expect overlaps up to {:.2g} % of the diameter {}, above "
+                           "dem.overlap_warning ({:g} % of the diameter): {}, or accept them via "
+                           "dem.overlap_warning",
+                           overlap_percent_of_diameter(r.overlap_ratio), at,
+                           overlap_percent_of_diameter(in.overlap_limit),
+                           stiffer_advice(in, r.overlap_ratio));
   } else {
     r.verdict = "ok";
     r.reason = v > 0 ? fmt::format("C = {:.3g}, {:.3g} steps per collision", r.fraction,
@@ -98,21 +115,21 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
   const bool strict = v > 0 ? r.steps_per_collision >= strict_steps_per_collision
                             : r.fraction <= accepted_time_step_fraction * (1 + 1e-9);
   if (r.verdict != "unstable" && !strict)
-    r.note = v > 0 ? fmt::format(
-                         "{}: {:.3g} steps per collision (C = {:.3g}) is below Elbow's strict {:g} "
-                         "(the paper's own bend step, 5e-6 s, gives 19 for pairs at 7 m/s). In the "
-                         "500-collision elastic energy test this costs up to 0.34 % of the rebound "
-                         "speed (0.13 % at 17 steps), against < 0.05 % from {:g} steps up; for "
-                         "strict energy conservation use dem.dt <= {:.3g} s",
-                         worst->pair, worst->steps_per_collision, worst->fraction,
-                         strict_steps_per_collision, strict_steps_per_collision, r.recommended_dt)
-                   : fmt::format(
-                         "{}: C = {:.3g} is above Elbow's strict C = {:g} (the paper's own bend "
-                         "step, 5e-6 s, gives 1.40 for pairs). In the 500-collision elastic energy "
-                         "test C up to 2 costs up to 0.34 % of the rebound speed, against < 0.05 % "
-                         "at C <= 0.9; for strict energy conservation use dem.dt <= {:.3g} s",
-                         worst->pair, worst->fraction, accepted_time_step_fraction,
-                         r.recommended_dt);
+    r.note = v > 0
+                 ? fmt::format(
+                       "{}: {:.3g} steps per collision (C = {:.3g}) is below Elbow's strict {:g} "
+                       "(the paper's own bend step, 5e-6 s, gives 19 for pairs at 7 m/s). In the "
+                       "500-collision elastic energy test this costs up to 0.34 % of the rebound "
+                       "speed (0.13 % at 17 steps), against < 0.05 % from {:g} steps up; for "
+                       "strict energy conservation use dem.dt <= {:.3g} s",
+                       worst->pair, worst->steps_per_collision, worst->fraction,
+                       strict_steps_per_collision, strict_steps_per_collision, r.recommended_dt)
+                 : fmt::format(
+                       "{}: C = {:.3g} is above Elbow's strict C = {:g} (the paper's own bend "
+                       "step, 5e-6 s, gives 1.40 for pairs). In the 500-collision elastic energy "
+                       "test C up to 2 costs up to 0.34 % of the rebound speed, against < 0.05 % "
+                       "at C <= 0.9; for strict energy conservation use dem.dt <= {:.3g} s",
+                       worst->pair, worst->fraction, accepted_time_step_fraction, r.recommended_dt);
   return r;
 }
 
@@ -141,7 +158,8 @@ GasCflReport check_gas_cfl(double inlet_velocity, double dt, double cell_size, d
     r.verdict = "warning";
     r.reason = fmt::format(
         "CFL {:.3g} > {:g}: the {} and stays bounded, but its advecting velocity is frozen over "
-        "the step, so the flow depends on gas.dt (H-V bend at 16 m/s: pressure drop +20 % at CFL 6, "
+        "the step, so the flow depends on gas.dt (H-V bend at 16 m/s: pressure drop +20 % at CFL "
+        "6, "
         "+37 % at CFL 12, over the paper's CFL 2.4)",
         r.cfl, gas_accuracy_cfl, cost);
   }
@@ -175,7 +193,8 @@ std::string TimestepReport::text() const {
     if (c.collision_time > 0) {
       out += fmt::format("  Hertz collision time             {:.6g} s  ({:.4g} steps)\n",
                          c.collision_time, c.steps_per_collision);
-      out += fmt::format("  elastic Hertz max overlap        {:.4g} of the radius\n", c.overlap_ratio);
+      out += fmt::format("  elastic Hertz max overlap        {:.4g} % of the diameter\n",
+                         overlap_percent_of_diameter(c.overlap_ratio));
     }
   }
   out += fmt::format("Rayleigh time step                 {:.6g} s\n", rayleigh);
@@ -188,7 +207,8 @@ std::string TimestepReport::text() const {
   out += fmt::format("verdict: {} ({})\n", verdict, reason);
   if (!note.empty()) out += fmt::format("note: {}\n", note);
   if (dt_limited)
-    out += fmt::format("use dem.dt <= {:.3g} s (--set dem.dt={:.3g})\n", recommended_dt, recommended_dt);
+    out += fmt::format("use dem.dt <= {:.3g} s (--set dem.dt={:.3g})\n", recommended_dt,
+                       recommended_dt);
   return out;
 }
 

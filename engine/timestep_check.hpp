@@ -19,20 +19,29 @@ inline constexpr double min_steps_per_collision = 10.0;
 // From this many steps per collision up, the 500-collision elastic energy test stays below
 // 0.05 % error at G = 1e7 and 1e9 (README). Below it: a note saying what it costs.
 inline constexpr double strict_steps_per_collision = 26.0;
-// Particles in a gas-carried scene hit walls and each other at up to about 1.3 x the bulk
-// gas velocity: the overspeed next to the bend's inner wall (docs/gas.md).
-inline constexpr double gas_impact_overspeed = 1.3;
+// The normal impact speed of gas-carried particles, as a fraction of the bulk gas velocity
+// (docs/dem.md, "The impact speed"): calibrated on the worst overlaps of the shipped coupled
+// bends, 3 s each, three seeds and both models: 0.110-0.114 of the radius at 11.9 m/s (H-V)
+// and 0.127-0.138 at 16 m/s (V-H, H-H), which the elastic Hertz overlap gives at 0.29-0.30
+// of the gas velocity; 0.35 leaves ~15 % in speed. (Before: 1.3 x, the gas overspeed at the
+// bend's inner wall, predicted 0.35-0.45 of the radius and warned on every run.)
+inline constexpr double gas_impact_fraction = 0.35;
+// An overlap ratio (of the particle radius) as the percentage of the diameter the paper and
+// `elbow study overlap` speak in.
+inline double overlap_percent_of_diameter(double ratio_of_radius) {
+  return 50.0 * ratio_of_radius;
+}
 
 struct ContactTimescales {
-  std::string pair;           // "particle-wall", "particle-particle"
-  double stiffness = 0;       // k_n = (4/3) E* sqrt(R*), N/m^1.5
-  double effective_mass = 0;  // m* (the particle's mass against a wall), kg
+  std::string pair;            // "particle-wall", "particle-particle"
+  double stiffness = 0;        // k_n = (4/3) E* sqrt(R*), N/m^1.5
+  double effective_mass = 0;   // m* (the particle's mass against a wall), kg
   double effective_radius = 0; // R*, m
-  double sqrt_m_over_k = 0;   // sqrt(m* / k_n) (paper eq. 14 with C = 1)
-  double fraction = 0;        // C = dt / sqrt(m*/k_n)
-  double collision_time = 0;  // elastic Hertz: 2.868 (m*^2 / (R* E*^2 v))^(1/5), s
+  double sqrt_m_over_k = 0;    // sqrt(m* / k_n) (paper eq. 14 with C = 1)
+  double fraction = 0;         // C = dt / sqrt(m*/k_n)
+  double collision_time = 0;   // elastic Hertz: 2.868 (m*^2 / (R* E*^2 v))^(1/5), s
   double steps_per_collision = 0;
-  double overlap_ratio = 0;   // elastic Hertz max overlap / particle radius at the impact speed
+  double overlap_ratio = 0; // elastic Hertz max overlap / particle radius at the impact speed
 };
 
 struct TimestepCheckInput {
@@ -54,9 +63,9 @@ struct TimestepReport {
   double steps_per_collision = 0; // fewest steps per collision over the contacts (0: unknown)
   double overlap_ratio = 0;       // largest predicted overlap / radius
   double overlap_limit = 0;
-  std::string verdict;            // "ok", "warning", "unstable"
+  std::string verdict; // "ok", "warning", "unstable"
   std::string reason;
-  std::string note;               // the strict bound is not met, and what that costs
+  std::string note; // the strict bound is not met, and what that costs
   double recommended_dt = 0;
   bool dt_limited = false; // the verdict is the time step's (not the stiffness's)
   std::string text() const;
@@ -73,8 +82,8 @@ inline constexpr double gas_accuracy_cfl = 3.0;
 
 struct GasCflReport {
   double inlet_velocity = 0, dt = 0, cell_size = 0, substep_cfl = 0;
-  double cfl = 0;  // estimated max CFL of a gas step
-  int sweeps = 1;  // sub-steps per direction the convection will take
+  double cfl = 0; // estimated max CFL of a gas step
+  int sweeps = 1; // sub-steps per direction the convection will take
   double accuracy_cfl = 0;
   std::string verdict, reason, note;
   double recommended_dt = 0;

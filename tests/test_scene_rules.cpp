@@ -64,14 +64,24 @@ TEST_CASE("each rule between keys gives its message at the key to change") {
       {"gas_dt",
        "[scene]\nduration = 1e-4\n" + pipe_scene + "[gas]\nmodel = \"simplified\"\ndt = 1e-3\n",
        "{file}:18: gas.dt: 0.001 s exceeds scene.duration = 0.0001 s"},
+      {"gas_conveys",
+       pipe_scene +
+           "[gas]\nmodel = \"simplified\"\ninlet_velocity = 0.0\n[inlet]\nmass_flux = 30.0\n",
+       "{file}:16: gas.inlet_velocity: 0 m/s with an inlet of particles (inlet.mass_flux = 30 "
+       "kg/(m^2 s)): no gas conveys them"},
+      {"gas_incompressible", pipe_scene + "[gas]\nmodel = \"simplified\"\ninlet_velocity = 200.0\n",
+       "{file}:16: gas.inlet_velocity: 200 m/s is Mach 0.58 in air at 20 °C: the gas solver is "
+       "incompressible, valid to Mach 0.3 (103 m/s)"},
       {"nothing_to_simulate", "[scene]\nduration = 1.0\n",
        "{file}:2: scene.duration: nothing to simulate: no particles, no inlet"},
       {"gas_dt_multiple",
        pipe_scene + "[gas]\nmodel = \"simplified\"\ndt = 5e-4\n[dem]\ndt = 3e-6\n" + particle,
        "{file}:16: gas.dt: 0.0005 s must be a whole multiple of dem.dt = 3e-06 s"},
       {"refresh_divides",
-       pipe_scene + "[gas]\nmodel = \"simplified\"\ndt = 5e-4\n[dem]\ndt = 5e-6\n[coupling]\n"
-                    "refresh_steps = 7\n" + particle,
+       pipe_scene +
+           "[gas]\nmodel = \"simplified\"\ndt = 5e-4\n[dem]\ndt = 5e-6\n[coupling]\n"
+           "refresh_steps = 7\n" +
+           particle,
        "{file}:20: coupling.refresh_steps: 7 must divide the 100 DEM sub-steps per gas step"},
       {"monitor_needs_particle",
        pipe_scene + "[inlet]\nmass_flux = 30.0\n[output]\nmonitor = true\n",

@@ -45,12 +45,18 @@ TEST_CASE("check: the pair entry uses the pair's own m* and k, and the inlet's i
   CHECK(has(r.note, "use dem.dt <= 3.69e-06 s"));
 }
 
-TEST_CASE("check: with gas, the impact speed is the gas overspeed at the bend's inner wall") {
-  // 1.3 x 16 m/s = 20.8 m/s > the 7 m/s inlet velocity.
+TEST_CASE("check: with gas, the impact speed is the gas-carried particles' calibrated one") {
+  // 0.35 x 16 m/s = 5.6 m/s (engine/timestep_check.hpp: the shipped bends' worst overlaps
+  // give 0.29-0.30 x) is below the 7 m/s inlet velocity, which stays the estimate; at
+  // 30 m/s the gas-carried speed, 10.5 m/s, is above it.
   Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",
                              {"gas.model=simplified", "gas.inlet_velocity=16"}));
-  CHECK(sim.timestep_report().impact_speed == doctest::Approx(20.8));
-  CHECK(has(sim.timestep_report().impact_source, "gas.inlet_velocity"));
+  CHECK(sim.timestep_report().impact_speed == 7.0);
+  CHECK(sim.timestep_report().impact_source == "inlet.velocity");
+  Simulation fast(test::scene("tests/scenes/pipe_inlet.toml",
+                              {"gas.model=simplified", "gas.inlet_velocity=30"}));
+  CHECK(fast.timestep_report().impact_speed == doctest::Approx(10.5));
+  CHECK(has(fast.timestep_report().impact_source, "0.35 x gas.inlet_velocity"));
   // check.impact_speed overrides every estimate.
   Simulation given(test::scene("tests/scenes/pipe_inlet.toml",
                                {"gas.model=simplified", "check.impact_speed=3"}));
@@ -85,12 +91,18 @@ TEST_CASE("check: G = 1e3 at 1 m/s passes through the wall, and an impact at 30 
   CAPTURE(r.output);
   CHECK(r.exit_code == exit_check_unstable);
   CHECK(has(r.output, "the elastic Hertz overlap at 1 m/s (largest initial particle speed) is "
-                      "1.57 radii: the particle passes through the wall"));
+                      "78.5 % of the diameter: the particle passes through the wall; raise both "
+                      "shear moduli 173x (material.particle.shear_modulus = 1.7e+05 Pa, "
+                      "material.wall.shear_modulus = 1.7e+05 Pa) to meet it"));
   // 30 m/s on G = 1e7: 0.0394 x 30^0.8 = 0.60 radii (overlap ~ v^(4/5)), above 0.2.
   r = test::run_elbow(
       fmt::format("check '{}' --set 'particle[0].velocity=[0.0, 0.0, -30.0]'", scene));
   CHECK(r.exit_code == exit_ok);
-  CHECK(has(r.output, "verdict: warning (expect overlaps up to 0.6 of the radius at 30 m/s"));
+  // In % of the diameter, as `elbow study overlap` and the paper; the moduli that meet the
+  // limit: (0.60 / 0.2)^(5/2) = 15.5x.
+  CHECK(has(r.output, "verdict: warning (expect overlaps up to 30 % of the diameter at 30 m/s"));
+  CHECK(has(r.output, "above dem.overlap_warning (10 % of the diameter): raise both shear moduli "
+                      "15.5x (material.particle.shear_modulus = 1.6e+08 Pa"));
 }
 
 TEST_CASE("check: a gas-only scene gets its gas CFL checked; far too long a gas step warns") {
@@ -131,10 +143,10 @@ TEST_CASE("run: the shipped scenes run without warnings; the bend says its note 
   const std::string out = test::temp_dir("shipped");
   // the probes' averaging windows (from 0.2 s) are moved inside the short run, which would
   // otherwise (rightly) warn that they never opened
-  auto r = test::run_elbow(fmt::format(
-      "run '{}' --out '{}/hv' --set scene.duration=0.02 --set probe[0].t_start=0.01 "
-      "--set probe[1].t_start=0.01 --set probe[2].t_start=0.01",
-      test::source_path("scenes/hv_bend_dry.toml"), out));
+  auto r = test::run_elbow(
+      fmt::format("run '{}' --out '{}/hv' --set scene.duration=0.02 --set probe[0].t_start=0.01 "
+                  "--set probe[1].t_start=0.01 --set probe[2].t_start=0.01",
+                  test::source_path("scenes/hv_bend_dry.toml"), out));
   CAPTURE(r.output);
   CHECK(r.exit_code == exit_ok);
   CHECK_FALSE(has(r.output, "warning:"));
@@ -146,4 +158,19 @@ TEST_CASE("run: the shipped scenes run without warnings; the bend says its note 
   CHECK(r.exit_code == exit_ok);
   CHECK_FALSE(has(r.output, "warning:"));
   CHECK_FALSE(has(r.output, "note:"));
+}
+
+TEST_CASE("check: the shipped coupled bends do not warn of overlaps their runs never reach") {
+  // Before the calibration (1.3 x the gas velocity) every run of them warned of overlaps of
+  // 35-45 % of the radius; their 3 s runs reach 11-14 %. Now the estimate is the inlet's 7 m/s
+  // (above 0.35 x 11.9 and 0.35 x 16 m/s): 14 % of the radius, under the 20 % limit.
+  for (const char* scene : {"scenes/hv_bend.toml", "scenes/vh_bend.toml", "scenes/hh_bend.toml"}) {
+    CAPTURE(scene);
+    const auto r = test::run_elbow(fmt::format("check '{}'", test::source_path(scene)));
+    CAPTURE(r.output);
+    CHECK(r.exit_code == exit_ok);
+    CHECK(has(r.output, "\nverdict: ok ("));
+    CHECK(has(r.output, "impact speed                       7 m/s  (inlet.velocity)"));
+    CHECK_FALSE(has(r.output, "expect overlaps"));
+  }
 }

@@ -2,12 +2,12 @@
 // The stability guard during a run (issue 10, "Stability"): each case a scene that goes
 // wrong in a known way, run with dem.allow_unstable = true past `elbow check`'s refusal, and
 // the detection asserted (what the guard counts, and the line it prints).
+#include "components/particle_rows.hpp"
 #include "engine/exit_codes.hpp"
 #include "engine/snapshot_writer.hpp"
 #include "systems/stability_guard.hpp"
 #include "tests/support.hpp"
 #include <cmath>
-#include "components/particle_rows.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fmt/format.h>
@@ -79,8 +79,8 @@ TEST_CASE("guard: an impact at 30 m/s on G = 1e7 overlaps beyond the limit, wors
   CHECK(worst["where"] == "floor");
   CHECK(worst["particle_id"] == 0);
   CHECK(r.summary["stability"]["overlap_warnings"].get<int>() > 100);
-  CHECK(has(r.cli.output, "warning: overlap above 0.2 of the radius in "));
-  CHECK(has(r.cli.output, "worst 0.444 (particle 0 on floor at t = 5.64e-05 s"));
+  CHECK(has(r.cli.output, "warning: overlap above 10 % of the diameter (dem.overlap_warning) in "));
+  CHECK(has(r.cli.output, "worst 22.2 % (particle 0 on floor at t = 5.64e-05 s"));
   // The summary records what the check predicted from that speed.
   CHECK(r.summary["timestep"]["impact_speed"] == 30.0);
   CHECK(r.summary["timestep"]["impact_speed_from"] == "largest initial particle speed");
