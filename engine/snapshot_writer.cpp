@@ -98,8 +98,9 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   };
   std::vector<double> radius(n);
   std::vector<std::uint64_t> id(n);
+  std::vector<std::int32_t> vertex(n); // the point of each vertex cell (XDMF connectivity)
   for (std::size_t k = 0; k < n; ++k)
-    radius[k] = props.radius[order[k]], id[k] = props.id[order[k]];
+    radius[k] = props.radius[order[k]], id[k] = props.id[order[k]], vertex[k] = std::int32_t(k);
 
   QuietHdf5 quiet;
   const std::string name = fmt::format("snapshots/{:06d}", times_.size());
@@ -114,7 +115,8 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
             write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3}) &&
             write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3}) &&
             write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n}) &&
-            write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n});
+            write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n}) &&
+            write_dataset(g, "vertex", H5T_NATIVE_INT32, vertex.data(), {n});
   if (ok && gas) {
     const auto u = pack(*gas_velocity);
     std::vector<double> slip(u.size());
@@ -129,6 +131,7 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   times_.push_back(time);
   sizes_.push_back(n);
   has_gas_.push_back(gas);
+  has_vertex_.push_back(true);
 }
 
 void SnapshotWriter::carry_over(const std::string& file, double time) {
@@ -157,6 +160,7 @@ void SnapshotWriter::carry_over(const std::string& file, double time) {
     times_.push_back(d.time);
     sizes_.push_back(d.radius.size());
     has_gas_.push_back(H5Lexists(src, (name + "/gas_velocity").c_str(), H5P_DEFAULT) > 0);
+    has_vertex_.push_back(H5Lexists(src, (name + "/vertex").c_str(), H5P_DEFAULT) > 0);
   }
 }
 
@@ -190,11 +194,20 @@ void SnapshotWriter::finish() {
     x += fmt::format(
         "   <Grid Name=\"step{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.9g}\"/>\n", s,
         times_[s]);
-    // One vertex cell per particle (NodesPerElement 1): ParaView shows them as points on
-    // opening, ready for a sphere glyph scaled by radius.
-    x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-                     "NodesPerElement=\"1\"/>\n",
-                     n);
+    // One vertex cell per particle (NodesPerElement 1), its connectivity given: ParaView's
+    // default reader (Xdmf3) makes no cells without it (the legacy reader did), and a Points
+    // or Surface view then shows nothing. Ready for a sphere glyph scaled by radius.
+    if (has_vertex_[s] && n > 0)
+      x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                       "NodesPerElement=\"1\">{}</Topology>\n",
+                       n,
+                       fmt::format("<DataItem Dimensions=\"{}\" NumberType=\"Int\" "
+                                   "Precision=\"4\" Format=\"HDF\">{}/vertex</DataItem>",
+                                   n, g));
+    else
+      x += fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                       "NodesPerElement=\"1\"/>\n",
+                       n);
     x += fmt::format("    <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
                      item("position", 3, "Float"));
     x += fmt::format("    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">{}"

@@ -41,7 +41,8 @@ private:
   std::int64_t file_ = -1;
   std::vector<double> times_;
   std::vector<std::size_t> sizes_;
-  std::vector<bool> has_gas_; // per snapshot: gas_velocity and slip written
+  std::vector<bool> has_gas_;    // per snapshot: gas_velocity and slip written
+  std::vector<bool> has_vertex_; // per snapshot: vertex (the XDMF connectivity) written
 };
 
 // Reads particles (sorted by id) from snapshot `index` (-1 = last) of an Elbow HDF5 file.

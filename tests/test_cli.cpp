@@ -2,6 +2,8 @@
 // The command line: check, graph, keys and run outputs.
 #include "engine/exit_codes.hpp"
 #include "tests/support.hpp"
+#include <cstdio>
+#include <cstdlib>
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fmt/format.h>
@@ -64,6 +66,30 @@ TEST_CASE("run writes summary.json with the profile, and HDF5 + XDMF snapshots")
   CHECK(xdmf.find("TopologyType=\"Polyvertex\" NumberOfElements=\"") != std::string::npos);
   CHECK(xdmf.find("NodesPerElement=\"1\"") != std::string::npos); // a vertex per particle
   CHECK(xdmf.find("particles.h5:/snapshots/000001/velocity") != std::string::npos);
+  // The vertex cells' connectivity is given: ParaView's default reader (Xdmf3) makes no
+  // cells without it (1,887 points, 0 cells: nothing in a Points view).
+  CHECK(xdmf.find("NodesPerElement=\"1\"><DataItem Dimensions=\"1\" NumberType=\"Int\" "
+                  "Precision=\"4\" Format=\"HDF\">particles.h5:/snapshots/000001/vertex"
+                  "</DataItem></Topology>") != std::string::npos);
+  // Where Debian's ParaView is installed (paraview, python3-paraview): both its readers load
+  // the one particle as one point and one cell.
+  if (std::system("command -v pvbatch > /dev/null 2>&1") == 0) {
+    FILE* pipe = popen(fmt::format("pvbatch '{}' '{}/particles.xdmf' 2>/dev/null",
+                                   test::source_path("tests/pv_count_cells.py"), out)
+                           .c_str(),
+                       "r");
+    REQUIRE(pipe != nullptr);
+    std::string said;
+    char buf[512];
+    while (fgets(buf, sizeof buf, pipe) != nullptr)
+      said += buf;
+    pclose(pipe);
+    CAPTURE(said);
+    CHECK(said.find("XDMFReader 1 1\n") != std::string::npos);
+    CHECK(said.find("Xdmf3ReaderS 1 1\n") != std::string::npos);
+  } else {
+    MESSAGE("pvbatch not installed: ParaView's readers not tried");
+  }
 }
 
 TEST_CASE(
