@@ -11,18 +11,19 @@ namespace elbow {
 
 struct Probe {
   std::string name;
-  double station = 0;     // s/D: diameters downstream of the bend exit
-  Vec3 point{0, 0, 0};    // plane centre on the centreline
-  Vec3 axis{1, 0, 0};     // plane normal = outlet-leg direction
-  Vec3 radial{0, 0, 1};   // inner -> outer wall, in the bend plane
-  Vec3 binormal{0, 1, 0}; // axis x radial
+  double station = 0;      // s/D: diameters downstream of the bend exit
+  int bend = 1, bends = 1; // that bend, counted along the pipe from 1, of how many
+  Vec3 point{0, 0, 0};     // plane centre on the centreline
+  Vec3 axis{1, 0, 0};      // plane normal = outlet-leg direction
+  Vec3 radial{0, 0, 1};    // inner -> outer wall of that bend, across the pipe here
+  Vec3 binormal{0, 1, 0};  // axis x radial
   double t_start = 0, t_end = 1e300;
   int bins = 10;
-  int map_bins = 0;                 // > 0: also a map_bins x map_bins cross-section map
-  std::vector<double> mass;         // per bin, kg crossed
-  std::vector<double> speed_mass;   // per bin, sum of m |v|
-  std::vector<double> axial_mass;   // per bin, sum of m v.axis
-  std::vector<double> map_mass;     // row-major [radial][binormal]
+  int map_bins = 0;               // > 0: also a map_bins x map_bins cross-section map
+  std::vector<double> mass;       // per bin, kg crossed
+  std::vector<double> speed_mass; // per bin, sum of m |v|
+  std::vector<double> axial_mass; // per bin, sum of m v.axis
+  std::vector<double> map_mass;   // row-major [radial][binormal]
   std::size_t crossings = 0;
 };
 

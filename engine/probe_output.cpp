@@ -39,10 +39,9 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
         if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
       const nlohmann::json window_end =
           p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json(); // null: end of the run
-      nlohmann::json entry{{"probe", p.name},
-                           {"station_D", p.station},
-                           {"crossings", p.crossings},
-                           {"window", {p.t_start, window_end}},
+      nlohmann::json entry{{"probe", p.name},          {"station_D", p.station},
+                           {"bend", p.bend},           {"bends", p.bends},
+                           {"crossings", p.crossings}, {"window", {p.t_start, window_end}},
                            {"mass_percent", percent}};
       if (total > 0)
         entry["peak"] = {{"bin", peak},

@@ -61,10 +61,13 @@ std::string run_report(const nlohmann::json& s) {
       const auto& window = probe.at("window");
       const std::string until =
           window[1].is_null() ? "end" : fmt::format("{:g} s", window[1].get<double>());
-      out +=
-          fmt::format("probe {} ({:g} D after the bend, window {:g} s to {}): {} crossings",
-                      probe.at("probe").get<std::string>(), probe.at("station_D").get<double>(),
-                      window[0].get<double>(), until, probe.at("crossings").get<std::uint64_t>());
+      const int bends = probe.value("bends", 1);
+      const std::string after =
+          bends > 1 ? fmt::format("bend {} of {}", probe.value("bend", bends), bends) : "the bend";
+      out += fmt::format("probe {} ({:g} D after {}, window {:g} s to {}): {} crossings",
+                         probe.at("probe").get<std::string>(), probe.at("station_D").get<double>(),
+                         after, window[0].get<double>(), until,
+                         probe.at("crossings").get<std::uint64_t>());
       if (probe.contains("peak"))
         out += fmt::format(
             ", peak {:.3g} % of the mass at {:.2g}-{:.2g} of the way from the inner to the "

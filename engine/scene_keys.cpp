@@ -143,11 +143,15 @@ const std::array keys{
     non_negative("inlet.start", "s", "0", "Time the inlet opens."),
     optional(positive("inlet.end", "s", "", "Time the inlet closes (default: never).")),
     typed("probe", KeyType::table_array, "-", "",
-          "Cross-section probes on the outlet leg, one [[probe]] table each."),
+          "Cross-section probes downstream of a bend, one [[probe]] table each."),
     typed("probe[].name", KeyType::text, "-", "\"\"",
           "Label (default: sD and the station, e.g. sD3)."),
     non_negative("probe[].station", "-", "",
-                 "Distance downstream of the bend exit in pipe diameters."),
+                 "Distance downstream of the exit of bend `probe[].bend` along the centreline, in "
+                 "pipe diameters: on the leg after it, or further, past later bends."),
+    integer("probe[].bend", "0", 0, 1000,
+            "The bend the station is measured from, counted along the pipe from 1; 0: the last "
+            "bend. The probe's inner and outer wall are that bend's."),
     non_negative("probe[].t_start", "s", "0", "Start of the averaging window."),
     optional(
         positive("probe[].t_end", "s", "", "End of the averaging window (default: end of run).")),

@@ -287,30 +287,48 @@ void Simulation::build_pipe_and_inlet(const Params& p, std::uint16_t wall_materi
                random_insertion_jamming,
                random_insertion_jamming * inlet.density * inlet.velocity));
 
-  // Probes: stations along the outlet leg, measured from the end of the last bend.
+  // Probes: stations measured from the exit of a bend (probe[].bend, the last by default).
   auto& probes = world_.get<ProbeSet>();
   probes.diameter = 2.0 * pipe.radius;
-  int last_bend = -1;
+  std::vector<std::size_t> bends; // segment index of each bend, in pipe order
   for (std::size_t k = 0; k < pipe.segments.size(); ++k)
-    if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) last_bend = int(k);
+    if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) bends.push_back(k);
   for (std::size_t k = 0; k < p.count("probe"); ++k) {
     auto key = [&](const char* f) { return Params::element("probe", k, f); };
-    const PipeSegment& bend = pipe.segments[std::size_t(last_bend)];
+    const std::int64_t asked = p.integer(key("bend"));
+    if (asked > std::int64_t(bends.size()))
+      p.fail(key("bend"), fmt::format("bend {} of a pipe with {} bend(s): count them along the "
+                                      "pipe from 1 (0: the last)",
+                                      asked, bends.size()));
     Probe probe;
+    probe.bend = asked == 0 ? int(bends.size()) : int(asked);
+    probe.bends = int(bends.size());
+    const PipeSegment& bend = pipe.segments[bends[std::size_t(probe.bend - 1)]];
     probe.station = p.real(key("station"));
     const double s = bend.s_end + probe.station * probes.diameter;
     if (s > pipe.total_length)
       p.fail(key("station"),
-             fmt::format("{:g} D lies past the outlet ({:g} diameters after the "
-                         "bend)",
-                         probe.station, (pipe.total_length - bend.s_end) / probes.diameter));
+             fmt::format("{:g} D lies past the outlet ({:g} diameters after {})", probe.station,
+                         (pipe.total_length - bend.s_end) / probes.diameter,
+                         probe.bends > 1 ? fmt::format("bend {}", probe.bend) : "the bend"));
     const CentrelineFrame frame = centreline_at(pipe, s);
     probe.point = frame.point;
     probe.axis = frame.tangent;
-    probe.radial = bend.radial_out;
+    // inner -> outer wall of that bend, across the pipe where the probe is (past a later
+    // bend the direction is carried over, projected on the cross-section)
+    Vec3 radial = bend.radial_out - bend.radial_out.dot(frame.tangent) * frame.tangent;
+    if (radial.norm() < 0.1)
+      p.fail(key("station"),
+             fmt::format("{:g} D after bend {}: the pipe there runs along that bend's inner-outer "
+                         "direction, so the probe has no inner and outer wall; measure it from a "
+                         "later bend (probe[].bend)",
+                         probe.station, probe.bend));
+    probe.radial = radial.normalized();
     probe.binormal = probe.axis.cross(probe.radial);
     probe.name = p.text(key("name"));
-    if (probe.name.empty()) probe.name = fmt::format("sD{:g}", probe.station); // s/D after the bend
+    if (probe.name.empty()) // s/D after the bend (b2sD3: after bend 2, not the last)
+      probe.name = probe.bend == probe.bends ? fmt::format("sD{:g}", probe.station)
+                                             : fmt::format("b{}sD{:g}", probe.bend, probe.station);
     probe.t_start = p.real(key("t_start"));
     probe.t_end = p.has(key("t_end")) ? p.real(key("t_end")) : 1e300;
     probe.bins = int(p.integer(key("bins")));

@@ -11,6 +11,7 @@
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
@@ -552,4 +553,41 @@ TEST_CASE("a gas-only run of a conveying scene: no probe lines, one note; gas th
   r = test::run_elbow(
       fmt::format("graph '{}' --set gas.inlet_velocity=100 --set dem.allow_unstable=true", hv));
   CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("probes after any bend: between the bends of a two-bend pipe, named by their bend") {
+  // Before: stations only after the last bend, and the run said "3 D after the bend".
+  const std::string dir = test::temp_dir("twobends");
+  const std::string file = dir + "/two.toml";
+  auto r = test::run_elbow(fmt::format(
+      "new pipe --diameter 0.05 --leg 0.3 --bend up --leg 0.3 --bend +y --leg 0.3 --probe 2 "
+      "--out '{}'",
+      file));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  // Between the bends (2 D up the vertical leg, from bend 1) and past both, still measured
+  // from bend 1 (its inner-outer direction carried over).
+  std::ofstream(file, std::ios::app) << "\n[[probe]]\nstation = 2.0\nbend = 1\n"
+                                        "\n[[probe]]\nstation = 9.0\nbend = 1\n";
+  r = test::run_elbow(fmt::format("run '{}' --quiet --force --out '{}/run' --set "
+                                  "scene.duration=0.15",
+                                  file, dir));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(has(r.output, "probe sD2 (2 D after bend 2 of 2, window 0 s to end): "));
+  CHECK(has(r.output, "probe b1sD2 (2 D after bend 1 of 2, window 0 s to end): "));
+  CHECK(has(r.output, "probe b1sD9 (9 D after bend 1 of 2, window 0 s to end): "));
+  const auto s = nlohmann::json::parse(test::read_file(dir + "/run/summary.json"));
+  REQUIRE(s["probes"].size() == 3);
+  CHECK(s["probes"][1]["bend"] == 1);
+  CHECK(s["probes"][1]["bends"] == 2);
+  CHECK(s["probes"][1]["crossings"].get<int>() > 0); // the particles pass between the bends
+  // A bend the pipe does not have, and a station past the outlet, name the key.
+  r = test::run_elbow(fmt::format("check '{}' --set probe[1].bend=3", file));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "probe[1].bend: bend 3 of a pipe with 2 bend(s): count them along the pipe "
+                      "from 1 (0: the last)"));
+  r = test::run_elbow(fmt::format("check '{}' --set probe[1].station=30", file));
+  CHECK(r.exit_code == 2);
+  CHECK(has(r.output, "probe[1].station: 30 D lies past the outlet ("));
+  CHECK(has(r.output, "diameters after bend 1)"));
 }
