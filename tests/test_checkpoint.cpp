@@ -414,9 +414,13 @@ TEST_CASE(
                       "scene.duration=T") != std::string::npos);
   CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   CHECK(test::read_file(dir + "/part/summary.json") == summary_before);
+  // The series is probed file by file: without its last file (0.01 s) the probe meets a
+  // missing one, which once printed a 14-line HDF5-DIAG block on a successful restart.
+  fs::remove(dir + "/part/gas_00003.h5");
   r = test::run_elbow(fmt::format(
       "run --restart '{}/part/checkpoint.h5' --quiet {} --set scene.duration=0.02", dir, set));
   REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(r.output.find("HDF5") == std::string::npos);
   const std::vector<double> times = particle_snapshot_times(dir + "/part/particles.h5");
   CHECK(times == particle_snapshot_times(dir + "/full/particles.h5"));
   REQUIRE(times.size() == 6); // 0, 0.004, 0.008, 0.012, 0.016, 0.02
