@@ -116,8 +116,12 @@ TEST_CASE("near wall: the gas a particle sees in a developed straight pipe follo
                                  Vec3(0.02, (kR - y) * std::cos(th), (kR - y) * std::sin(th)), vx);
       mean += vx / 72;
     }
-    MESSAGE("resolved at " << cells << " h: " << mean << " m/s, law "
-                           << wall_law::speed_at(y, ut, nu));
+    const double law = wall_law::speed_at(y, ut, nu);
+    MESSAGE("resolved at " << cells << " h: " << mean << " m/s, law " << law);
+    // At y_ref = 1.5 h the wall model inverts the law: the solver's own field there must be
+    // the law's for the momentum balance's u_tau (1.2 % today; 5 %: the log law's spread
+    // against pipe data, ~3 %, and the grid's). Nearer the wall it need not be.
+    if (cells == 1.5) CHECK(std::abs(mean / law - 1) < 0.05);
   }
 }
 

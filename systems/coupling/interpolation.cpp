@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "systems/coupling/interpolation.hpp"
 #include "systems/coupling/kernel.hpp"
+#include "systems/gas/grid_lookup.hpp"
 #include "systems/gas/wall_function.hpp"
 #include "systems/gas/wall_model.hpp"
 #include "systems/parallel.hpp"
@@ -11,15 +12,8 @@
 namespace elbow {
 namespace {
 
-inline int lattice_index(const FluidGrid& g, int axis, int i) {
-  if (axis == g.periodic_axis) return (i % g.dims[axis] + g.dims[axis]) % g.dims[axis];
-  return i >= 0 && i < g.dims[axis] ? i : -1;
-}
-
-inline std::int32_t cell_at(const FluidGrid& g, int i, int j, int k) {
-  return g.dense[std::size_t(i) +
-                 std::size_t(g.dims[0]) * (std::size_t(j) + std::size_t(g.dims[1]) * k)];
-}
+using grid_lookup::cell_at;
+using grid_lookup::lattice_index;
 
 // The stored cell containing x, -1 if none.
 std::int32_t containing_cell(const FluidGrid& g, const Vec3& x) {
@@ -214,7 +208,7 @@ Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array
     ++counts.no_friction_velocity; // keeps the interpolated velocity
     return v;
   }
-  const double u_tau = wall_model::friction_velocity(speed, y_ref, nu);
+  const double u_tau = wall_law::converged_friction_velocity(speed, y_ref, nu);
   v = (y / y_ref) * normal_part * n + (wall_law_speed(y, u_tau, nu) / speed) * along;
   ++counts.wall_function;
   return v;

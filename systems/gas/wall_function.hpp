@@ -41,6 +41,29 @@ inline FrictionVelocity friction_velocity(double u, double y, double nu, double 
   return r;
 }
 
+// u_tau from the speed u at wall distance y, converged: Newton on u_tau ln(E y u_tau/nu) =
+// kappa u from a fixed start, no history, so the same value for the same input in every
+// caller (the wall layer of the coupling, docs/coupling.md). The viscous sublayer
+// (y+ < 11.225) gives sqrt(nu u / y).
+inline double converged_friction_velocity(double u, double y, double nu) {
+  if (!(u > 0) || !(y > 0)) return 0.0;
+  const double ut_lam = std::sqrt(nu * u / y);
+  if (y * ut_lam / nu < yplus_lam) return ut_lam;
+  // f(ut) = ut ln(E y ut / nu) - kappa u is convex and increasing: from ut_lam (below the
+  // root) the first step lands above it, and from there Newton falls monotonically
+  double ut = ut_lam;
+  for (int it = 0; it < 40; ++it) {
+    const double l = std::log(E * y * ut / nu);
+    const double next = ut - (ut * l - kappa * u) / (l + 1.0);
+    if (std::abs(next - ut) <= 1e-14 * ut) {
+      ut = next;
+      break;
+    }
+    ut = next;
+  }
+  return ut;
+}
+
 // Mean-flow speed at wall distance y for friction velocity u_tau (the profile itself).
 inline double speed_at(double y, double u_tau, double nu) {
   if (!(u_tau > 0) || !(y > 0)) return 0.0;

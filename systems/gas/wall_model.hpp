@@ -11,6 +11,7 @@
 #pragma once
 #include "components/fluid_grid.hpp"
 #include "components/vec3.hpp"
+#include "systems/gas/grid_lookup.hpp"
 #include "systems/gas/wall_function.hpp"
 #include <cmath>
 #include <cstdint>
@@ -26,28 +27,6 @@ inline constexpr double kMinVolumeFraction = 0.5;
 
 inline double reference_distance(const FluidGrid& g) {
   return kReferenceCells * g.h;
-}
-
-// u_tau from the speed u at wall distance y, converged (Newton on u_tau ln(E y u_tau/nu) =
-// kappa u from a fixed start, no history): the same value for the same input in every
-// caller. The viscous sublayer (y+ < 11.225) gives sqrt(nu u / y).
-inline double friction_velocity(double u, double y, double nu) {
-  if (!(u > 0) || !(y > 0)) return 0.0;
-  const double ut_lam = std::sqrt(nu * u / y);
-  if (y * ut_lam / nu < wall_law::yplus_lam) return ut_lam;
-  // f(ut) = ut ln(E y ut / nu) - kappa u is convex and increasing: from ut_lam (below the
-  // root) the first step lands above it, and from there Newton falls monotonically
-  double ut = ut_lam;
-  for (int it = 0; it < 40; ++it) {
-    const double l = std::log(wall_law::E * y * ut / nu);
-    const double next = ut - (ut * l - wall_law::kappa * u) / (l + 1.0);
-    if (std::abs(next - ut) <= 1e-14 * ut) {
-      ut = next;
-      break;
-    }
-    ut = next;
-  }
-  return ut;
 }
 
 // The cell-centre velocity at x: trilinear over the 8 surrounding cell centres, those not
@@ -68,16 +47,11 @@ inline bool reference_velocity(const FluidGrid& g, const Vec3Array& uc, const Ve
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 2; ++j)
       for (int i = 0; i < 2; ++i) {
-        int idx[3] = {lo[0] + i, lo[1] + j, lo[2] + k};
-        bool inside = true;
-        for (int a = 0; a < 3; ++a) {
-          if (a == g.periodic_axis) idx[a] = (idx[a] % g.dims[a] + g.dims[a]) % g.dims[a];
-          if (idx[a] < 0 || idx[a] >= g.dims[a]) inside = false;
-        }
-        if (!inside) continue;
-        const std::int32_t q = g.dense[std::size_t(idx[0]) +
-                                       std::size_t(g.dims[0]) *
-                                           (std::size_t(idx[1]) + std::size_t(g.dims[1]) * idx[2])];
+        const int ii = grid_lookup::lattice_index(g, 0, lo[0] + i),
+                  jj = grid_lookup::lattice_index(g, 1, lo[1] + j),
+                  kk = grid_lookup::lattice_index(g, 2, lo[2] + k);
+        if (ii < 0 || jj < 0 || kk < 0) continue;
+        const std::int32_t q = grid_lookup::cell_at(g, ii, jj, kk);
         if (q < 0 || std::size_t(q) >= g.n_fluid || g.volume_fraction[q] < kMinVolumeFraction)
           continue;
         const double w = (i ? f[0] : 1 - f[0]) * (j ? f[1] : 1 - f[1]) * (k ? f[2] : 1 - f[2]);
@@ -98,7 +72,7 @@ inline double gas_friction_velocity(const FluidGrid& g, const Vec3Array& uc, con
   const double y_ref = reference_distance(g);
   Vec3 v;
   if (!reference_velocity(g, uc, foot + y_ref * n, v)) return 0.0;
-  return friction_velocity((v - v.dot(n) * n).norm(), y_ref, nu);
+  return wall_law::converged_friction_velocity((v - v.dot(n) * n).norm(), y_ref, nu);
 }
 
 } // namespace elbow::wall_model
