@@ -83,6 +83,17 @@ std::string run_report(const nlohmann::json& s) {
                     s["gas"]["pressure_drop_Pa"].get<double>(),
                     s["gas"]["pressure_drop_stations_m"].get<double>(),
                     s["gas"]["pressure_drop_spread_Pa"].get<double>());
+  if (s.contains("line") && s["line"].is_object()) {
+    const auto& l = s["line"];
+    out += fmt::format("line: gas {:.4g} m/s, {:.4g} m^3/h ({:.4g} kg/h)",
+                       l["gas_velocity_m_s"].get<double>(), l["gas_volume_flow_m3_h"].get<double>(),
+                       l["gas_mass_flow_kg_h"].get<double>());
+    if (l.contains("solids_rate_kg_h"))
+      out += fmt::format(", solids {:.4g} kg/h, mass loading {:.3g}",
+                         l["solids_rate_kg_h"].get<double>(), l["mass_loading"].get<double>());
+    if (l["froude"].is_number()) out += fmt::format(", Froude {:.3g}", l["froude"].get<double>());
+    out += "\n";
+  }
   if (s.contains("metrics") && !s["metrics"].empty()) {
     out += "monitored particle:\n";
     flatten(s["metrics"], "", out);

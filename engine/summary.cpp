@@ -86,6 +86,38 @@ nlohmann::json particle_counts(const Simulation& sim) {
   return j;
 }
 
+// The figures a conveying line is sized with (docs/outputs.md, "line"): the solids and gas
+// rates, the mass loading ratio mu = m_s / m_g and the Froude number U / sqrt(g D) of the
+// superficial gas velocity. Requested rates: the inlet's mass flux and gas.inlet_velocity
+// over the pipe's cross-section (the achieved solids rate beside it). Null where the scene
+// has no pipe with gas, or no inlet.
+nlohmann::json line_figures(const Simulation& sim) {
+  const World& w = sim.world();
+  const SceneInfo& info = sim.info();
+  if (!w.get<Walls>().pipe || !info.gas) return nlohmann::json();
+  const double r = w.get<Walls>().pipe->radius, d = 2.0 * r;
+  const double area = 3.141592653589793 * r * r;
+  const auto& gas = w.get<GasSolverSettings>();
+  const double g = w.get<DemSettings>().gravity.norm();
+  const double gas_volume = gas.inlet_velocity * area, gas_mass = gas.density * gas_volume;
+  nlohmann::json j{
+      {"diameter_m", d},
+      {"gas_velocity_m_s", gas.inlet_velocity},
+      {"gas_volume_flow_m3_h", 3600.0 * gas_volume},
+      {"gas_mass_flow_kg_h", 3600.0 * gas_mass},
+      {"froude", g > 0 ? nlohmann::json(gas.inlet_velocity / std::sqrt(g * d)) : nlohmann::json()}};
+  const auto& inlet = w.get<Inlet>();
+  const auto& c = w.get<ParticleCounts>();
+  if (inlet.enabled) {
+    const double solids = inlet.mass_flux * area;
+    const double achieved = c.insertion_time > 0 ? c.inserted_mass / c.insertion_time : 0.0;
+    j["solids_rate_kg_h"] = 3600.0 * solids;
+    j["solids_rate_achieved_kg_h"] = 3600.0 * achieved;
+    j["mass_loading"] = gas_mass > 0 ? nlohmann::json(solids / gas_mass) : nlohmann::json();
+  }
+  return j;
+}
+
 // Each stage's step and count (docs/outputs.md): a tick of the run loop is a DEM step, or
 // with gas one gas step and its DEM sub-steps.
 nlohmann::json time_steps(const Simulation& sim, const RunResult& result) {
@@ -209,10 +241,19 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
          {{"nu_t_cap", m.limiters.nu_t_cap},
           {"wall_distance_floor", m.limiters.wall_distance_floor},
           {"log_law_floor", m.limiters.log_law_floor}}}};
-    if (w.get<Walls>().pipe && grid.periodic_axis < 0)
+    if (w.get<Walls>().pipe && grid.periodic_axis < 0) {
       gas["loss_breakdown"] = loss_breakdown_json(
           gas_loss_breakdown(grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(),
                              w.get<GasPressure>(), w.get<GasTurbulence>()));
+      // With particles the pressure field carries their reaction too: the "excess" loss and
+      // the bend's K are then not the gas's own (a K of 1.0 is no bend coefficient).
+      gas["loss_breakdown"]["includes_solids"] = info.dem;
+      if (info.dem)
+        gas["loss_breakdown"]["note"] =
+            "coupled run: the pressures, the excess loss and bend_loss_coefficient include the "
+            "solids' reaction on the gas; run the scene with inlet.mass_flux = 0 for the gas's "
+            "own bend loss";
+    }
     if (m.max_cfl > gas_accuracy_cfl)
       warnings.push_back(
           fmt::format("gas CFL reached {:.3g} (> {:g}): convection was sub-stepped ({} "
@@ -280,6 +321,7 @@ nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
         {"notes", notes}}},
       {"metrics", sim.metrics()},
       {"gas", gas},
+      {"line", line_figures(sim)},
       {"coupling", coupling},
       {"timestep", ts.verdict.empty() ? nlohmann::json()
                                       : json{{"verdict", ts.verdict},

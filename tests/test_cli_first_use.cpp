@@ -591,3 +591,29 @@ TEST_CASE("probes after any bend: between the bends of a two-bend pipe, named by
   CHECK(has(r.output, "probe[1].station: 30 D lies past the outlet ("));
   CHECK(has(r.output, "diameters after bend 1)"));
 }
+
+TEST_CASE("the line figures of a coupled run: gas and solids rates, mass loading, Froude") {
+  // H-V: D = 0.05 m, A = pi 0.025^2 = 1.9635e-3 m^2; gas 11.9 m/s, 1.225 kg/m^3: 84.12 m^3/h,
+  // 103.0 kg/h; solids 31.1 kg/(m^2 s) x A = 219.8 kg/h; mu = 219.8 / 103.0 = 2.13;
+  // Fr = 11.9 / sqrt(9.81 x 0.05) = 16.99. By hand, independent of the code's formulas.
+  const std::string dir = test::temp_dir("line");
+  const auto r = test::run_elbow(fmt::format("run '{}' --quiet --force --out '{}' --set "
+                                             "scene.duration=0.002",
+                                             test::source_path("scenes/hv_bend.toml"), dir));
+  CAPTURE(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto s = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
+  const auto& l = s["line"];
+  const double area = 3.141592653589793 * 0.025 * 0.025;
+  CHECK(l["gas_volume_flow_m3_h"].get<double>() == doctest::Approx(11.9 * area * 3600));
+  CHECK(l["gas_volume_flow_m3_h"].get<double>() == doctest::Approx(84.12).epsilon(1e-3));
+  CHECK(l["gas_mass_flow_kg_h"].get<double>() == doctest::Approx(103.05).epsilon(1e-3));
+  CHECK(l["solids_rate_kg_h"].get<double>() == doctest::Approx(219.83).epsilon(1e-3));
+  CHECK(l["mass_loading"].get<double>() == doctest::Approx(2.133).epsilon(1e-3));
+  CHECK(l["froude"].get<double>() == doctest::Approx(16.99).epsilon(1e-3));
+  CHECK(has(r.output, "line: gas 11.9 m/s, 84.12 m^3/h (103 kg/h), solids 219.8 kg/h, mass "
+                      "loading 2.13, Froude 17\n"));
+  // The coupled loss breakdown says it includes the solids.
+  CHECK(s["gas"]["loss_breakdown"]["includes_solids"] == true);
+  CHECK(has(s["gas"]["loss_breakdown"]["note"].get<std::string>(), "include the solids' reaction"));
+}
