@@ -2,6 +2,7 @@
 #include "engine/new_pipe.hpp"
 #include "components/pipe_geometry.hpp"
 #include "engine/params.hpp"
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
@@ -93,6 +94,7 @@ std::string new_pipe_scene(const NewPipeOptions& o) {
   std::string segments;
   std::vector<PipeSegmentSpec> built;
   Vec3 axis = *inlet;
+  double total_length = 0; // m, along the centreline
   int bends = 0;
   for (std::size_t k = 0; k < o.pieces.size(); ++k) {
     const auto& [flag, value] = o.pieces[k];
@@ -125,6 +127,7 @@ std::string new_pipe_scene(const NewPipeOptions& o) {
     }
     built.push_back(spec);
     PipeSystem pipe;
+    // (the whole pipe's length, for the gas flush time below, once the last piece is in)
     try {
       pipe = build_pipe(o.diameter, Vec3::Zero(), *inlet, built, 0);
     } catch (const std::invalid_argument& e) {
@@ -143,6 +146,7 @@ std::string new_pipe_scene(const NewPipeOptions& o) {
                       num(degrees), vec(spec.turn));
     }
     axis = pipe.outlet_axis;
+    total_length = pipe.total_length;
   }
   if (!o.probes.empty() && bends == 0)
     fail("--probe", num(o.probes.front()), "probes are placed after a bend; the pipe has none");
@@ -150,6 +154,10 @@ std::string new_pipe_scene(const NewPipeOptions& o) {
   if (o.gas != "none" && o.gas != "simplified" && o.gas != "traditional")
     fail("--gas", o.gas, "use none, simplified or traditional");
 
+  // The probes' window: as given; else with gas a third of the run (the shipped bends'
+  // 1 s of 3 s), dry from the start.
+  const double probe_start =
+      o.probe_start >= 0 ? o.probe_start : (o.gas != "none" ? o.duration / 3 : 0.0);
   std::string t;
   t += fmt::format("# Written by: {}\n", o.command_line);
   t += "# Every key is described by `elbow keys` (docs/scene_keys.md); unset keys take the\n"
@@ -168,18 +176,32 @@ std::string new_pipe_scene(const NewPipeOptions& o) {
       "\n[inlet]\nmass_flux = {}         # solids mass flux G_s, kg/(m^2 s); 0: no particles\n"
       "particle_radius = {}\nvelocity = {}          # m/s along the inlet axis\n",
       num(o.mass_flux), num(o.particle_radius), num(o.particle_velocity));
+  if (o.gas !=
+      "none") // the gas develops first: one flush of the pipe, at most a quarter of the run
+    t += fmt::format(
+        "start = {:.3g}            # s: the inlet opens after one gas flush of the pipe\n",
+        std::min(total_length / std::max(o.gas_velocity, 1e-9), 0.25 * o.duration));
   t += fmt::format("\n[gas]\nmodel = \"{}\"", o.gas);
   if (o.gas == "none") {
     t += "          # dry run; \"simplified\" or \"traditional\" adds the gas phase\n";
   } else {
-    // Cells of D/10 (the paper's 5 mm at D = 50 mm), never coarser than gas.cell_size allows.
-    t += fmt::format("\ninlet_velocity = {}\ncell_size = {}\n", num(o.gas_velocity),
-                     num(o.diameter / 10));
+    // The shipped bends' tuning (docs/cases.md): cells of D/10 (the paper's 5 mm at D = 50
+    // mm), a developed inlet profile, the gas step beside the DEM sub-steps, the gas state
+    // refreshed every 25 sub-steps, and the inlet opened after one flush of the pipe.
+    t += fmt::format(
+        "\ninlet_velocity = {}\ncell_size = {}\ndt = 5e-4\n"
+        "inlet_profile = \"developed\"  # the fully developed pipe profile at the inlet\n",
+        num(o.gas_velocity), num(o.diameter / 10));
+    t += "\n[coupling]            # docs/coupling.md\n"
+         "refresh_steps = 25     # DEM sub-steps between gas-state evaluations\n"
+         "overlap = true        # the gas step beside the DEM sub-steps (one gas step of lag)\n";
   }
   for (double station : o.probes)
-    t += fmt::format("\n[[probe]]\nstation = {}       # pipe diameters after the last bend's exit\n"
-                     "t_start = {}       # start of the averaging window, s\n",
-                     num(station), num(o.probe_start));
+    t += fmt::format(
+        "\n[[probe]]\nstation = {}       # pipe diameters after the last bend's exit\n"
+        "t_start = {}       # start of the averaging window, s{}\n",
+        num(station), num(probe_start),
+        o.probe_start < 0 && o.gas != "none" ? " (a third of the run: the start-up left out)" : "");
   return t;
 }
 

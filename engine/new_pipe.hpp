@@ -24,7 +24,7 @@ struct NewPipeOptions {
   double gas_velocity = 15.0;
   double duration = 1.0;
   std::vector<double> probes; // stations, diameters after the last bend
-  double probe_start = 0.0;
+  double probe_start = -1.0;  // s; < 0: with gas a third of the run, dry 0
 };
 
 // The scene text. Throws InputError naming the flag and the value as typed, e.g.

@@ -33,15 +33,26 @@ void add_new_pipe_command(CLI::App& new_cmd, NewPipeCommand& c) {
   new_pipe
       ->add_option("--particle-radius", np.particle_radius, "Particle radius [m] (default 0.0015)")
       ->check(positive_finite());
-  new_pipe->add_option("--gas", np.gas, "Gas model: none (default), simplified, traditional")
+  new_pipe
+      ->add_option("--particle-velocity", np.particle_velocity,
+                   "Particle speed at the inlet, along its axis [m/s] (default 7)")
+      ->check(CLI::NonNegativeNumber);
+  new_pipe
+      ->add_option("--gas", np.gas,
+                   "Gas model: none (default), simplified, traditional (with the shipped "
+                   "bends' tuning: developed inlet profile, overlap, refresh every 25 DEM "
+                   "steps, the inlet opened after one gas flush)")
       ->check(CLI::IsMember({"none", "simplified", "traditional"}));
   new_pipe->add_option("--gas-velocity", np.gas_velocity,
                        "Bulk gas velocity at the inlet [m/s] (default 15)");
   new_pipe
       ->add_option("--probe", np.probes, "A probe this many diameters after the last bend's exit")
       ->take_all();
-  new_pipe->add_option("--probe-start", np.probe_start,
-                       "Start of the probes' averaging window [s] (default 0)");
+  new_pipe
+      ->add_option("--probe-start", np.probe_start,
+                   "Start of the probes' averaging window [s] (default: 0 dry, a third "
+                   "of the run with gas)")
+      ->check(CLI::NonNegativeNumber);
   new_pipe->add_option("--duration", np.duration, "Simulated time [s] (default 1)")
       ->check(positive_finite());
   new_pipe->add_option("--name", np.name, "scene.name (default: the file's stem)");

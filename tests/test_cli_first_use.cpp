@@ -370,10 +370,10 @@ TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads 
   CHECK(has(r.output,
             "elbow: --bend left: left and right are not defined where the pipe runs vertically "
             "(axis [0.0, 0.0, 1.0]); name the direction: +x, -x, +y or -y\n"));
-  r = test::run_elbow(
-      fmt::format("new pipe --diameter 0.05 --inlet-axis up --leg 0.5 --bend +x --leg 1.0 "
-                  "--gas simplified --gas-velocity 16 --out '{}/vh.toml'",
-                  dir));
+  r = test::run_elbow(fmt::format(
+      "new pipe --diameter 0.05 --inlet-axis up --leg 0.5 --bend +x --leg 1.0 "
+      "--gas simplified --gas-velocity 16 --particle-velocity 5 --probe 3 --out '{}/vh.toml'",
+      dir));
   REQUIRE(r.exit_code == 0);
   const Params vh = Params::load(dir + "/vh.toml", {});
   CHECK(vh.vec3("geometry.inlet_axis") == Vec3(0, 0, 1));
@@ -381,6 +381,21 @@ TEST_CASE("elbow new pipe writes a scene with the turns worked out, which loads 
   CHECK(vh.text("gas.model") == "simplified");
   CHECK(vh.real("gas.inlet_velocity") == 16.0);
   CHECK(vh.real("gas.cell_size") == 0.005); // D/10, the paper's 5 mm
+  // With gas, the shipped bends' tuning (scenes/vh_bend.toml): before, an untuned scene that
+  // ran slower (refresh every 10, no overlap) and averaged the start-up (probes from 0 s).
+  const Params shipped = Params::load(test::source_path("scenes/vh_bend.toml"), {});
+  for (const char* key : {"gas.inlet_profile", "gas.turbulence"})
+    CHECK_MESSAGE(vh.text(key) == shipped.text(key), key);
+  for (const char* key : {"coupling.refresh_steps"})
+    CHECK_MESSAGE(vh.integer(key) == shipped.integer(key), key);
+  CHECK(vh.boolean("coupling.overlap") == shipped.boolean("coupling.overlap"));
+  CHECK(vh.real("gas.dt") == shipped.real("gas.dt"));
+  // The inlet opens after one gas flush: 0.5 m, a quarter of a 0.05 m bend and the 1.0 m
+  // leg, 1.5785 m, at 16 m/s = 0.0987 s; the probes' window from a third of the 1 s run.
+  // The particle speed as given.
+  CHECK(vh.real("inlet.start") == doctest::Approx(0.0987).epsilon(1e-3));
+  CHECK(vh.real("probe[0].t_start") == doctest::Approx(1.0 / 3).epsilon(1e-3));
+  CHECK(vh.real("inlet.velocity") == 5.0);
   // And it runs.
   r = test::run_elbow(
       fmt::format("run '{}' --quiet --out '{}/run' --set scene.duration=0.005", file, dir));
