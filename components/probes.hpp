@@ -24,7 +24,9 @@ struct Probe {
   std::vector<double> speed_mass; // per bin, sum of m |v|
   std::vector<double> axial_mass; // per bin, sum of m v.axis
   std::vector<double> map_mass;   // row-major [radial][binormal]
-  std::size_t crossings = 0;
+  std::size_t crossings = 0;      // downstream crossings (what the bins hold)
+  std::size_t back_crossings = 0; // upstream crossings: backflow through the plane
+  double back_mass = 0;           // kg that crossed upstream
 };
 
 struct ProbeSet {

@@ -381,6 +381,8 @@ void io(Archive& a, ProbeSet& set) { // the probe layout comes from the scene
     a.field(name("axial_mass").c_str(), p.axial_mass);
     a.field(name("map_mass").c_str(), p.map_mass);
     a.field(name("crossings").c_str(), p.crossings);
+    a.field(name("back_crossings").c_str(), p.back_crossings);
+    a.field(name("back_mass").c_str(), p.back_mass);
     a.expect(p.mass.size() == bins && p.speed_mass.size() == bins && p.axial_mass.size() == bins &&
                  p.map_mass.size() == map,
              a.group(), "probe bins differ from the scene's");

@@ -16,7 +16,7 @@ class Params;
 class Simulation;
 
 inline constexpr std::int64_t checkpoint_format_version =
-    3; // 2: birth time, residence sums; 3: near-wall
+    4; // 2: birth time, residence sums; 3: near-wall; 4: probe backflow
 
 // The scene's physics as canonical "key = value" lines: every resolved key except those
 // declared restart_safe (they may change on restart: scene.duration, output.*, ...).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/probe_output.hpp"
 #include "engine/params.hpp"
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,7 +10,7 @@
 
 namespace elbow {
 
-nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
+nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, double end_time) {
   nlohmann::json digest = nlohmann::json::array();
   if (probes.probes.empty()) return digest;
   const std::string path = dir + "/probes.csv";
@@ -48,6 +49,15 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir) {
                          {"from", double(peak) / p.bins},
                          {"to", double(peak + 1) / p.bins},
                          {"mass_percent", percent[std::size_t(peak)]}};
+      // Both ways through the plane: the backflow and the net flux over the window.
+      entry["crossings_back"] = p.back_crossings;
+      entry["mass_down_kg"] = total;
+      entry["mass_back_kg"] = p.back_mass;
+      entry["backflow_share"] = total > 0 ? nlohmann::json(p.back_mass / total) : nlohmann::json();
+      const double window = std::min(p.t_end, end_time) - p.t_start;
+      const double area = 0.25 * 3.141592653589793 * probes.diameter * probes.diameter;
+      entry["net_mass_flux_kg_m2_s"] =
+          window > 0 ? nlohmann::json((total - p.back_mass) / (area * window)) : nlohmann::json();
       digest.push_back(entry);
       if (p.map_bins > 0) {
         const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
@@ -94,7 +104,7 @@ std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double en
 nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir,
                                    const std::string& title, bool plot, double end_time,
                                    std::vector<std::string>& files) {
-  nlohmann::json digest = write_probe_csv(probes, dir);
+  nlohmann::json digest = write_probe_csv(probes, dir, end_time);
   if (probes.probes.empty()) return digest;
   files.push_back(dir + "/probes.csv");
   std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};

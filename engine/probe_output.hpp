@@ -10,7 +10,8 @@ namespace elbow {
 
 // Writes the CSVs; returns a JSON digest for summary.json (per probe: station in diameters
 // from the bend exit, crossings, averaging window, percentages per bin and the peak bin).
-nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir);
+nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir,
+                               double end_time = -1);
 // One warning per probe whose averaging window never opened (t_start >= end_time).
 std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double end_time);
 // The CSVs and, when `plot` and some window opened, the PNGs (an earlier run's PNGs are

@@ -74,6 +74,11 @@ std::string run_report(const nlohmann::json& s) {
             "outer wall",
             probe["peak"]["mass_percent"].get<double>(), probe["peak"]["from"].get<double>(),
             probe["peak"]["to"].get<double>());
+      if (probe.contains("net_mass_flux_kg_m2_s") && probe["net_mass_flux_kg_m2_s"].is_number() &&
+          probe.contains("backflow_share") && probe["backflow_share"].is_number())
+        out += fmt::format("; net {:.3g} kg/(m^2 s), backflow {:.2g} % of the mass",
+                           probe["net_mass_flux_kg_m2_s"].get<double>(),
+                           100.0 * probe["backflow_share"].get<double>());
       out += "\n";
     }
   if (s.contains("gas") && s["gas"].is_object() && s["gas"].contains("pressure_drop_Pa"))

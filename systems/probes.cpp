@@ -19,11 +19,12 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
                   const DemSettings& settings, const SimClock& clock, ProbeSet& probes) {
   const double dt = settings.dt;
   const double half_d = 0.5 * probes.diameter;
-  std::vector<Crossing> crossings;
+  std::vector<Crossing> crossings, back;
   std::vector<unsigned char> candidate;
   for (Probe& probe : probes.probes) {
     if (clock.time <= probe.t_start || clock.time > probe.t_end) continue;
     crossings.clear();
+    back.clear();
     // A branch-free screen over all particles (signed distances to the probe plane now and
     // a step ago, with a margin far above rounding), then the exact test for candidates.
     const std::size_t n = state.size();
@@ -38,7 +39,9 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
       for (std::size_t i = 0; i < n; ++i) {
         const double now = x[i] * ax + y[i] * ay + z[i] * az - offset;
         const double moved = dt * (vx[i] * ax + vy[i] * ay + vz[i] * az);
-        flag[i] = (now >= -margin) & (now - moved < margin);
+        const double before = now - moved;
+        // either way through the plane: downstream (binned) or upstream (the backflow)
+        flag[i] = ((now >= -margin) & (before < margin)) | ((now < margin) & (before >= -margin));
       }
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -48,16 +51,27 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
       const Vec3 v = state.velocity.get(i);
       const double now = (x - probe.point).dot(probe.axis);
       const double before = now - dt * v.dot(probe.axis);
-      if (!(before < 0.0 && now >= 0.0)) continue;
+      const bool downstream = before < 0.0 && now >= 0.0;
+      const bool upstream = before >= 0.0 && now < 0.0;
+      if (!downstream && !upstream) continue;
       const Vec3 d = x - probe.point;
       const double u = d.dot(probe.radial), w = d.dot(probe.binormal);
       if (u * u + w * w > half_d * half_d * 1.0001) continue;
+      if (upstream) {
+        back.push_back({props.id[i], i, 0.0, 0.0});
+        continue;
+      }
       crossings.push_back({props.id[i], i, std::clamp(u / probes.diameter + 0.5, 0.0, 1.0 - 1e-12),
                            std::clamp(w / probes.diameter + 0.5, 0.0, 1.0 - 1e-12)});
     }
     // Accumulate in id order: the sums do not depend on storage order.
-    std::sort(crossings.begin(), crossings.end(),
-              [](const Crossing& a, const Crossing& b) { return a.id < b.id; });
+    const auto by_id = [](const Crossing& a, const Crossing& b) { return a.id < b.id; };
+    std::sort(crossings.begin(), crossings.end(), by_id);
+    std::sort(back.begin(), back.end(), by_id);
+    for (const Crossing& c : back) {
+      probe.back_mass += props.mass[c.slot];
+      ++probe.back_crossings;
+    }
     for (const Crossing& c : crossings) {
       const Vec3 v = state.velocity.get(c.slot);
       const std::size_t b = std::size_t(c.xi * probe.bins);

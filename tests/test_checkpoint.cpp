@@ -300,7 +300,8 @@ TEST_CASE("a damaged, foreign or mismatched restart file is refused with exit 2"
   refused(flipped, "flipped.h5: content hash mismatch");
   const std::string old = variant("version.h5", bytes);
   poke_version(old, 99);
-  refused(old, "version.h5: restart format version 99 is not the 3 this Elbow reads");
+  refused(old, fmt::format("version.h5: restart format version 99 is not the {} this Elbow reads",
+                           checkpoint_format_version));
   // A snapshot file is an HDF5 file but not a restart file.
   refused(dir + "/run/particles.h5", "particles.h5: not an Elbow restart file");
   // The physics may not change on restart: the key and the --set that changed it are named.

@@ -416,6 +416,9 @@ TEST_CASE("probe_sample bins a particle crossing the plane by its place across t
   const Probe& q = probes.probes[0];
   const auto& m = props.mass;
   CHECK(q.crossings == 3);
+  // Particle 3 went upstream through the plane: the backflow, counted apart, never binned.
+  CHECK(q.back_crossings == 1);
+  CHECK(q.back_mass == m[3]);
   for (int b = 0; b < 10; ++b) {
     CAPTURE(b);
     const double expect = b == 7 ? m[0] : b == 0 ? m[5] : b == 5 ? m[6] : 0.0;
