@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <numbers>
 
 namespace elbow {
 
@@ -55,7 +56,7 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
       entry["mass_back_kg"] = p.back_mass;
       entry["backflow_share"] = total > 0 ? nlohmann::json(p.back_mass / total) : nlohmann::json();
       const double window = std::min(p.t_end, end_time) - p.t_start;
-      const double area = 0.25 * 3.141592653589793 * probes.diameter * probes.diameter;
+      const double area = 0.25 * std::numbers::pi * probes.diameter * probes.diameter;
       entry["net_mass_flux_kg_m2_s"] =
           window > 0 ? nlohmann::json((total - p.back_mass) / (area * window)) : nlohmann::json();
       digest.push_back(entry);

@@ -543,14 +543,21 @@ RunResult Simulation::run(const RunOptions& options) {
   const std::uint64_t first = ticks_done(); // > 0 on restart
   FluidOutputSeries gas_series;
   gas_series.dir = options.out_dir;
-  auto write_gas = [&] {
-    if (!info_.gas || options.out_dir.empty()) return;
+  // A gas output that cannot be written or read back is an output error (exit 2, the
+  // summary marked failed), not the solver's.
+  auto gas_output = [](auto&& io) {
     try {
-      write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), clock.time,
-                         gas_series);
-    } catch (const GasOutputError& e) { // an output, not the solver: bad-input exit
+      io();
+    } catch (const GasOutputError& e) {
       throw InputError(e.what());
     }
+  };
+  auto write_gas = [&] {
+    if (!info_.gas || options.out_dir.empty()) return;
+    gas_output([&] {
+      write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), clock.time,
+                         gas_series);
+    });
   };
   auto checkpoint = [&] {
     if (checkpoint_every == 0 || checkpoint_path.empty()) return;
@@ -585,11 +592,7 @@ RunResult Simulation::run(const RunOptions& options) {
       if (first == 0)
         write_gas();
       else if (info_.gas) { // a restart: continue the gas series already in the folder
-        try {
-          resume_fluid_output(gas_series, clock.time);
-        } catch (const GasOutputError& e) {
-          throw InputError(e.what());
-        }
+        gas_output([&] { resume_fluid_output(gas_series, clock.time); });
         // as the particles: the one due at the restart time (the earlier run's last one,
         // written at its end off the interval, is not part of the continued series)
         if (snapshot_every && first % snapshot_every == 0) write_gas();

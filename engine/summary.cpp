@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <numbers>
 #include <unistd.h>
 
 namespace elbow {
@@ -54,6 +55,11 @@ nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
 } // namespace
 
 namespace {
+// The pipe's cross-section, m^2.
+double pipe_area(const PipeSystem& pipe) {
+  return std::numbers::pi * pipe.radius * pipe.radius;
+}
+
 nlohmann::json particle_counts(const Simulation& sim) {
   const World& w = sim.world();
   const auto& c = w.get<ParticleCounts>();
@@ -66,8 +72,7 @@ nlohmann::json particle_counts(const Simulation& sim) {
                    {"escaped", pipe ? c.escaped : w.get<Diagnostics>().escapes},
                    {"final", w.get<ParticleState>().size()}};
   if (inlet.enabled && pipe) {
-    const double r = w.get<Walls>().pipe->radius;
-    const double area = 3.141592653589793 * r * r;
+    const double area = pipe_area(*w.get<Walls>().pipe);
     j["mass_flux_requested"] = inlet.mass_flux;
     j["mass_flux_achieved"] =
         c.insertion_time > 0 ? c.inserted_mass / (area * c.insertion_time) : 0.0;
@@ -95,8 +100,7 @@ nlohmann::json line_figures(const Simulation& sim) {
   const World& w = sim.world();
   const SceneInfo& info = sim.info();
   if (!w.get<Walls>().pipe || !info.gas) return nlohmann::json();
-  const double r = w.get<Walls>().pipe->radius, d = 2.0 * r;
-  const double area = 3.141592653589793 * r * r;
+  const double d = 2.0 * w.get<Walls>().pipe->radius, area = pipe_area(*w.get<Walls>().pipe);
   const auto& gas = w.get<GasSolverSettings>();
   const double g = w.get<DemSettings>().gravity.norm();
   const double gas_volume = gas.inlet_velocity * area, gas_mass = gas.density * gas_volume;

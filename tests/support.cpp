@@ -30,9 +30,13 @@ std::string write_temp_file(const std::string& name, const std::string& text) {
 }
 
 CliResult run_elbow(const std::string& args, double timeout_s) {
-  CliResult r;
   const std::string limit = timeout_s > 0 ? fmt::format("timeout -s KILL {} ", timeout_s) : "";
-  const std::string cmd = fmt::format("{}'{}' {} 2>&1", limit, ELBOW_BINARY, args);
+  return run_shell(fmt::format("{}'{}' {}", limit, ELBOW_BINARY, args));
+}
+
+CliResult run_shell(const std::string& command) {
+  CliResult r;
+  const std::string cmd = "{ " + command + "; } 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};

@@ -34,6 +34,8 @@ struct CliResult {
   int exit_code = -1;
   std::string output; // stdout and stderr together
 };
+// Runs a shell command line, its stdout and stderr together.
+CliResult run_shell(const std::string& command);
 // Runs the elbow binary with the given argument string (shell syntax); with a timeout, a
 // run that takes longer is killed (exit code 137).
 CliResult run_elbow(const std::string& args, double timeout_s = 0);

@@ -74,16 +74,10 @@ TEST_CASE("run writes summary.json with the profile, and HDF5 + XDMF snapshots")
   // Where Debian's ParaView is installed (paraview, python3-paraview): both its readers load
   // the one particle as one point and one cell.
   if (std::system("command -v pvbatch > /dev/null 2>&1") == 0) {
-    FILE* pipe = popen(fmt::format("pvbatch '{}' '{}/particles.xdmf' 2>/dev/null",
-                                   test::source_path("tests/pv_count_cells.py"), out)
-                           .c_str(),
-                       "r");
-    REQUIRE(pipe != nullptr);
-    std::string said;
-    char buf[512];
-    while (fgets(buf, sizeof buf, pipe) != nullptr)
-      said += buf;
-    pclose(pipe);
+    const std::string said =
+        test::run_shell(fmt::format("pvbatch '{}' '{}/particles.xdmf' 2>/dev/null",
+                                    test::source_path("tests/pv_count_cells.py"), out))
+            .output;
     CAPTURE(said);
     CHECK(said.find("XDMFReader 1 1\n") != std::string::npos);
     CHECK(said.find("Xdmf3ReaderS 1 1\n") != std::string::npos);

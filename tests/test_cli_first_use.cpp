@@ -471,15 +471,8 @@ TEST_CASE("README walkthrough: every command it shows runs, in an empty folder")
   const std::string dir = test::temp_dir("walkthrough");
   std::vector<test::CliResult> results;
   for (const auto& c : commands) {
-    test::CliResult r;
-    FILE* pipe = popen(fmt::format("cd '{}' && '{}' {} 2>&1", dir, ELBOW_BINARY, c).c_str(), "r");
-    REQUIRE(pipe);
-    char buf[4096];
-    std::size_t n;
-    while ((n = fread(buf, 1, sizeof buf, pipe)) > 0)
-      r.output.append(buf, n);
-    const int status = pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const test::CliResult r =
+        test::run_shell(fmt::format("cd '{}' && '{}' {}", dir, ELBOW_BINARY, c));
     INFO("elbow ", c, "\n", r.output);
     CHECK(r.exit_code == 0);
     results.push_back(r);

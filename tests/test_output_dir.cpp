@@ -87,18 +87,8 @@ namespace {
 // ignored): a write past the limit fails with EFBIG, as on a full disk (ENOSPC) — the
 // same failed write(2) for HDF5 and the streams, without mounting a small filesystem.
 test::CliResult run_with_file_limit(int kib, const std::string& args) {
-  const std::string cmd = fmt::format("bash -c \"trap '' XFSZ; ulimit -f {}; exec '{}' {}\" 2>&1",
-                                      kib, ELBOW_BINARY, args);
-  test::CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0)
-    r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_shell(
+      fmt::format("bash -c \"trap '' XFSZ; ulimit -f {}; exec '{}' {}\"", kib, ELBOW_BINARY, args));
 }
 
 // What a run that ran out of room leaves: one line, exit 2 (once: ~100 lines of
