@@ -11,6 +11,8 @@
 
 namespace elbow {
 
+class WorkTeam; // systems/work_team.hpp
+
 enum class DragLaw : std::uint8_t {
   schiller_naumann, // C_D of DESIGN 3 with the 0.44 plateau above Re = 1000
   di_felice,        // Di Felice (1994): Dallavalle C_D times the voidage function eps^(2-chi)
@@ -31,6 +33,7 @@ struct CouplingSettings {
   std::uint64_t refresh_steps = 10; // DEM sub-steps between gas-state evaluations
   std::uint64_t substeps = 100;     // DEM steps per gas step
   std::size_t serial_below = 256;   // particles: fewer refresh serially
+  WorkTeam* team = nullptr;         // the DEM sub-steps' team (systems/work_team.hpp), or oneTBB
   // The gas step to t_k+1 runs beside the DEM sub-steps of [t_k, t_k+1] (on another core),
   // with the particle reaction of [t_k-1, t_k]: a lag of one gas step (docs/coupling.md).
   bool overlap = false;

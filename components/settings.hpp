@@ -7,6 +7,8 @@
 
 namespace elbow {
 
+class WorkTeam; // systems/work_team.hpp
+
 // How particle loops run (systems/parallel.hpp); results do not depend on it. The counters
 // are evidence for tests and the summary that the parallel path ran: loops that took it, and
 // chunks of them run on a thread other than the caller's (integer counts commute, so they
@@ -19,11 +21,14 @@ struct ParallelPolicy {
   std::size_t serial_below = default_serial_below; // smaller loops run serially (dem.serial_below)
   std::size_t grain = default_particle_grain;      // particles per task (dem.parallel_grain)
   mutable std::atomic<std::uint64_t> parallel_loops{0}, helper_chunks{0};
+  // The DEM sub-steps' spinning team (set by the engine for coupled runs), null: oneTBB.
+  WorkTeam* team = nullptr;
   ParallelPolicy() = default;
   ParallelPolicy(const ParallelPolicy& o) { *this = o; }
   ParallelPolicy& operator=(const ParallelPolicy& o) {
     serial_below = o.serial_below;
     grain = o.grain;
+    team = o.team;
     parallel_loops.store(o.parallel_loops.load());
     helper_chunks.store(o.helper_chunks.load());
     return *this;
@@ -39,10 +44,10 @@ struct DemSettings {
   std::uint64_t reorder_interval = 0; // steps between reorderings by cell (0 = never)
   // A particle faster than this has blown up: the guard stops the run before NaN appears.
   // 10 x the largest expected impact speed, at least 100 m/s (set by the scene).
-  double runaway_speed = 1e3;              // m/s
+  double runaway_speed = 1e3; // m/s
   // No inlet, no open pipe, no gas and restitution 1 everywhere: energy must not grow.
   bool closed_elastic = false;
-  double energy_growth_limit = 0.01;       // relative growth that the guard reports
+  double energy_growth_limit = 0.01; // relative growth that the guard reports
   ParallelPolicy parallel;
 };
 

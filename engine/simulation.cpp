@@ -28,6 +28,7 @@
 #include <fmt/format.h>
 #include <numbers>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 namespace elbow {
 
@@ -162,12 +163,14 @@ void Simulation::build_world(const Params& p) {
     c.substeps = info_.dem_steps_per_gas_step;
     c.serial_below = std::size_t(p.integer("coupling.serial_below"));
     c.overlap = p.boolean("coupling.overlap");
+    if (c.overlap) c.team = &team_;
   }
   settings.skin_ratio = p.real("dem.skin_ratio");
   settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
   settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
   settings.parallel.serial_below = std::size_t(p.integer("dem.serial_below"));
   settings.parallel.grain = std::size_t(p.integer("dem.parallel_grain"));
+  if (world_.get<CouplingSettings>().team) settings.parallel.team = &team_;
 
   auto& monitor = world_.get<ImpactMonitor>();
   monitor.enabled = info_.monitor;
@@ -496,8 +499,24 @@ bool Simulation::advance_tick(bool sequential) {
   bool dem_ok = true;
   if (world_.get<CouplingSettings>().overlap) {
     clock.gas_step += 1;
-    tbb::parallel_invoke([&] { dem_ok = advance(info_.dem_steps_per_gas_step, sequential); },
-                         [&] { gas_step(); });
+    // The DEM runs isolated: while it waits inside a loop of its own it cannot take up the
+    // gas branch, so the thread that serves the team below never serves itself.
+    std::atomic<bool> dem_started{false}, dem_done{false};
+    tbb::parallel_invoke(
+        [&] {
+          tbb::this_task_arena::isolate([&] {
+            dem_started.store(true, std::memory_order_release);
+            struct Done {
+              std::atomic<bool>& done;
+              ~Done() { done.store(true, std::memory_order_release); }
+            } done{dem_done};
+            dem_ok = advance(info_.dem_steps_per_gas_step, sequential);
+          });
+        },
+        [&] {
+          gas_step();
+          if (dem_started.load(std::memory_order_acquire)) team_.serve(dem_done);
+        });
     if (!dem_ok || gas_failed()) return false;
     run(close_);
   } else {

@@ -8,6 +8,7 @@
 #include "engine/scheduler.hpp"
 #include "engine/timestep_check.hpp"
 #include "engine/world.hpp"
+#include "systems/work_team.hpp"
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -17,7 +18,7 @@ struct SceneInfo {
   std::string file, name;
   double duration = 1.0;
   double snapshot_interval = 0;
-  double impact_speed = 0; // largest expected impact speed (check)
+  double impact_speed = 0;   // largest expected impact speed (check)
   std::string impact_source; // where impact_speed comes from
   bool pair_contacts = false;
   bool wall_contacts = false;
@@ -109,6 +110,9 @@ private:
   // The coupling's interval ends (engine/simulation.cpp advance_tick).
   Stage close_{"coupling_close"}, freeze_{"coupling_freeze"};
   bool set_up_ = false;
+  // The DEM sub-steps' spinning team: the gas thread joins it once its step is done
+  // (advance_tick; systems/work_team.hpp). Set into the settings of coupled, overlapped runs.
+  WorkTeam team_;
   void build_world(const Params& params);
   void build_stages();
   void build_gas(const Params& params);

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <tbb/parallel_reduce.h>
 
 namespace elbow {
 namespace {
@@ -133,10 +132,10 @@ bool list_still_valid(const ParallelPolicy& par, const ParticleState& state,
   const double *x0 = list.reference_position.x.data(), *y0 = list.reference_position.y.data(),
                *z0 = list.reference_position.z.data(), *a = list.allowance.data();
   // A count is the same whatever the split: deterministic.
-  const std::size_t moved = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(par, n)), std::size_t(0),
-      [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) {
-        for (std::size_t p = r.begin(); p != r.end(); ++p) {
+  const std::size_t moved = reduce_range(
+      par, n, std::size_t(0),
+      [&](std::size_t begin, std::size_t end, std::size_t acc) {
+        for (std::size_t p = begin; p != end; ++p) {
           const double dx = x[p] - x0[p], dy = y[p] - y0[p], dz = z[p] - z0[p];
           // `!(<=)` also catches NaN.
           acc += !(dx * dx + dy * dy + dz * dz <= a[p] * a[p]);
@@ -161,10 +160,10 @@ CellGrid cell_grid(const ParallelPolicy& par, const ParticleState& state, double
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   };
   const Vec3Array& x = state.position;
-  const Box box = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(par, n)), Box{},
-      [&](const tbb::blocked_range<std::size_t>& r, Box b) {
-        for (std::size_t p = r.begin(); p != r.end(); ++p) {
+  const Box box = reduce_range(
+      par, n, Box{},
+      [&](std::size_t begin, std::size_t end, Box b) {
+        for (std::size_t p = begin; p != end; ++p) {
           const double c[3] = {x.x[p], x.y[p], x.z[p]};
           if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) continue;
           for (int d = 0; d < 3; ++d)

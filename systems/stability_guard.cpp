@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
 
 namespace elbow {
 namespace {
@@ -59,7 +57,8 @@ void track_energy(const ParticleState& state, const ParticleProperties& props,
     return;
   }
   if (diagnostics.energy_scale <= 0) return;
-  const double growth = (kinetic + potential - diagnostics.initial_energy) / diagnostics.energy_scale;
+  const double growth =
+      (kinetic + potential - diagnostics.initial_energy) / diagnostics.energy_scale;
   if (growth > diagnostics.max_energy_growth) {
     const bool first = diagnostics.max_energy_growth <= settings.energy_growth_limit;
     diagnostics.max_energy_growth = growth;
@@ -77,10 +76,10 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
   const std::size_t n = state.size();
   const double limit = settings.overlap_warning;
   const double runaway2 = settings.runaway_speed * settings.runaway_speed;
-  const Scan particles = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, reduce_grain(settings.parallel, n)), Scan{},
-      [&](const tbb::blocked_range<std::size_t>& r, Scan acc) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+  const Scan particles = reduce_range(
+      settings.parallel, n, Scan{},
+      [&](std::size_t begin, std::size_t end, Scan acc) {
+        for (std::size_t i = begin; i != end; ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.
           acc.non_finite +=
               !std::isfinite(state.position.x[i] + state.position.y[i] + state.position.z[i] +
@@ -122,9 +121,9 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
       if (!(finite(state.position, i) && finite(state.velocity, i) &&
             finite(state.angular_velocity, i))) {
         diagnostics.add(event("nan", state, props, i, clock, "", 0.0));
-        diagnostics.fatal_reason = fmt::format(
-            "non-finite particle state (particle {}, step {}, t = {:.6g} s)", props.id[i],
-            clock.step, clock.time);
+        diagnostics.fatal_reason =
+            fmt::format("non-finite particle state (particle {}, step {}, t = {:.6g} s)",
+                        props.id[i], clock.step, clock.time);
         break;
       }
   } else if (particles.runaway > 0) {
@@ -148,9 +147,9 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
       for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i)
         if (wall_contacts.max_overlap[i] / props.radius[i] == particles.max_ratio) {
           const std::int16_t w = wall_contacts.wall[i * WallContacts::slots];
-          diagnostics.worst_overlap = event("overlap", state, props, i, clock,
-                                            w >= 0 ? wall_name(walls, std::size_t(w)) : "wall",
-                                            particles.max_ratio);
+          diagnostics.worst_overlap =
+              event("overlap", state, props, i, clock,
+                    w >= 0 ? wall_name(walls, std::size_t(w)) : "wall", particles.max_ratio);
           break;
         }
     } else {

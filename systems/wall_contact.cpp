@@ -170,7 +170,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
           forces.torque.set(i, Vec3::Zero());
         }
       },
-      chunk);
+      chunk, LoopCost::compute);
   contacts.overflow += overflowed.load();
 }
 

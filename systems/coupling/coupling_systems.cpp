@@ -146,7 +146,8 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
         no_reference.fetch_add(local.no_reference, std::memory_order_relaxed);
         for (std::size_t k = 0; k < NearWallSeen::bins; ++k)
           if (local.ratio[k]) seen[k].fetch_add(local.ratio[k], std::memory_order_relaxed);
-      });
+      },
+      settings.team);
   report.near_wall.no_reference += no_reference.load();
   for (std::size_t k = 0; k < NearWallSeen::bins; ++k)
     report.near_wall.ratio[k] += seen[k].load();
@@ -162,20 +163,23 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
   if (fluid.force.size() != n) fluid.reset(n);
-  for_each_range(dem.parallel, n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t p = b; p < e; ++p) {
-      const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
-      const double beta = drag_coefficient(settings.drag_law, settings.gas, 2.0 * props.radius[p],
-                                           gs.eps_g[p], slip.norm());
-      const Vec3 drag = beta * slip;
-      const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
-      fluid.force.set(p, f.on_particle);
-      gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
-      gs.pending_beta[p] += beta;
-      gs.pending_position.set(p, gs.pending_position.get(p) + state.position.get(p));
-      gs.pending_steps[p] += 1.0;
-    }
-  });
+  for_each_range(
+      dem.parallel, n,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) {
+          const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
+          const double beta = drag_coefficient(settings.drag_law, settings.gas,
+                                               2.0 * props.radius[p], gs.eps_g[p], slip.norm());
+          const Vec3 drag = beta * slip;
+          const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
+          fluid.force.set(p, f.on_particle);
+          gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
+          gs.pending_beta[p] += beta;
+          gs.pending_position.set(p, gs.pending_position.get(p) + state.position.get(p));
+          gs.pending_steps[p] += 1.0;
+        }
+      },
+      1, LoopCost::compute);                          // the drag law (pow, sqrt) per particle
   Vec3 felt = Vec3::Zero(), felt_drag = Vec3::Zero(); // slot order, any thread count
   for (std::size_t p = 0; p < n; ++p) {
     const Vec3 f = fluid.force.get(p);
