@@ -111,9 +111,11 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
   const std::size_t n = state.size();
   if (n == 0 || !walls.pipe) return;
   const bool all = coupling_refresh_step(settings, clock);
-  // the near-wall diagnostic samples the first refresh of each gas interval (it costs
-  // another interpolation and the law's inversion per near-wall particle)
-  const bool sample = all && (clock.step - 1) % settings.substeps == 0;
+  // the near-wall diagnostic samples the last refresh of each gas interval (it costs another
+  // interpolation and the law's inversion per near-wall particle; by then the gas step beside
+  // it is usually done and its thread helps: docs/architecture.md, "The worker team")
+  const bool sample =
+      all && (clock.step - 1) % settings.substeps == settings.substeps - settings.refresh_steps;
   const bool traditional = settings.model == GasModel::traditional;
   if (all) ++report.refreshes;
   const double nu = settings.gas.viscosity / settings.gas.density;
