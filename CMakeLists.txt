@@ -49,7 +49,6 @@ list(FILTER ELBOW_CORE_SOURCES EXCLUDE REGEX ".*/engine/main\\.cpp$")
 
 add_library(elbow_core STATIC ${ELBOW_CORE_SOURCES})
 target_include_directories(elbow_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_definitions(elbow_core PUBLIC ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(elbow_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
   tomlplusplus::tomlplusplus CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
@@ -66,18 +65,40 @@ add_executable(elbow engine/main.cpp)
 target_link_libraries(elbow PRIVATE elbow_core)
 target_compile_definitions(elbow PRIVATE ${ELBOW_VERSION_DEFINITIONS})
 
+# The files the binary runs with (engine/data_files.hpp): staged beside it in the build
+# folder as share/elbow, installed as PREFIX/share/elbow. The binary never reads the source
+# folder, so a build or an install can be moved.
+file(GLOB ELBOW_DATA_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/*.toml)
+set(ELBOW_DATA_SCRIPTS ${CMAKE_SOURCE_DIR}/scripts/plot_probes.py
+                       ${CMAKE_SOURCE_DIR}/scripts/plot_study.py)
+set(ELBOW_STAGED "")
+foreach(file ${ELBOW_DATA_SCENES} ${ELBOW_DATA_SCRIPTS})
+  file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR} ${file})
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/share/elbow/${rel}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${file} ${CMAKE_BINARY_DIR}/share/elbow/${rel}
+                     DEPENDS ${file})
+  list(APPEND ELBOW_STAGED ${CMAKE_BINARY_DIR}/share/elbow/${rel})
+endforeach()
+add_custom_target(elbow_data ALL DEPENDS ${ELBOW_STAGED})
+add_dependencies(elbow elbow_data)
+install(TARGETS elbow RUNTIME DESTINATION bin)
+install(FILES ${ELBOW_DATA_SCENES} DESTINATION share/elbow/scenes)
+install(FILES ${ELBOW_DATA_SCRIPTS} DESTINATION share/elbow/scripts)
+
 file(GLOB ELBOW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${ELBOW_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE elbow_core)
+  target_compile_definitions(${name} PRIVATE ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 
 enable_testing()
 file(GLOB ELBOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(elbow_tests ${ELBOW_TEST_SOURCES})
 target_link_libraries(elbow_tests PRIVATE elbow_core doctest::doctest)
-target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>" ${ELBOW_VERSION_DEFINITIONS})
+target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>"
+                           ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${ELBOW_VERSION_DEFINITIONS})
 add_dependencies(elbow_tests elbow)
 # One ctest entry per test file (doctest filters by source file), so ctest -j runs
 # files concurrently and test-case names may contain any character.

@@ -2,6 +2,7 @@
 // The `elbow` command line: run, check, graph, keys, study, new.
 #include "engine/checkpoint.hpp"
 #include "engine/cli_support.hpp"
+#include "engine/data_files.hpp"
 #include "engine/exit_codes.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/new_pipe_command.hpp"
@@ -25,8 +26,13 @@ namespace {
 
 using namespace elbow;
 
+// A study's own scene, shipped with the binary (engine/data_files.hpp).
 std::string default_scene(const char* name) {
-  return fmt::format("{}/scenes/{}", ELBOW_SOURCE_DIR, name);
+  try {
+    return data_file(std::string("scenes/") + name);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
 }
 
 #ifndef ELBOW_GIT_REVISION
@@ -85,7 +91,7 @@ int run_main(int argc, char** argv) {
   study->require_subcommand(1);
   std::vector<double> shear_moduli, speeds, fractions;
   auto* overlap = study->add_subcommand("overlap", "Max overlap against shear modulus (Fig. 1)");
-  overlap->add_option("--scene", scene, "Scene")->default_str("scenes/wall_impact.toml");
+  overlap->add_option("--scene", scene, "Scene")->default_str("share/elbow/scenes/wall_impact.toml");
   overlap
       ->add_option("--shear-modulus", shear_moduli,
                    "Shear moduli G [Pa] (default 1e3..1e9, 1-2-5 per decade)")
@@ -96,7 +102,7 @@ int run_main(int argc, char** argv) {
   overlap->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   auto* timestep = study->add_subcommand("timestep", "Energy-conservation test (Fig. 3)");
   int collisions = 500;
-  timestep->add_option("--scene", scene, "Scene")->default_str("scenes/energy_test.toml");
+  timestep->add_option("--scene", scene, "Scene")->default_str("share/elbow/scenes/energy_test.toml");
   timestep->add_option("--shear-modulus", shear_moduli, "Shear moduli G [Pa] (default 1e9 1e7)")
       ->check(positive_finite());
   timestep->add_option("--fraction", fractions, "Fractions C of dt = C sqrt(m/k_n)")

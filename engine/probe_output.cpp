@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/probe_output.hpp"
+#include "engine/data_files.hpp"
 #include "engine/params.hpp"
 #include <algorithm>
 #include <cstdio>
@@ -127,8 +128,14 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
 }
 
 bool plot_probes(const std::string& dir, const std::string& title) {
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}/scripts/plot_probes.py' '{}' '{}'",
-                                      ELBOW_SOURCE_DIR, dir, title);
+  std::string script;
+  try {
+    script = data_file("scripts/plot_probes.py");
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "note: probe plots not written ({})\n", e.what());
+    return false;
+  }
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script, dir, title);
   // The script's own messages go into the one note line (a full disk would otherwise print
   // one line per plot before the run's error).
   std::FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");

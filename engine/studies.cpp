@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies.hpp"
+#include "engine/data_files.hpp"
 #include "engine/params.hpp"
 #include "engine/simulation.hpp"
 #include "engine/timestep_check.hpp"
@@ -44,12 +45,20 @@ double distance_to_nearest_wall(const Params& p) {
   return d - p.real("particle[0].radius");
 }
 
-std::string g_str(double v) { return fmt::format("{:.6g}", v); }
+std::string g_str(double v) {
+  return fmt::format("{:.6g}", v);
+}
 
 } // namespace
 
 bool plot_study(const std::string& kind, const std::string& csv, const std::string& png) {
-  const std::string script = std::string(ELBOW_SOURCE_DIR) + "/scripts/plot_study.py";
+  std::string script;
+  try {
+    script = data_file("scripts/plot_study.py");
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "note: plot not written ({})\n", e.what());
+    return false;
+  }
   const std::string cmd = fmt::format("/usr/bin/python3 '{}' {} '{}' '{}'", script, kind, csv, png);
   if (std::system(cmd.c_str()) != 0) {
     fmt::print(stderr, "note: plot not written ({} failed; is python3-matplotlib installed?)\n",
@@ -62,7 +71,8 @@ bool plot_study(const std::string& kind, const std::string& csv, const std::stri
 std::vector<OverlapCase> run_overlap_study(const OverlapStudyOptions& o) {
   std::vector<OverlapCase> cases;
   for (double v : o.speeds)
-    for (double g : o.shear_moduli) cases.push_back({g, v, 0, false, 0});
+    for (double g : o.shear_moduli)
+      cases.push_back({g, v, 0, false, 0});
   // Validate once up front so a bad scene fails before any work.
   Params::load(o.scene, {});
   tbb::parallel_for(std::size_t(0), cases.size(), [&](std::size_t k) {
@@ -98,7 +108,8 @@ std::vector<OverlapCase> run_overlap_study(const OverlapStudyOptions& o) {
     const std::string csv = o.out_dir + "/overlap.csv";
     {
       std::ofstream f(csv + ".part");
-      f << "shear_modulus_Pa,impact_speed_m_s,max_overlap_percent_diameter,passed_through,restitution\n";
+      f << "shear_modulus_Pa,impact_speed_m_s,max_overlap_percent_diameter,passed_through,"
+           "restitution\n";
       for (const auto& c : cases)
         f << fmt::format("{:.6g},{:g},{:.6g},{},{:.6g}\n", c.shear_modulus, c.speed,
                          c.max_overlap_percent, c.passed_through ? 1 : 0, c.restitution);
@@ -114,7 +125,8 @@ std::string overlap_table(const std::vector<OverlapCase>& cases) {
   for (const auto& c : cases)
     if (std::find(speeds.begin(), speeds.end(), c.speed) == speeds.end()) speeds.push_back(c.speed);
   std::string out = fmt::format("{:>10}", "G [Pa]");
-  for (double v : speeds) out += fmt::format(" {:>16}", fmt::format("{:g} m/s", v));
+  for (double v : speeds)
+    out += fmt::format(" {:>16}", fmt::format("{:g} m/s", v));
   out += "\n";
   for (const auto& row : cases) {
     if (row.speed != speeds.front()) continue;
@@ -132,7 +144,8 @@ std::string overlap_table(const std::vector<OverlapCase>& cases) {
 TimestepStudyResult run_timestep_study(const TimestepStudyOptions& o) {
   TimestepStudyResult r;
   for (double g : o.shear_moduli)
-    for (double c : o.fractions) r.cases.push_back({g, c, 0, {}, 0, 0, false});
+    for (double c : o.fractions)
+      r.cases.push_back({g, c, 0, {}, 0, 0, false});
   Params::load(o.scene, {});
   tbb::parallel_for(std::size_t(0), r.cases.size(), [&](std::size_t k) {
     TimestepCase& c = r.cases[k];
@@ -202,7 +215,8 @@ std::string timestep_table(const TimestepStudyResult& r, const TimestepStudyOpti
   for (const auto& c : r.cases)
     out += fmt::format("{:>10.3g} {:>6.3g} {:>12.4g} {:>11} {:>16}\n", c.shear_modulus, c.fraction,
                        c.dt, c.collisions,
-                       c.escaped ? std::string("passes through") : fmt::format("{:.5f}", c.max_error_percent));
+                       c.escaped ? std::string("passes through")
+                                 : fmt::format("{:.5f}", c.max_error_percent));
   out += fmt::format("\nlargest acceptable C (error < {:g} % for it and every smaller C):\n",
                      o.tolerance_percent);
   for (std::size_t k = 0; k < r.accepted_fraction.size(); ++k) {
