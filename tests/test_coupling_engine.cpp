@@ -237,3 +237,35 @@ TEST_CASE("coupled runs: 1 and 2 threads give bitwise-identical results on the p
       WARN(helper_chunks[1] > 0);
     }
 }
+
+TEST_CASE("coupled runs with overlap: the worker team helps the DEM and changes nothing") {
+  // With overlap, the gas thread serves the DEM's compute loops once its step is done
+  // (docs/architecture.md, "The worker team"). On the 5 mm grid above the gas step outlasts
+  // the small DEM interval, so the team never gets a helper; on a 12.5 mm grid the gas step
+  // is short and the helper takes chunks in most intervals. 1 and 2 threads must agree to
+  // the bit, and at 2 threads the helper must have run some chunks.
+  std::vector<Vec3> position[2];
+  std::vector<double> source[2];
+  std::uint64_t helper_chunks[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(k + 1));
+    Simulation sim(
+        test::scene("tests/scenes/pipe_inlet.toml",
+                    {"gas.model=simplified", "coupling.overlap=true", "gas.inlet_velocity=11.9",
+                     "gas.cell_size=0.0125", "scene.duration=0.02", "dem.serial_below=0",
+                     "dem.parallel_grain=64", "coupling.serial_below=0"}));
+    RunOptions options;
+    options.progress = false;
+    REQUIRE(sim.run(options).completed);
+    const World& w = sim.world();
+    for (std::size_t p = 0; p < w.get<ParticleState>().size(); ++p)
+      position[k].push_back(w.get<ParticleState>().position.get(p));
+    source[k] = w.get<GasMomentumSource>().S.x;
+    helper_chunks[k] = w.get<DemSettings>().parallel.helper_chunks.load();
+  }
+  REQUIRE(position[0].size() > 300);
+  CHECK(position[0] == position[1]);
+  CHECK(source[0] == source[1]);
+  CHECK(helper_chunks[0] == 0);
+  CHECK(helper_chunks[1] > 0);
+}
