@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Gas-particle coupling components (docs/coupling.md, DESIGN 3): the settings, the gas
+// Gas-particle coupling components (docs/coupling.md): the settings, the gas
 // state each particle carries between refreshes, the interval accumulators of the
 // momentum sink, and the run-long coupling report. Plain data.
 #pragma once
@@ -14,7 +14,7 @@ namespace elbow {
 class WorkTeam; // systems/work_team.hpp
 
 enum class DragLaw : std::uint8_t {
-  schiller_naumann, // C_D of DESIGN 3 with the 0.44 plateau above Re = 1000
+  schiller_naumann, // C_D of docs/coupling.md with the 0.44 plateau above Re = 1000
   di_felice,        // Di Felice (1994): Dallavalle C_D times the voidage function eps^(2-chi)
 };
 
@@ -67,7 +67,7 @@ struct CouplingAccumulator {
 };
 
 // The gas field the DEM sub-steps of one interval see, frozen at the interval's start
-// (DESIGN 3): a copy, so the gas step may advance the live fields meanwhile (overlap).
+// (docs/coupling.md, time contract): a copy, so the gas step may advance the live fields meanwhile (overlap).
 struct FrozenGasField {
   Vec3Array u;               // face velocities, m/s
   Vec3Array uc;              // cell-centre velocities (the wall model's reference), m/s

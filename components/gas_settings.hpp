@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Settings of the gas phase (a World component: every gas system reads it). Scene keys
-// gas.* (engine/scene_keys.cpp) fill it; DESIGN §3.
+// gas.* (engine/scene_keys.cpp) fill it; docs/gas.md.
 #pragma once
 #include "components/vec3.hpp"
 #include <optional>
@@ -9,7 +9,7 @@
 
 namespace elbow {
 
-enum class GasModel { simplified, traditional };       // DESIGN §3
+enum class GasModel { simplified, traditional };       // docs/gas.md, "Coupling models"
 enum class TurbulenceModel { laminar, mixing_length }; // laminar: molecular viscosity only
 enum class InletProfile { uniform, developed };        // developed: 1/7 power law
 

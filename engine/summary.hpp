@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // DIR/summary.json: scene, model, threads, steps, times, the per-system profile,
-// particle counts, stability warnings and scene metrics (DESIGN §6).
+// particle counts, stability warnings and scene metrics (docs/outputs.md, "The summary").
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>

@@ -60,7 +60,7 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
   Vec3 ft = -tangential_stiffness * delta_t +
             damping_factor * c.beta * std::sqrt(tangential_stiffness * g.effective_mass) * vt;
   // Coulomb cap on the compressive part only: the damped contact ends in tension, which
-  // presses nothing together and so carries no friction (DESIGN 2).
+  // presses nothing together and so carries no friction (docs/dem.md, contact law).
   const double cap = c.friction * std::max(fn, 0.0);
   const double ft_norm = ft.norm();
   if (ft_norm > cap) {

@@ -19,7 +19,7 @@ double mass(double d) {
   return rho_p * M_PI * d * d * d / 6.0;
 }
 
-// The drag force magnitude written from DESIGN 3 directly, as C_D (not C_D Re):
+// The drag force magnitude written from docs/coupling.md directly, as C_D (not C_D Re):
 // 1/2 C_D rho_g (pi d^2 / 4) w^2, Re = eps rho_g d w / mu_g.
 double schiller_naumann_closed_form(double d, double eps, double w) {
   const double re = eps * air.density * d * w / air.viscosity;
@@ -169,7 +169,7 @@ TEST_CASE("pressure-gradient force is -V_p grad p") {
 
 TEST_CASE("model A bookkeeping: the particle feels drag + f_B, S gets drag (traditional) or both "
           "(simplified)") {
-  // DESIGN 3: in the traditional model the gas already has -eps_g grad p, so depositing f_B
+  // docs/coupling.md: in the traditional model the gas already has -eps_g grad p, so depositing f_B
   // too would count the pressure force on the particles twice.
   const Vec3 drag(3e-5, -1e-6, 2e-6), f_b(0, 0, 1.7e-7);
   const GasForceSplit t = split_gas_force(GasModel::traditional, drag, f_b);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The coupling as the engine runs it (systems/coupling/coupling_systems.hpp, DESIGN 3):
+// The coupling as the engine runs it (systems/coupling/coupling_systems.hpp, docs/coupling.md):
 // drag against closed-form and ODE results, exact momentum bookkeeping, conserved solids
 // volume, the traditional model reducing to the simplified one without particles, and
 // bitwise-identical results on 1 and 2 threads on the parallel paths.

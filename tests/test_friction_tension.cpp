@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Friction and rolling resistance act on max(F_n, 0), not |F_n| (DESIGN 2): the damped
+// Friction and rolling resistance act on max(F_n, 0), not |F_n| (docs/dem.md): the damped
 // Hertz contact ends in tension, which presses nothing together. Oblique and spinning
 // impacts at e = 0.4 against an independent result: the normal motion is integrated by
 // RK4 at a fine step (a 1-D ODE, independent of the engine's integrator and kernels), and
@@ -28,7 +28,7 @@ struct NormalImpulse {
 };
 
 // delta'' = -F_n / m*, F_n = (4/3) E* sqrt(R*) delta^1.5 - 2 sqrt(5/6) beta sqrt(S_n m*) delta'
-// (DESIGN 2, the relative normal velocity is -delta'), RK4 from first touch to separation.
+// (docs/dem.md, the relative normal velocity is -delta'), RK4 from first touch to separation.
 NormalImpulse normal_impulse(const PairConstants& c, double r_eff, double m_eff, double v_n) {
   const double k = 4.0 / 3.0 * c.effective_youngs * std::sqrt(r_eff);
   auto force = [&](double d, double dd) {
@@ -131,7 +131,7 @@ TEST_CASE("sliding wall impact at e = 0.4: friction impulse is mu times the comp
   const PairConstants& c = mats.pair(0, 1);
   const double m = sphere_mass(), inertia = sphere_inertia();
   const NormalImpulse p = normal_impulse(c, radius, m, v_n);
-  // Sanity of the reference: the restitution of this damping is e exactly (DESIGN 2).
+  // Sanity of the reference: the restitution of this damping is e exactly (docs/dem.md).
   CHECK(p.exit_speed == doctest::Approx(0.4 * v_n).epsilon(2e-3));
   REQUIRE(p.tensile > 0.03 * p.compressive); // the contact does end in tension
 

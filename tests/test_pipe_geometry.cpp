@@ -55,7 +55,7 @@ struct PaperCase {
   Vec3 turn;
 };
 
-// DESIGN.md section 4: H-V (horizontal inlet, turns up), V-H (vertical inlet, turns
+// docs/cases.md, "Pipes": H-V (horizontal inlet, turns up), V-H (vertical inlet, turns
 // horizontal), H-H (bend in the horizontal plane).
 const PaperCase kCases[] = {{"H-V", Vec3(1, 0, 0), Vec3(0, 0, 1)},
                             {"V-H", Vec3(0, 0, 1), Vec3(1, 0, 0)},

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The coupling as systems of the DEM and gas stages (docs/coupling.md, DESIGN 3). Time
+// The coupling as systems of the DEM and gas stages (docs/coupling.md). Time
 // contract: the DEM advances over [t_k, t_k+1] on the frozen gas field of t_k; every
 // `refresh_steps` sub-steps each particle's gas state (velocity at the particle, f_B,
 // eps_g) is evaluated on that field, and the drag is recomputed every sub-step from it and
@@ -37,7 +37,7 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
 
 // DEM step: the gas force on each particle, f = beta (u - v) + f_B with beta from the drag
 // law at the current slip (Re with eps_g in the traditional model), into FluidForces; the
-// part owed to the gas (traditional: the drag; simplified: drag + f_B, DESIGN 3 "model A"),
+// part owed to the gas (traditional: the drag; simplified: drag + f_B, Zhou et al. 2010 "model A"),
 // beta and the position are added to the particle's pending sums; the felt sums to the
 // accumulator.
 void fluid_force(const CouplingSettings& settings, const DemSettings& dem,

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Gas-particle force laws (DESIGN 3, docs/coupling.md): pure functions of scalars and
+// Gas-particle force laws (docs/coupling.md, "Forces on a particle"): pure functions of scalars and
 // vectors. Each drag law is written as f_drag = beta (u - v), with beta >= 0 the drag
 // coefficient in kg/s (what a point-implicit gas step puts on its diagonal), evaluated
 // through C_D Re so that it stays finite at zero slip.
@@ -19,7 +19,7 @@ inline double particle_reynolds(const GasProperties& gas, double diameter, doubl
   return eps_g * gas.density * diameter * slip_speed / gas.viscosity;
 }
 
-// C_D Re of Schiller-Naumann as DESIGN 3 states it: 24 (Re <= 0.5), 24 (1 + 0.15 Re^0.687)
+// C_D Re of Schiller-Naumann as docs/coupling.md states it: 24 (Re <= 0.5), 24 (1 + 0.15 Re^0.687)
 // (0.5 < Re <= 1000), 0.44 Re (Re > 1000).
 inline double schiller_naumann_cd_re(double re) {
   if (re <= 0.5) return 24.0;
@@ -60,13 +60,13 @@ inline Vec3 drag_force(DragLaw law, const GasProperties& gas, double diameter, d
   return drag_coefficient(law, gas, diameter, eps_g, slip.norm()) * slip;
 }
 
-// Pressure-gradient (buoyancy) force f_B = -V_p grad p (DESIGN 3).
+// Pressure-gradient (buoyancy) force f_B = -V_p grad p (docs/coupling.md).
 inline Vec3 pressure_gradient_force(double radius, const Vec3& grad_p) {
   const double volume = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   return -volume * grad_p;
 }
 
-// Momentum bookkeeping (DESIGN 3, Zhou et al. 2010 "model A"): what the particle feels and
+// Momentum bookkeeping (docs/coupling.md, Zhou et al. 2010 "model A"): what the particle feels and
 // what goes into the gas momentum sink S. Traditional: the gas has -eps_g grad p, so only
 // the drag is deposited; simplified: the gas has -grad p with eps_g = 1, drag + f_B is
 // deposited. The particle feels drag + f_B in both.
