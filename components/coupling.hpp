@@ -67,7 +67,8 @@ struct CouplingAccumulator {
 };
 
 // The gas field the DEM sub-steps of one interval see, frozen at the interval's start
-// (docs/coupling.md, time contract): a copy, so the gas step may advance the live fields meanwhile (overlap).
+// (docs/coupling.md, time contract): a copy, so the gas step may advance the live fields
+// meanwhile (overlap).
 struct FrozenGasField {
   Vec3Array u;               // face velocities, m/s
   Vec3Array uc;              // cell-centre velocities (the wall model's reference), m/s

@@ -54,7 +54,8 @@ struct GasVolumeFraction {
   std::vector<double> eps_g_prev;
 };
 
-// Particle reaction per unit volume, N/m^3 (the momentum equation carries -S), docs/gas.md, "Coupling models".
+// Particle reaction per unit volume, N/m^3 (the momentum equation carries -S), docs/gas.md,
+// "Coupling models".
 struct GasMomentumSource {
   Vec3Array S;
   double interval_end = -1; // s: end of the coupling interval S is the reaction of (-1: none)

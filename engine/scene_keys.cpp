@@ -174,9 +174,10 @@ const std::array keys{
     positive("gas.tolerance", "-", "1e-4",
              "Pressure solve tolerance: max |div u| h / U_inlet per cell."),
     integer("gas.max_iterations", "200", 1, 100000, "Most conjugate-gradient iterations per step."),
-    choice("coupling.drag_law", "\"schiller_naumann\"", "schiller_naumann|di_felice",
-           "Gas-particle drag: Schiller-Naumann with the 0.44 plateau above Re = 1000, or Di Felice "
-           "(1994) with its voidage function."),
+    choice(
+        "coupling.drag_law", "\"schiller_naumann\"", "schiller_naumann|di_felice",
+        "Gas-particle drag: Schiller-Naumann with the 0.44 plateau above Re = 1000, or Di Felice "
+        "(1994) with its voidage function."),
     real("coupling.eps_floor", "-", "0.3", 0.0, 1.0, true, true,
          "Traditional model: the gas volume fraction is clamped to at least this (each clamp "
          "is counted in the summary)."),

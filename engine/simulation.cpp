@@ -406,7 +406,7 @@ void Simulation::build_stages() {
     step_.add(system_node<&broadphase>("broadphase"));
     step_.add(system_node<&pair_contact>("pair_contact"));
   }
-  if (coupled) { // on the frozen gas field of the interval's start (docs/coupling.md, time contract)
+  if (coupled) { // on the frozen gas field of the interval's start (docs/coupling.md)
     step_.add(system_node<&coupling_refresh>("coupling_refresh"));
     step_.add(system_node<&fluid_force>("fluid_force"));
   }
@@ -491,7 +491,7 @@ bool Simulation::advance_tick(bool sequential) {
     return !gas_failed();
   }
   auto run = [&](Stage& s) { sequential ? s.run_sequential() : s.run(); };
-  // Time contract (docs/coupling.md, time contract): the DEM sub-steps of [t_k, t_k+1] run on the frozen gas
+  // Time contract (docs/coupling.md): the DEM sub-steps of [t_k, t_k+1] run on the frozen gas
   // field of t_k. Without overlap the gas step to t_k+1 then takes their mean reaction;
   // with overlap it runs beside them (the DEM only reads the frozen copy and writes the
   // particle components; the gas stage reads the clock's gas_step only) and takes the
