@@ -3,7 +3,11 @@
 // scene needs.
 #include "engine/simulation.hpp"
 #include "tests/support.hpp"
+#include <atomic>
+#include <chrono>
 #include <doctest/doctest.h>
+#include <tbb/global_control.h>
+#include <thread>
 
 using namespace elbow;
 
@@ -15,7 +19,8 @@ void read_bc_write_a(const WallForces&, const ContactForces&, ParticleState&) {}
 
 std::vector<std::string> names(const Stage& s) {
   std::vector<std::string> out;
-  for (const auto& n : s.nodes()) out.push_back(n.name);
+  for (const auto& n : s.nodes())
+    out.push_back(n.name);
   return out;
 }
 } // namespace
@@ -30,7 +35,7 @@ TEST_CASE("dependencies follow reads and writes: two readers run concurrently") 
   const auto deps = derive_dependencies(nodes);
   CHECK(deps[0].empty());
   CHECK(deps[1] == std::vector<std::size_t>{0});
-  CHECK(deps[2] == std::vector<std::size_t>{0}); // b and c are independent
+  CHECK(deps[2] == std::vector<std::size_t>{0});    // b and c are independent
   CHECK(deps[3] == std::vector<std::size_t>{1, 2}); // a -> d is implied through b and c
 }
 
@@ -49,14 +54,72 @@ TEST_CASE("a single-particle scene schedules no broadphase; two particles do") {
   CHECK(std::find(n3.begin(), n3.end(), "broadphase") == n3.end());
 }
 
-TEST_CASE("the flow graph and the sequential order give identical results") {
-  Simulation a(test::scene("tests/scenes/two_spheres.toml"));
-  Simulation b(test::scene("tests/scenes/two_spheres.toml"));
-  REQUIRE(a.advance(3000, false));
-  REQUIRE(b.advance(3000, true));
+TEST_CASE("the flow graph and the sequential order give identical results on a branching "
+          "graph") {
+  // The pipe with an inlet and a probe: after the drift its DEM step branches (probe
+  // sampling, wall contacts, broadphase -> pair contacts) and joins at the second kick.
+  const std::vector<std::string> set = {"inlet.mass_flux=40", "dem.serial_below=0",
+                                        "dem.parallel_grain=64"};
+  Simulation a(test::scene("tests/scenes/pipe_inlet.toml", set));
+  Simulation b(test::scene("tests/scenes/pipe_inlet.toml", set));
+  std::size_t joins = 0;
+  for (const auto& d : a.step_stage().dependencies())
+    joins += d.size() >= 2;
+  REQUIRE(joins >= 1);
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    REQUIRE(a.advance(6000, false));
+  }
+  REQUIRE(b.advance(6000, true));
   const auto& sa = a.world().get<ParticleState>();
   const auto& sb = b.world().get<ParticleState>();
+  REQUIRE(sa.size() > 50);
   CHECK(sa.position.x == sb.position.x);
   CHECK(sa.velocity.y == sb.velocity.y);
   CHECK(sa.angular_velocity.z == sb.angular_velocity.z);
+}
+
+namespace {
+// Two independent nodes that each wait for the other to start: they meet only if the flow
+// graph runs them at the same time.
+std::atomic<int> started{0};
+std::atomic<int> met{0};
+double wait_s = 0;
+void meet() {
+  started.fetch_add(1);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (started.load() < 2 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < wait_s)
+    std::this_thread::yield();
+  if (started.load() == 2) met.fetch_add(1);
+}
+void meet_b(const ParticleState&, WallForces&) {
+  meet();
+}
+void meet_c(const ParticleState&, ContactForces&) {
+  meet();
+}
+} // namespace
+
+TEST_CASE("the flow graph runs independent nodes concurrently; the ordered policy does not") {
+  tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+  World world;
+  Profiler profiler;
+  Stage stage("branches");
+  stage.add(system_node<&write_a>("a"));
+  stage.add(system_node<&meet_b>("b"));
+  stage.add(system_node<&meet_c>("c"));
+  stage.add(system_node<&read_bc_write_a>("d"));
+  stage.build(world, profiler);
+  REQUIRE(stage.dependencies()[1] == stage.dependencies()[2]); // b and c: both after a only
+  started = 0;
+  met = 0;
+  wait_s = 10.0; // the second thread has ten seconds to take the other branch
+  stage.run();
+  CHECK(met.load() == 2); // each saw the other running
+  started = 0;
+  met = 0;
+  wait_s = 0.05;
+  stage.run_sequential();
+  CHECK(met.load() == 1); // b waited in vain; c found b done
 }
