@@ -24,11 +24,16 @@ std::uint16_t MaterialTable::add(const Material& m) {
   return std::uint16_t(materials.size() - 1);
 }
 
-void MaterialTable::build_pairs() {
+void MaterialTable::build_pairs(ContactModel model, double characteristic_speed) {
   const std::size_t n = materials.size();
   pairs.resize(n * n);
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b) pairs[a * n + b] = mix_materials(materials[a], materials[b]);
+    for (std::size_t b = 0; b < n; ++b) {
+      PairConstants& c = pairs[a * n + b];
+      c = mix_materials(materials[a], materials[b]);
+      c.model = model;
+      c.characteristic_speed = characteristic_speed;
+    }
 }
 
 int MaterialTable::find(const std::string& name) const {

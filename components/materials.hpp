@@ -18,14 +18,19 @@ struct Material {
   double youngs_modulus() const { return 2.0 * (1.0 + poisson) * shear_modulus; } // Table 1
 };
 
+// The contact law of a scene (`dem.contact_model`, docs/dem.md).
+enum class ContactModel : std::uint8_t { hertz_mindlin, linear_spring_dashpot };
+
 // Constants of one material pair (i, j), precomputed once (Table 1 footnote).
 struct PairConstants {
-  double effective_youngs = 0; // E*: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
-  double effective_shear = 0;  // G*: 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j
-  double beta = 0;             // ln e / sqrt(ln^2 e + pi^2)
-  double restitution = 1;      // mean of the two materials
-  double friction = 0;         // mean of the two materials
-  double rolling_friction = 0; // mean of the two materials
+  ContactModel model = ContactModel::hertz_mindlin;
+  double characteristic_speed = 0; // m/s: the linear law's stiffness speed (impact speed)
+  double effective_youngs = 0;     // E*: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
+  double effective_shear = 0;      // G*: 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j
+  double beta = 0;                 // ln e / sqrt(ln^2 e + pi^2)
+  double restitution = 1;          // mean of the two materials
+  double friction = 0;             // mean of the two materials
+  double rolling_friction = 0;     // mean of the two materials
 };
 
 PairConstants mix_materials(const Material& a, const Material& b);
@@ -35,7 +40,9 @@ struct MaterialTable {
   std::vector<Material> materials;
   std::vector<PairConstants> pairs; // row-major, materials.size()^2
   std::uint16_t add(const Material& m);
-  void build_pairs();
+  // The pair table of `model` (the linear law's stiffness at `characteristic_speed`).
+  void build_pairs(ContactModel model = ContactModel::hertz_mindlin,
+                   double characteristic_speed = 0);
   const PairConstants& pair(std::uint16_t a, std::uint16_t b) const {
     return pairs[std::size_t(a) * materials.size() + b];
   }

@@ -82,6 +82,10 @@ const std::array keys{
     typed("scene.gravity", KeyType::vec3, "m/s^2", "[0.0, 0.0, -9.81]", "Gravity vector."),
     integer("scene.seed", "1", 0, 9.007199254740992e15, "Seed of every random draw."),
     positive("dem.dt", "s", "5e-6", "DEM time step."),
+    choice("dem.contact_model", "\"hertz_mindlin\"", "hertz_mindlin|linear_spring_dashpot",
+           "Contact law: Hertz-Mindlin with EDEM-style damping (the paper's), or a linear "
+           "spring-dashpot whose stiffness reaches Hertz's peak overlap at the impact speed "
+           "of `elbow check` (docs/dem.md)."),
     typed("dem.pair_contacts", KeyType::boolean, "-", "true",
           "Compute particle-particle contacts (false: no broadphase is scheduled)."),
     restart_safe(typed("dem.allow_unstable", KeyType::boolean, "-", "false",

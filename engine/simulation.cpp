@@ -142,6 +142,14 @@ void Simulation::build_world(const Params& p) {
   for (std::uint64_t id : props.id)
     inlet.next_id = std::max(inlet.next_id, id + 1);
   set_impact_speed(p, max_speed);
+  if (p.text("dem.contact_model") == "linear_spring_dashpot") {
+    // Its stiffness is set at the expected impact speed (systems/linear_spring_dashpot.hpp).
+    if (!(info_.impact_speed > 0))
+      p.fail("dem.contact_model",
+             "linear_spring_dashpot needs an impact speed for its stiffness and none can be "
+             "inferred (no initial speed, inlet or gas): set check.impact_speed");
+    materials.build_pairs(ContactModel::linear_spring_dashpot, info_.impact_speed);
+  }
   info_.wall_contacts = walls.count() > 0;
   info_.inlet = inlet.enabled;
   info_.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || inlet.enabled);
@@ -205,6 +213,7 @@ void Simulation::build_world(const Params& p) {
     check.impact_speed = info_.impact_speed;
     check.impact_source = info_.impact_source;
     check.overlap_limit = settings.overlap_warning;
+    check.model = materials.pairs.front().model;
     timestep_ = check_timestep(check);
     if (timestep_.verdict == "unstable" && !p.boolean("dem.allow_unstable"))
       p.fail("dem.dt", fmt::format("{:g} s is unstable ({}); use dem.dt <= {:.3g} s, or set "

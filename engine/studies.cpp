@@ -30,9 +30,12 @@ Timescales timescales(const Params& p, double speed) {
   wall.poisson = p.real("material.wall.poisson");
   const double radius = p.real("particle[0].radius");
   const double mass = particle.density * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
-  const PairConstants pc = mix_materials(particle, wall);
-  const double k = hertz_stiffness(pc.effective_youngs, radius);
-  return {std::sqrt(mass / k), hertz_collision_time(mass, radius, pc.effective_youngs, speed), 0.0};
+  PairConstants pc = mix_materials(particle, wall);
+  if (p.text("dem.contact_model") == "linear_spring_dashpot")
+    pc.model = ContactModel::linear_spring_dashpot;
+  pc.characteristic_speed = speed; // the study's impact speed, as the engine's check.impact_speed
+  const LawScales law = law_scales(pc, mass, radius, speed);
+  return {std::sqrt(mass / law.stiffness), law.collision_time, 0.0};
 }
 
 double distance_to_nearest_wall(const Params& p) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/timestep_check.hpp"
 #include "systems/hertz_mindlin.hpp"
+#include "systems/linear_spring_dashpot.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -14,6 +15,16 @@ double hertz_max_overlap(double m_eff, double r_eff, double e_eff, double speed)
 
 double hertz_collision_time(double m_eff, double r_eff, double e_eff, double speed) {
   return 2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * speed), 0.2);
+}
+
+LawScales law_scales(const PairConstants& pc, double m_eff, double r_eff, double speed) {
+  if (pc.model == ContactModel::linear_spring_dashpot)
+    return {linear_law::normal_stiffness(pc, m_eff, r_eff),
+            linear_law::collision_time(pc, m_eff, r_eff),
+            linear_law::max_overlap(pc, m_eff, r_eff, speed)};
+  return {hertz_stiffness(pc.effective_youngs, r_eff),
+          speed > 0 ? hertz_collision_time(m_eff, r_eff, pc.effective_youngs, speed) : 0.0,
+          speed > 0 ? hertz_max_overlap(m_eff, r_eff, pc.effective_youngs, speed) : 0.0};
 }
 
 namespace {
@@ -30,6 +41,7 @@ std::string stiffer_advice(const TimestepCheckInput& in, double ratio) {
 
 TimestepReport check_timestep(const TimestepCheckInput& in) {
   TimestepReport r;
+  r.model = in.model;
   r.dt = in.dt;
   r.impact_speed = in.impact_speed;
   r.impact_source = in.impact_source;
@@ -41,18 +53,21 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
                (0.1631 * particle.poisson + 0.8766);
   // Each contact with its own m* and R*: a pair of equal particles has m* = m/2, R* = R/2.
   auto add = [&](const char* name, const Material& other, double r_eff, double m_eff) {
-    const PairConstants pc = mix_materials(particle, other);
+    PairConstants pc = mix_materials(particle, other);
+    pc.model = in.model;
+    pc.characteristic_speed = v;
     ContactTimescales c;
     c.pair = name;
     c.effective_mass = m_eff;
     c.effective_radius = r_eff;
-    c.stiffness = hertz_stiffness(pc.effective_youngs, r_eff);
+    const LawScales law = law_scales(pc, m_eff, r_eff, v);
+    c.stiffness = law.stiffness;
     c.sqrt_m_over_k = std::sqrt(m_eff / c.stiffness);
     c.fraction = in.dt / c.sqrt_m_over_k;
     if (v > 0) {
-      c.collision_time = hertz_collision_time(m_eff, r_eff, pc.effective_youngs, v);
+      c.collision_time = law.collision_time;
       c.steps_per_collision = c.collision_time / in.dt;
-      c.overlap_ratio = hertz_max_overlap(m_eff, r_eff, pc.effective_youngs, v) / radius;
+      c.overlap_ratio = law.max_overlap / radius;
     }
     r.contacts.push_back(c);
   };
@@ -186,14 +201,20 @@ std::string TimestepReport::text() const {
   std::string out;
   for (const auto& c : contacts) {
     out += fmt::format("{}:\n", c.pair);
-    out += fmt::format("  k_n = (4/3) E* sqrt(R*)          {:.6g} N/m^1.5\n", c.stiffness);
+    if (model == ContactModel::linear_spring_dashpot)
+      out += fmt::format("  k_n (linear, at the impact speed) {:.6g} N/m\n", c.stiffness);
+    else
+      out += fmt::format("  k_n = (4/3) E* sqrt(R*)          {:.6g} N/m^1.5\n", c.stiffness);
     out += fmt::format("  m*                               {:.6g} kg\n", c.effective_mass);
     out += fmt::format("  sqrt(m*/k_n)                     {:.6g} s  (C = {:.4g})\n",
                        c.sqrt_m_over_k, c.fraction);
     if (c.collision_time > 0) {
-      out += fmt::format("  Hertz collision time             {:.6g} s  ({:.4g} steps)\n",
+      const bool linear = model == ContactModel::linear_spring_dashpot;
+      out += fmt::format("  {:<32} {:.6g} s  ({:.4g} steps)\n",
+                         linear ? "collision time (damped, exact)" : "Hertz collision time",
                          c.collision_time, c.steps_per_collision);
-      out += fmt::format("  elastic Hertz max overlap        {:.4g} % of the diameter\n",
+      out += fmt::format("  {:<32} {:.4g} % of the diameter\n",
+                         linear ? "max overlap (damped, exact)" : "elastic Hertz max overlap",
                          overlap_percent_of_diameter(c.overlap_ratio));
     }
   }

@@ -52,9 +52,11 @@ struct TimestepCheckInput {
   double impact_speed = 0;          // largest expected impact speed, m/s (0: unknown)
   std::string impact_source;        // where that speed comes from (printed)
   double overlap_limit = 0.2;       // dem.overlap_warning
+  ContactModel model = ContactModel::hertz_mindlin; // dem.contact_model
 };
 
 struct TimestepReport {
+  ContactModel model = ContactModel::hertz_mindlin; // whose scales these are
   double dt = 0, impact_speed = 0;
   std::string impact_source;
   double rayleigh = 0; // pi R sqrt(rho/G) / (0.1631 nu + 0.8766)
@@ -95,5 +97,14 @@ GasCflReport check_gas_cfl(double inlet_velocity, double dt, double cell_size, d
 // Hertz elastic impact (e = 1) closed forms.
 double hertz_max_overlap(double m_eff, double r_eff, double e_eff, double speed);
 double hertz_collision_time(double m_eff, double r_eff, double e_eff, double speed);
+
+// The law's time scales at one contact (pc.model; the linear law's stiffness speed is
+// pc.characteristic_speed): the stiffness k_n of the rule dt = C sqrt(m*/k_n), the contact
+// time and the peak overlap at approach speed v (elastic for Hertz, damped for the linear
+// law, where both are exact).
+struct LawScales {
+  double stiffness, collision_time, max_overlap;
+};
+LawScales law_scales(const PairConstants& pc, double m_eff, double r_eff, double speed);
 
 } // namespace elbow

@@ -4,6 +4,7 @@
 #pragma once
 #include "components/materials.hpp"
 #include "components/vec3.hpp"
+#include "systems/linear_spring_dashpot.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -33,21 +34,40 @@ struct ContactForce {
 // Advances the tangential displacement `delta_t` (rotated into the current tangent
 // plane, then incremented by v_t dt) and returns the contact force on i.
 // The normal force is not clamped at zero, so the damping gives the target e exactly.
-inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeometry& g,
-                                        Vec3& delta_t, double dt) {
-  const Vec3& n = g.normal;
+// The law's normal spring force and the coefficients of its dashpots and tangential spring
+// at one contact: f_n = spring_n + damp_n v_n, f_t = -stiff_t delta_t + damp_t v_t.
+struct ContactCoefficients {
+  double spring_n, damp_n, stiff_t, damp_t;
+};
+inline ContactCoefficients contact_coefficients(const PairConstants& c, const ContactGeometry& g) {
+  if (c.model == ContactModel::linear_spring_dashpot) { // systems/linear_spring_dashpot.hpp
+    const double k_n = linear_law::normal_stiffness(c, g.effective_mass, g.effective_radius);
+    const double k_t = linear_law::tangential_ratio(c) * k_n;
+    return {k_n * g.overlap, 2.0 * c.beta * std::sqrt(k_n * g.effective_mass), k_t,
+            2.0 * c.beta * std::sqrt(k_t * g.effective_mass)};
+  }
   const double sqrt_rd = std::sqrt(g.effective_radius * g.overlap);
   const double normal_stiffness = 2.0 * c.effective_youngs * sqrt_rd;    // S_n
   const double tangential_stiffness = 8.0 * c.effective_shear * sqrt_rd; // S_t
+  // Normal: (4/3) E* sqrt(R*) delta^1.5 plus damping 2 sqrt(5/6) beta sqrt(S_n m*) v_n
+  // (beta <= 0, so the damping opposes the normal relative velocity); tangential likewise.
+  return {4.0 / 3.0 * c.effective_youngs * sqrt_rd * g.overlap,
+          damping_factor * c.beta * std::sqrt(normal_stiffness * g.effective_mass),
+          tangential_stiffness,
+          damping_factor * c.beta * std::sqrt(tangential_stiffness * g.effective_mass)};
+}
+
+inline ContactForce contact_force(const PairConstants& c, const ContactGeometry& g, Vec3& delta_t,
+                                  double dt) {
+  const Vec3& n = g.normal;
+  const ContactCoefficients k = contact_coefficients(c, g);
+  const double tangential_stiffness = k.stiff_t;
 
   const double vn = g.relative_velocity.dot(n);
   const Vec3 vt = g.relative_velocity - vn * n;
 
-  // Normal: (4/3) E* sqrt(R*) delta^1.5 plus damping 2 sqrt(5/6) beta sqrt(S_n m*) v_n
-  // (beta <= 0, so the damping opposes the normal relative velocity).
-  const double spring_n = 4.0 / 3.0 * c.effective_youngs * sqrt_rd * g.overlap;
-  const double damp_n =
-      damping_factor * c.beta * std::sqrt(normal_stiffness * g.effective_mass) * vn;
+  const double spring_n = k.spring_n;
+  const double damp_n = k.damp_n * vn;
   const double fn = spring_n + damp_n;
 
   // Tangential history: keep it in the tangent plane (preserving its length), then add v_t dt.
@@ -57,8 +77,7 @@ inline ContactForce hertz_mindlin_force(const PairConstants& c, const ContactGeo
   if (projected > 0.0) delta_t *= stored / projected;
   delta_t += vt * dt;
 
-  Vec3 ft = -tangential_stiffness * delta_t +
-            damping_factor * c.beta * std::sqrt(tangential_stiffness * g.effective_mass) * vt;
+  Vec3 ft = -tangential_stiffness * delta_t + k.damp_t * vt;
   // Coulomb cap on the compressive part only: the damped contact ends in tension, which
   // presses nothing together and so carries no friction (docs/dem.md, contact law).
   const double cap = c.friction * std::max(fn, 0.0);

@@ -53,7 +53,7 @@ void pair_contact(const ParticleState& state, const ParticleProperties& props,
         std::size_t stop = run + 1;
         while (stop < lanes && constants(stop) == pc)
           ++stop;
-        hertz_mindlin_block(*pc, dt, run, stop, b);
+        contact_block(*pc, dt, run, stop, b);
         run = stop;
       }
       for (std::size_t k = 0; k < lanes; ++k) {

@@ -2,7 +2,7 @@
 // Hertz-Mindlin particle-particle contacts for a block of neighbour-list entries at once
 // (Du et al. 2015, Table 1), written branch-free over plain arrays so the compiler
 // vectorises it. Entry k is the contact of particle i (the row's owner) with j; it gives
-// the force and torque on i. The same law as hertz_mindlin_force + rolling_resistance /
+// the force and torque on i. The same law as contact_force + rolling_resistance /
 // rolling_torque (a test keeps the two in agreement), with fewer square roots and
 // divisions. Swapping i and j negates every intermediate exactly (the sums are grouped
 // symmetrically), so the two entries of a pair are bitwise mirror images: F_ji = -F_ij.
@@ -33,13 +33,17 @@ struct PairBlock {
   double tix[pair_block], tiy[pair_block], tiz[pair_block];
 };
 
-// Lanes [begin, end) of a block, all of one material pair.
-inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t begin,
-                                std::size_t end, PairBlock& b) {
+// Lanes [begin, end) of a block, all of one material pair, for one law (docs/dem.md): the
+// law decides only the normal spring force and the tangential spring and both dashpots.
+template <ContactModel Model>
+inline void contact_block_of(const PairConstants& c, double dt, std::size_t begin, std::size_t end,
+                             PairBlock& b) {
+  constexpr bool linear = Model == ContactModel::linear_spring_dashpot;
   const double youngs = c.effective_youngs, shear = c.effective_shear;
-  const double damping = damping_factor * c.beta;
-  // sqrt(S_t m*) = sqrt(4 G*/E*) sqrt(S_n m*)
+  const double damping = linear ? 2.0 * c.beta : damping_factor * c.beta;
+  // sqrt(S_t m*) = sqrt(4 G*/E*) sqrt(S_n m*), and k_t = (4 G*/E*) k_n
   const double shear_ratio = youngs > 0.0 ? std::sqrt(4.0 * shear / youngs) : 0.0;
+  const double stiffness_ratio = linear_law::tangential_ratio(c);
   const double mu = c.friction, mu_r = c.rolling_friction;
 #pragma GCC ivdep
   for (std::size_t k = begin; k < end; ++k) {
@@ -63,13 +67,22 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
                  rz = b.vz[k] + (la * caz - lb * cbz);
     const double r_eff = b.ra[k] * b.rb[k] / reach;
     const double m_eff = b.ma[k] * b.mb[k] / (b.ma[k] + b.mb[k]);
-    const double sqrt_rd = std::sqrt(r_eff * ov);
-    const double sn = 2.0 * youngs * sqrt_rd, st = 8.0 * shear * sqrt_rd; // S_n, S_t
+    double sn, st, spring_n; // Hertz: S_n, S_t; linear: k_n, k_t
+    if constexpr (linear) {
+      sn = linear_law::normal_stiffness(c, m_eff, r_eff);
+      st = stiffness_ratio * sn;
+      spring_n = sn * ov;
+    } else {
+      const double sqrt_rd = std::sqrt(r_eff * ov);
+      sn = 2.0 * youngs * sqrt_rd, st = 8.0 * shear * sqrt_rd;
+      spring_n = 4.0 / 3.0 * youngs * sqrt_rd * ov;
+    }
     const double vn = rx * nx + ry * ny + rz * nz;
     const double vtx = rx - vn * nx, vty = ry - vn * ny, vtz = rz - vn * nz;
-    // Normal: (4/3) E* sqrt(R*) ov^1.5 + 2 sqrt(5/6) beta sqrt(S_n m*) v_n (not clamped).
+    // Normal: (4/3) E* sqrt(R*) ov^1.5 + 2 sqrt(5/6) beta sqrt(S_n m*) v_n (not clamped);
+    // linear: k_n ov + 2 beta sqrt(k_n m*) v_n.
     const double damp_n = damping * std::sqrt(sn * m_eff);
-    const double f_n = touching ? 4.0 / 3.0 * youngs * sqrt_rd * ov + damp_n * vn : 0.0;
+    const double f_n = touching ? spring_n + damp_n * vn : 0.0;
     // Tangential history: rotate into the tangent plane keeping its length, add v_t dt.
     const double stored_sq = b.tx[k] * b.tx[k] + b.ty[k] * b.ty[k] + b.tz[k] * b.tz[k];
     const double along = b.tx[k] * nx + b.ty[k] * ny + b.tz[k] * nz;
@@ -79,7 +92,8 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     px = px * keep + vtx * dt;
     py = py * keep + vty * dt;
     pz = pz * keep + vtz * dt;
-    const double damp_t = damping * shear_ratio * std::sqrt(sn * m_eff);
+    const double damp_t =
+        linear ? damping * std::sqrt(st * m_eff) : damping * shear_ratio * std::sqrt(sn * m_eff);
     double ftx = -st * px + damp_t * vtx, fty = -st * py + damp_t * vty,
            ftz = -st * pz + damp_t * vtz;
     // Coulomb: scale to mu max(F_n, 0) (a tensile contact carries no friction) and reset
@@ -115,6 +129,15 @@ inline void hertz_mindlin_block(const PairConstants& c, double dt, std::size_t b
     b.ty[k] = touching ? py : 0.0;
     b.tz[k] = touching ? pz : 0.0;
   }
+}
+
+// The block for the pair's law.
+inline void contact_block(const PairConstants& c, double dt, std::size_t begin, std::size_t end,
+                          PairBlock& b) {
+  if (c.model == ContactModel::linear_spring_dashpot)
+    contact_block_of<ContactModel::linear_spring_dashpot>(c, dt, begin, end, b);
+  else
+    contact_block_of<ContactModel::hertz_mindlin>(c, dt, begin, end, b);
 }
 
 } // namespace elbow

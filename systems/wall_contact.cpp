@@ -64,7 +64,7 @@ void resolve_particle(const WallContext& c, std::size_t i, bool pipe_skipped) {
     const Vec3 lever = -(radius - overlap) * normal;
     const PairConstants& pc = c.materials.pair(props.material[i], material);
     const ContactGeometry g{overlap, normal, velocity + omega.cross(lever), radius, props.mass[i]};
-    const ContactForce f = hertz_mindlin_force(pc, g, delta_t, c.dt);
+    const ContactForce f = contact_force(pc, g, delta_t, c.dt);
     force += f.force;
     const double k = rolling_resistance(pc.rolling_friction, f.normal_force, spin,
                                         c.dt * radius / props.inertia[i]);

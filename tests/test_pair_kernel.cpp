@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The vectorised pair kernel (systems/pair_kernel.hpp) against the scalar Hertz-Mindlin
-// kernel the wall contacts use (hertz_mindlin_force + rolling friction), on random contacts
+// kernel the wall contacts use (contact_force + rolling friction), on random contacts
 // that stick, slide and spin; and its exact antisymmetry (the (j, i) entry is the negated
 // (i, j) one, bit for bit), on which the full neighbour list relies.
 #include "components/materials.hpp"
@@ -40,7 +40,7 @@ Reference scalar_contact(const PairConstants& c, const PairBlock& b, std::size_t
   const double r_eff = b.ra[k] * b.rb[k] / (b.ra[k] + b.rb[k]);
   const double m_eff = b.ma[k] * b.mb[k] / (b.ma[k] + b.mb[k]);
   Vec3 delta_t(b.tx[k], b.ty[k], b.tz[k]);
-  const ContactForce f = hertz_mindlin_force(c, {overlap, n, v_rel, r_eff, m_eff}, delta_t, dt);
+  const ContactForce f = contact_force(c, {overlap, n, v_rel, r_eff, m_eff}, delta_t, dt);
   const Vec3 w_rel = wi - wj;
   const double roll = rolling_resistance(c.rolling_friction, f.normal_force, w_rel.norm(),
                                          dt * (b.ra[k] / b.ia[k] + b.rb[k] / b.ib[k]));
@@ -77,44 +77,51 @@ double relative(const Vec3& a, const Vec3& b) {
 
 } // namespace
 
-TEST_CASE("pair kernel: the same contact law as the scalar Hertz-Mindlin kernel") {
+TEST_CASE("pair kernel: the same contact law as the scalar kernel, for each law") {
   // Both evaluate the same formulas in a different order (fewer roots and divisions in the
   // block form), so they agree to rounding: 1e-10 relative leaves room for the few
   // cancellations (e.g. rotating a history that is almost normal) and would catch any
-  // wrong term, which changes forces at the 1e-3 level or more.
-  const PairConstants c = paper_pair();
-  const double dt = 5e-6;
-  std::mt19937_64 rng(7);
-  std::size_t sliding = 0, spinning = 0, tensile = 0;
-  for (int trial = 0; trial < 50; ++trial) {
-    PairBlock b;
-    random_block(rng, b);
-    PairBlock in = b;
-    hertz_mindlin_block(c, dt, 0, pair_block, b);
-    for (std::size_t k = 0; k < pair_block; ++k) {
-      if (k >= 48) { // apart: no force, history cleared
-        CHECK(b.overlap[k] == -1.0);
-        CHECK(Vec3(b.fx[k], b.fy[k], b.fz[k]) == Vec3::Zero());
-        CHECK(Vec3(b.tx[k], b.ty[k], b.tz[k]) == Vec3::Zero());
-        continue;
+  // wrong term, which changes forces at the 1e-3 level or more. Hertz-Mindlin and the
+  // linear spring-dashpot (its stiffness at 5 m/s).
+  for (const ContactModel model :
+       {ContactModel::hertz_mindlin, ContactModel::linear_spring_dashpot}) {
+    CAPTURE(int(model));
+    PairConstants c = paper_pair();
+    c.model = model;
+    c.characteristic_speed = 5.0;
+    const double dt = 5e-6;
+    std::mt19937_64 rng(7);
+    std::size_t sliding = 0, spinning = 0, tensile = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+      PairBlock b;
+      random_block(rng, b);
+      PairBlock in = b;
+      contact_block(c, dt, 0, pair_block, b);
+      for (std::size_t k = 0; k < pair_block; ++k) {
+        if (k >= 48) { // apart: no force, history cleared
+          CHECK(b.overlap[k] == -1.0);
+          CHECK(Vec3(b.fx[k], b.fy[k], b.fz[k]) == Vec3::Zero());
+          CHECK(Vec3(b.tx[k], b.ty[k], b.tz[k]) == Vec3::Zero());
+          continue;
+        }
+        const Reference ref = scalar_contact(c, in, k, dt);
+        CHECK(b.overlap[k] == doctest::Approx(ref.overlap).epsilon(1e-12));
+        CHECK(b.fn[k] == doctest::Approx(ref.normal_force).epsilon(1e-10));
+        CHECK(relative(Vec3(b.fx[k], b.fy[k], b.fz[k]), ref.force) < 1e-10);
+        CHECK(relative(Vec3(b.tix[k], b.tiy[k], b.tiz[k]), ref.torque_i) < 1e-10);
+        CHECK(relative(Vec3(b.tx[k], b.ty[k], b.tz[k]), ref.delta_t) < 1e-10);
+        const Vec3 ft = Vec3(b.fx[k], b.fy[k], b.fz[k]) -
+                        b.fn[k] * Vec3(in.dx[k], in.dy[k], in.dz[k]).normalized();
+        sliding += b.fn[k] > 0.0 && ft.norm() >= c.friction * b.fn[k] * (1 - 1e-9);
+        tensile += b.fn[k] < 0.0; // no friction at all: the cap is mu max(F_n, 0)
+        spinning +=
+            Vec3(in.wax[k] - in.wbx[k], in.way[k] - in.wby[k], in.waz[k] - in.wbz[k]).norm() > 0;
       }
-      const Reference ref = scalar_contact(c, in, k, dt);
-      CHECK(b.overlap[k] == doctest::Approx(ref.overlap).epsilon(1e-12));
-      CHECK(b.fn[k] == doctest::Approx(ref.normal_force).epsilon(1e-10));
-      CHECK(relative(Vec3(b.fx[k], b.fy[k], b.fz[k]), ref.force) < 1e-10);
-      CHECK(relative(Vec3(b.tix[k], b.tiy[k], b.tiz[k]), ref.torque_i) < 1e-10);
-      CHECK(relative(Vec3(b.tx[k], b.ty[k], b.tz[k]), ref.delta_t) < 1e-10);
-      const Vec3 ft = Vec3(b.fx[k], b.fy[k], b.fz[k]) -
-                      b.fn[k] * Vec3(in.dx[k], in.dy[k], in.dz[k]).normalized();
-      sliding += b.fn[k] > 0.0 && ft.norm() >= c.friction * b.fn[k] * (1 - 1e-9);
-      tensile += b.fn[k] < 0.0; // no friction at all: the cap is mu max(F_n, 0)
-      spinning +=
-          Vec3(in.wax[k] - in.wbx[k], in.way[k] - in.wby[k], in.waz[k] - in.wbz[k]).norm() > 0;
     }
+    CHECK(sliding > 100);  // the Coulomb branch was exercised
+    CHECK(spinning > 100); // and rolling friction (relative spin)
+    CHECK(tensile > 100);  // and contacts in tension (separating faster than the spring pushes)
   }
-  CHECK(sliding > 100);  // the Coulomb branch was exercised
-  CHECK(spinning > 100); // and rolling friction (relative spin)
-  CHECK(tensile > 100);  // and contacts in tension (separating faster than the spring pushes)
 }
 
 TEST_CASE("pair kernel: the (j, i) entry is the exact mirror of the (i, j) entry") {
@@ -135,8 +142,8 @@ TEST_CASE("pair kernel: the (j, i) entry is the exact mirror of the (i, j) entry
       std::swap(ji.waz[k], ji.wbz[k]);
       ji.tx[k] = -ij.tx[k], ji.ty[k] = -ij.ty[k], ji.tz[k] = -ij.tz[k];
     }
-    hertz_mindlin_block(c, 5e-6, 0, pair_block, ij);
-    hertz_mindlin_block(c, 5e-6, 0, pair_block, ji);
+    contact_block(c, 5e-6, 0, pair_block, ij);
+    contact_block(c, 5e-6, 0, pair_block, ji);
     std::size_t mismatches = 0;
     for (std::size_t k = 0; k < pair_block; ++k) {
       mismatches += ji.overlap[k] != ij.overlap[k] || ji.fn[k] != ij.fn[k];
