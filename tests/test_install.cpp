@@ -24,8 +24,11 @@ TEST_CASE("the installed binary runs a study and a scene from an empty folder, p
   CHECK(fs::exists(prefix + "/share/elbow/scripts/plot_probes.py"));
   CHECK(fs::exists(prefix + "/share/elbow/scripts/plot_study.py"));
   // No path into the source folder is compiled in: moving or deleting the clone cannot
-  // break the install.
+  // break the install. (Checked on the Release build: with assertions on, as in the
+  // sanitizer build, their messages carry the source file names, which nothing opens.)
+#ifdef NDEBUG
   CHECK(test::read_file(elbow).find(ELBOW_SOURCE_DIR) == std::string::npos);
+#endif
 
   const std::string empty = test::temp_dir("install_cwd");
   const auto study = test::run_shell(fmt::format(
