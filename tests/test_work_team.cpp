@@ -58,18 +58,28 @@ TEST_CASE("work team: with a helper, every slot once, the helper's chunks from t
   for (int loop = 0; loop < 200; ++loop) {
     std::vector<std::atomic<int>> visits(1000);
     std::vector<std::atomic<int>> by_helper(16); // per chunk of 64
+    std::atomic<int> helped{0};
     auto body = [&](std::size_t b, std::size_t e) {
-      if (std::this_thread::get_id() != owner) by_helper[b / 64].fetch_add(1);
+      if (std::this_thread::get_id() != owner) {
+        by_helper[b / 64].fetch_add(1);
+        helped.fetch_add(1);
+      }
       for (std::size_t i = b; i < e; ++i)
         visits[i].fetch_add(1);
-      if (loop == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      // In the first loop the owner holds its first chunk until the helper has taken one
+      // (or 10 s have passed): the helper surely runs some chunks, however loaded the
+      // machine.
+      const auto t0 = std::chrono::steady_clock::now();
+      while (loop == 0 && b == 0 && helped.load() == 0 &&
+             std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
+        std::this_thread::yield();
     };
     REQUIRE(team.try_run(visits.size(), 64, body));
     for (const auto& v : visits)
       REQUIRE(v.load() == 1);
     if (loop == 0) {
-      // A slow first loop: the helper surely took some chunks, and they are the last ones
-      // (it claims from the back, the owner from the front, and they meet in between).
+      // The helper took some chunks, and they are the last ones (it claims from the back,
+      // the owner from the front, and they meet in between).
       std::size_t first_helped = 16;
       for (std::size_t c = 0; c < 16; ++c)
         if (by_helper[c].load() && first_helped == 16) first_helped = c;
