@@ -20,6 +20,11 @@ struct Material {
 
 // The contact law of a scene (`dem.contact_model`, docs/dem.md).
 enum class ContactModel : std::uint8_t { hertz_mindlin, linear_spring_dashpot };
+// The law of a `dem.contact_model` value (the key table allows only these two).
+inline ContactModel contact_model_named(const std::string& name) {
+  return name == "linear_spring_dashpot" ? ContactModel::linear_spring_dashpot
+                                         : ContactModel::hertz_mindlin;
+}
 
 // Constants of one material pair (i, j), precomputed once (Table 1 footnote).
 struct PairConstants {

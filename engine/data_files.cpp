@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/data_files.hpp"
 #include <filesystem>
+#include <fmt/format.h>
 #include <system_error>
 
 namespace elbow {
@@ -17,6 +18,15 @@ std::string data_file(const std::string& relative) {
   throw std::runtime_error("cannot find " + relative + " in " + candidates[0].string() + " or " +
                            candidates[1].string() +
                            " (build with scripts/build.sh, or install with cmake --install)");
+}
+
+std::optional<std::string> data_file_or_note(const std::string& relative, const std::string& what) {
+  try {
+    return data_file(relative);
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "note: {} not written ({})\n", what, e.what());
+    return std::nullopt;
+  }
 }
 
 } // namespace elbow

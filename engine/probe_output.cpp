@@ -128,14 +128,9 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
 }
 
 bool plot_probes(const std::string& dir, const std::string& title) {
-  std::string script;
-  try {
-    script = data_file("scripts/plot_probes.py");
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "note: probe plots not written ({})\n", e.what());
-    return false;
-  }
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script, dir, title);
+  const auto script = data_file_or_note("scripts/plot_probes.py", "probe plots");
+  if (!script) return false;
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", *script, dir, title);
   // The script's own messages go into the one note line (a full disk would otherwise print
   // one line per plot before the run's error).
   std::FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");

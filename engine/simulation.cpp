@@ -142,13 +142,14 @@ void Simulation::build_world(const Params& p) {
   for (std::uint64_t id : props.id)
     inlet.next_id = std::max(inlet.next_id, id + 1);
   set_impact_speed(p, max_speed);
-  if (p.text("dem.contact_model") == "linear_spring_dashpot") {
+  if (const ContactModel law = contact_model_named(p.text("dem.contact_model"));
+      law != ContactModel::hertz_mindlin) {
     // Its stiffness is set at the expected impact speed (systems/linear_spring_dashpot.hpp).
     if (!(info_.impact_speed > 0))
       p.fail("dem.contact_model",
              "linear_spring_dashpot needs an impact speed for its stiffness and none can be "
              "inferred (no initial speed, inlet or gas): set check.impact_speed");
-    materials.build_pairs(ContactModel::linear_spring_dashpot, info_.impact_speed);
+    materials.build_pairs(law, info_.impact_speed);
   }
   info_.wall_contacts = walls.count() > 0;
   info_.inlet = inlet.enabled;

@@ -31,8 +31,7 @@ Timescales timescales(const Params& p, double speed) {
   const double radius = p.real("particle[0].radius");
   const double mass = particle.density * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
   PairConstants pc = mix_materials(particle, wall);
-  if (p.text("dem.contact_model") == "linear_spring_dashpot")
-    pc.model = ContactModel::linear_spring_dashpot;
+  pc.model = contact_model_named(p.text("dem.contact_model"));
   pc.characteristic_speed = speed; // the study's impact speed, as the engine's check.impact_speed
   const LawScales law = law_scales(pc, mass, radius, speed);
   return {std::sqrt(mass / law.stiffness), law.collision_time, 0.0};
@@ -55,14 +54,10 @@ std::string g_str(double v) {
 } // namespace
 
 bool plot_study(const std::string& kind, const std::string& csv, const std::string& png) {
-  std::string script;
-  try {
-    script = data_file("scripts/plot_study.py");
-  } catch (const std::runtime_error& e) {
-    fmt::print(stderr, "note: plot not written ({})\n", e.what());
-    return false;
-  }
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' {} '{}' '{}'", script, kind, csv, png);
+  const auto script = data_file_or_note("scripts/plot_study.py", "plot");
+  if (!script) return false;
+  const std::string cmd =
+      fmt::format("/usr/bin/python3 '{}' {} '{}' '{}'", *script, kind, csv, png);
   if (std::system(cmd.c_str()) != 0) {
     fmt::print(stderr, "note: plot not written ({} failed; is python3-matplotlib installed?)\n",
                cmd);

@@ -61,14 +61,10 @@ inline ContactForce contact_force(const PairConstants& c, const ContactGeometry&
                                   double dt) {
   const Vec3& n = g.normal;
   const ContactCoefficients k = contact_coefficients(c, g);
-  const double tangential_stiffness = k.stiff_t;
 
   const double vn = g.relative_velocity.dot(n);
   const Vec3 vt = g.relative_velocity - vn * n;
-
-  const double spring_n = k.spring_n;
-  const double damp_n = k.damp_n * vn;
-  const double fn = spring_n + damp_n;
+  const double fn = k.spring_n + k.damp_n * vn;
 
   // Tangential history: keep it in the tangent plane (preserving its length), then add v_t dt.
   const double stored = delta_t.norm();
@@ -77,7 +73,7 @@ inline ContactForce contact_force(const PairConstants& c, const ContactGeometry&
   if (projected > 0.0) delta_t *= stored / projected;
   delta_t += vt * dt;
 
-  Vec3 ft = -tangential_stiffness * delta_t + k.damp_t * vt;
+  Vec3 ft = -k.stiff_t * delta_t + k.damp_t * vt;
   // Coulomb cap on the compressive part only: the damped contact ends in tension, which
   // presses nothing together and so carries no friction (docs/dem.md, contact law).
   const double cap = c.friction * std::max(fn, 0.0);
@@ -85,7 +81,7 @@ inline ContactForce contact_force(const PairConstants& c, const ContactGeometry&
   if (ft_norm > cap) {
     // Coulomb: scale to the cap and reset delta_t so the spring alone gives it.
     ft *= ft_norm > 0.0 ? cap / ft_norm : 0.0;
-    delta_t = tangential_stiffness > 0.0 ? Vec3(-ft / tangential_stiffness) : Vec3::Zero();
+    delta_t = k.stiff_t > 0.0 ? Vec3(-ft / k.stiff_t) : Vec3::Zero();
   }
   return {fn * n + ft, ft, fn};
 }

@@ -37,27 +37,23 @@ void for_each_range(const ParallelPolicy& policy, std::size_t n, Body&& body,
   }
   const std::size_t grain = std::max<std::size_t>(1, policy.grain / particles_per_item);
   policy.parallel_loops.fetch_add(1, std::memory_order_relaxed);
-  const std::thread::id caller = std::this_thread::get_id();
   if (policy.team && cost == LoopCost::streaming) {
     body(std::size_t(0), n);
     return;
   }
+  const std::thread::id caller = std::this_thread::get_id();
+  auto counted = [&](std::size_t begin, std::size_t end) {
+    if (std::this_thread::get_id() != caller)
+      policy.helper_chunks.fetch_add(1, std::memory_order_relaxed);
+    body(begin, end);
+  };
   if (policy.team) { // the spinning team, alone while no helper serves
-    auto counted = [&](std::size_t begin, std::size_t end) {
-      if (std::this_thread::get_id() != caller)
-        policy.helper_chunks.fetch_add(1, std::memory_order_relaxed);
-      body(begin, end);
-    };
     if (!policy.team->try_run(n, grain, counted)) body(std::size_t(0), n); // team busy: alone
     return;
   }
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, grain),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        if (std::this_thread::get_id() != caller)
-          policy.helper_chunks.fetch_add(1, std::memory_order_relaxed);
-        body(r.begin(), r.end());
-      },
+      [&](const tbb::blocked_range<std::size_t>& r) { counted(r.begin(), r.end()); },
       tbb::static_partitioner());
 }
 
@@ -93,7 +89,10 @@ void for_each_particle_range(std::size_t n, std::size_t serial_below, std::size_
 }
 
 // Grain of a parallel_reduce over particles (one range below `serial_below`).
-inline std::size_t reduce_grain(const ParallelPolicy& policy, std::size_t n);
+inline std::size_t reduce_grain(const ParallelPolicy& policy, std::size_t n) {
+  return n < policy.serial_below ? std::max<std::size_t>(1, policy.serial_below)
+                                 : std::max<std::size_t>(1, policy.grain);
+}
 
 // A reduction over particle slots: body(begin, end, acc) folds a range into acc, join(a, b)
 // combines two results (in oneTBB's tree order: `join` must not depend on the order, as for
@@ -108,11 +107,6 @@ T reduce_range(const ParallelPolicy& policy, std::size_t n, const T& identity, B
         return body(r.begin(), r.end(), std::move(acc));
       },
       join);
-}
-
-inline std::size_t reduce_grain(const ParallelPolicy& policy, std::size_t n) {
-  return n < policy.serial_below ? std::max<std::size_t>(1, policy.serial_below)
-                                 : std::max<std::size_t>(1, policy.grain);
 }
 
 } // namespace elbow
