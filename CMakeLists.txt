@@ -42,15 +42,43 @@ if(ELBOW_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB_RECURSE ELBOW_CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/engine/*.cpp ${CMAKE_SOURCE_DIR}/systems/*.cpp
-  ${CMAKE_SOURCE_DIR}/components/*.cpp)
-list(FILTER ELBOW_CORE_SOURCES EXCLUDE REGEX ".*/engine/main\\.cpp$")
+# One static library per layer (docs/design.md, "Layers"), each linking only the one below:
+#   components <- systems <- engine/core <- engine/io <- engine/scene <- engine/run <- engine/app
+# A call from a lower layer into a higher one does not link (static libraries resolve in
+# link order), and cmake/check_layers.cmake, a build step, fails the build on an include
+# of a higher layer.
+file(GLOB_RECURSE ELBOW_ALL_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/components/*.[hc]pp ${CMAKE_SOURCE_DIR}/systems/*.[hc]pp
+  ${CMAKE_SOURCE_DIR}/engine/*.[hc]pp)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/layer_check.stamp
+                   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                           -DSTAMP=${CMAKE_BINARY_DIR}/layer_check.stamp
+                           -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake
+                   DEPENDS ${ELBOW_ALL_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake
+                   COMMENT "Checking the layer rule (no include of a higher layer)")
+add_custom_target(elbow_layer_check DEPENDS ${CMAKE_BINARY_DIR}/layer_check.stamp)
 
-add_library(elbow_core STATIC ${ELBOW_CORE_SOURCES})
-target_include_directories(elbow_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(elbow_core PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
-  tomlplusplus::tomlplusplus CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+set(ELBOW_LAYERS components systems engine/core engine/io engine/scene engine/run engine/app)
+set(ELBOW_BELOW "")
+foreach(layer ${ELBOW_LAYERS})
+  string(REPLACE "/" "_" name ${layer})
+  string(REPLACE "engine_" "" name ${name})
+  set(target elbow_${name})
+  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${layer}/*.cpp)
+  list(FILTER layer_sources EXCLUDE REGEX ".*/engine/app/main\\.cpp$")
+  add_library(${target} STATIC ${layer_sources})
+  target_include_directories(${target} PUBLIC ${CMAKE_SOURCE_DIR})
+  add_dependencies(${target} elbow_layer_check)
+  if(ELBOW_BELOW)
+    target_link_libraries(${target} PUBLIC ${ELBOW_BELOW})
+  else()
+    target_link_libraries(${target} PUBLIC Eigen3::Eigen TBB::tbb HDF5::HDF5
+      tomlplusplus::tomlplusplus CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  endif()
+  set(ELBOW_BELOW ${target})
+endforeach()
+# The top layer: what the executable, the tests and the benchmarks link.
+add_library(elbow_engine ALIAS elbow_app)
 
 # `elbow --version`: the git revision, taken when CMake configures ("unknown" outside git).
 execute_process(COMMAND git describe --always --dirty --abbrev=10
@@ -61,11 +89,11 @@ if(NOT ELBOW_GIT_RESULT EQUAL 0 OR ELBOW_GIT_REVISION STREQUAL "")
 endif()
 set(ELBOW_VERSION_DEFINITIONS ELBOW_VERSION="${PROJECT_VERSION}" ELBOW_GIT_REVISION="${ELBOW_GIT_REVISION}")
 
-add_executable(elbow engine/main.cpp)
-target_link_libraries(elbow PRIVATE elbow_core)
+add_executable(elbow engine/app/main.cpp)
+target_link_libraries(elbow PRIVATE elbow_engine)
 target_compile_definitions(elbow PRIVATE ${ELBOW_VERSION_DEFINITIONS})
 
-# The files the binary runs with (engine/data_files.hpp): staged beside it in the build
+# The files the binary runs with (engine/io/data_files.hpp): staged beside it in the build
 # folder as share/elbow, installed as PREFIX/share/elbow. The binary never reads the source
 # folder, so a build or an install can be moved.
 file(GLOB ELBOW_DATA_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/*.toml)
@@ -89,14 +117,14 @@ file(GLOB ELBOW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${ELBOW_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE elbow_core)
+  target_link_libraries(${name} PRIVATE elbow_engine)
   target_compile_definitions(${name} PRIVATE ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 
 enable_testing()
 file(GLOB ELBOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(elbow_tests ${ELBOW_TEST_SOURCES})
-target_link_libraries(elbow_tests PRIVATE elbow_core doctest::doctest)
+target_link_libraries(elbow_tests PRIVATE elbow_engine doctest::doctest)
 target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>"
                            ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${ELBOW_VERSION_DEFINITIONS})
 add_dependencies(elbow_tests elbow)

@@ -16,8 +16,8 @@
 // (spacing X = 1.999 R, jitter J = 0.0004 R: every axis neighbour and the side walls
 // overlap by ~1e-3 R, about what the weight of the column gives), stored in the engine's
 // Z-order (what a long run has), S0 steps settle untimed, then S steps are timed.
-#include "engine/simulation.hpp"
-#include "engine/snapshot_writer.hpp"
+#include "engine/io/snapshot_writer.hpp"
+#include "engine/run/simulation.hpp"
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -212,7 +212,7 @@ int run_box(const BoxOptions& o) {
   const std::string scene = write_box_scene(dir, o, box);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
   // The whole run inside an arena of T threads (a bare global_control leaks proxy tasks of
-  // the static partitioner: oneTBB #1403, as in engine/main.cpp).
+  // the static partitioner: oneTBB #1403, as in engine/app/main.cpp).
   tbb::task_arena arena(o.threads);
   arena.execute([&] {
     Simulation sim(Params::load(scene, o.set));

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Gas-step benchmark: the default H-V bend (D = 0.05 m, 0.5 m inlet leg along +x, 90 degree
 // bend R = 0.05 m turning to +z, 1.0 m outlet leg) on 5 mm cells, 16 m/s, dt = 5e-4 s,
-// running the same gas stage as `elbow run` (engine/gas_stage.cpp). After a warm-up (the
+// running the same gas stage as `elbow run` (engine/core/gas_stage.cpp). After a warm-up (the
 // start-up transient needs many more Poisson iterations than the running flow), N steps
 // are timed at 1 and at 2 threads from the same state, the two runs checked bitwise
 // identical, and the per-system cost printed from the stage's profiler.
@@ -15,7 +15,7 @@
 // line on stdout.
 //   bench_gas --cells-factor F [--constant-cfl] [steps = 100] [warmup_steps = 300]
 #include "components/pipe_geometry.hpp"
-#include "engine/gas_stage.hpp"
+#include "engine/core/gas_stage.hpp"
 #include "systems/gas/gas_sampling.hpp"
 #include <chrono>
 #include <cmath>
@@ -87,7 +87,7 @@ bool same_fields(const GasRig& a, const GasRig& b) {
 }
 
 // Runs f with T threads: inside an arena of T under a global_control of T (a bare
-// global_control leaks the static partitioner's proxy tasks: oneTBB #1403, engine/main.cpp).
+// global_control leaks the static partitioner's proxy tasks: oneTBB #1403, engine/app/main.cpp).
 template <class F>
 void with_threads(int threads, F&& f) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Settings of the gas phase (a World component: every gas system reads it). Scene keys
-// gas.* (engine/scene_keys.cpp) fill it; docs/gas.md.
+// gas.* (engine/scene/scene_keys.cpp) fill it; docs/gas.md.
 #pragma once
 #include "components/vec3.hpp"
 #include <optional>

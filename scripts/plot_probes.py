@@ -4,7 +4,7 @@
 
 usage: plot_probes.py DIR TITLE
 
-Reads what engine/probe_output.cpp writes:
+Reads what engine/io/probe_output.cpp writes:
   DIR/probes.csv            probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,
                             mean_axial_velocity_m_s,crossings_total,window_start_s,window_end_s
                             (blank speed: empty bin; blank window end: end of the run)

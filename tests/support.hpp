@@ -2,7 +2,7 @@
 // Helpers shared by the tests: scene paths, temporary directories, running the CLI.
 #pragma once
 #include "components/pipe_geometry.hpp"
-#include "engine/params.hpp"
+#include "engine/scene/params.hpp"
 #include <string>
 #include <vector>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Checkpoint and restart (engine/checkpoint.hpp): a continued run is bitwise identical to an
+// Checkpoint and restart (engine/io/checkpoint.hpp): a continued run is bitwise identical to an
 // uninterrupted one; SIGINT stops cleanly with a restart file; a killed write leaves the old
 // file readable; damaged or mismatched files are refused with exit 2.
-#include "engine/checkpoint.hpp"
-#include "engine/exit_codes.hpp"
-#include "engine/simulation.hpp"
-#include "engine/snapshot_writer.hpp"
+#include "engine/app/exit_codes.hpp"
+#include "engine/io/snapshot_writer.hpp"
+#include "engine/run/restart.hpp"
+#include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
 #include <algorithm>
 #include <chrono>

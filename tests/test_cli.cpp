@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The command line: check, graph, keys and run outputs.
-#include "engine/exit_codes.hpp"
+#include "engine/app/exit_codes.hpp"
 #include "tests/support.hpp"
 #include <cstdio>
 #include <cstdlib>

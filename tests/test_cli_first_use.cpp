@@ -4,8 +4,8 @@
 // summary.json's command line, and `elbow new pipe`. Each test runs the command and checks
 // its exit code and the line it prints.
 #include "components/pipe_geometry.hpp"
-#include "engine/pipe_surface.hpp"
-#include "engine/progress.hpp"
+#include "engine/io/pipe_surface.hpp"
+#include "engine/run/progress.hpp"
 #include "tests/support.hpp"
 #include <cstdlib>
 #include <doctest/doctest.h>

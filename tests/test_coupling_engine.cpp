@@ -3,8 +3,8 @@
 // drag against closed-form and ODE results, exact momentum bookkeeping, conserved solids
 // volume, the traditional model reducing to the simplified one without particles, and
 // bitwise-identical results on 1 and 2 threads on the parallel paths.
-#include "engine/gas_stage.hpp"
-#include "engine/simulation.hpp"
+#include "engine/core/gas_stage.hpp"
+#include "engine/run/simulation.hpp"
 #include "support.hpp"
 #include "systems/coupling/coupling_systems.hpp"
 #include "systems/coupling/drag.hpp"

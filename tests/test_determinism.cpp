@@ -4,7 +4,7 @@
 // are smaller than dem.serial_below's default (8,192), so the tests lower it to 0: every
 // particle loop takes the parallel path, and the summary's counters show that at 2
 // threads chunks really ran on a second thread.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <fmt/format.h>

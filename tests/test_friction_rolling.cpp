@@ -2,7 +2,7 @@
 // Sliding and rolling of a sphere on a flat wall under gravity, against rigid-body
 // mechanics: while sliding a = -mu_s g; rolling without slip starts at v = 5/7 v0;
 // a rolling sphere under a constant directional torque decelerates at 5/7 mu_r g.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "tests/support.hpp"
 #include <cmath>
@@ -21,18 +21,21 @@ Simulation make_sliding(double v0, double omega0, double mu_s, double mu_r, doub
   const double mass = density * 4.0 / 3.0 * M_PI * std::pow(radius, 3);
   const double e_star = 1.0 / (2.0 * (1.0 - nu * nu) / (2.0 * (1.0 + nu) * shear));
   const double overlap = std::pow(mass * g / hertz_stiffness(e_star, radius), 2.0 / 3.0);
-  return Simulation(test::scene(
-      "tests/scenes/sliding.toml",
-      {fmt::format("particle[0].position=[0.0, 0.0, {:.17g}]", radius - overlap),
-       fmt::format("particle[0].velocity=[{:.17g}, 0.0, 0.0]", v0),
-       fmt::format("particle[0].angular_velocity=[0.0, {:.17g}, 0.0]", omega0),
-       fmt::format("material.particle.friction={:.17g}", mu_s),
-       fmt::format("material.wall.friction={:.17g}", mu_s),
-       fmt::format("material.particle.rolling_friction={:.17g}", mu_r),
-       fmt::format("material.wall.rolling_friction={:.17g}", mu_r), fmt::format("dem.dt={:.17g}", dt)}));
+  return Simulation(
+      test::scene("tests/scenes/sliding.toml",
+                  {fmt::format("particle[0].position=[0.0, 0.0, {:.17g}]", radius - overlap),
+                   fmt::format("particle[0].velocity=[{:.17g}, 0.0, 0.0]", v0),
+                   fmt::format("particle[0].angular_velocity=[0.0, {:.17g}, 0.0]", omega0),
+                   fmt::format("material.particle.friction={:.17g}", mu_s),
+                   fmt::format("material.wall.friction={:.17g}", mu_s),
+                   fmt::format("material.particle.rolling_friction={:.17g}", mu_r),
+                   fmt::format("material.wall.rolling_friction={:.17g}", mu_r),
+                   fmt::format("dem.dt={:.17g}", dt)}));
 }
 
-double vx(const Simulation& s) { return s.world().get<ParticleState>().velocity.x[0]; }
+double vx(const Simulation& s) {
+  return s.world().get<ParticleState>().velocity.x[0];
+}
 
 } // namespace
 

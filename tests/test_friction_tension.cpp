@@ -6,7 +6,7 @@
 // in a contact that slides throughout the tangential impulse is mu times the compressive
 // normal impulse, the rolling torque mu_r R times it. The |F_n| law would add the tensile
 // impulse (~5 % here): each test checks that the engine is far from that too.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "tests/support.hpp"
 #include <cmath>

@@ -6,7 +6,7 @@
 // wall, returning along the side walls; the flow is mirror symmetric about the bend plane.
 // Shortened H-V bend (0.1 m in, 0.2 m out) on the default 5 mm grid, 11.9 m/s, 0.25 s
 // (about 8 flow-through times of the bend region) to keep the test fast.
-#include "engine/gas_stage.hpp"
+#include "engine/core/gas_stage.hpp"
 #include "systems/gas/gas_sampling.hpp"
 #include <cmath>
 #include <doctest/doctest.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Gas HDF5 + XDMF output: the files hold the real cell geometry and the fields.
-#include "engine/gas_stage.hpp"
-#include "systems/gas/gas_io.hpp"
+#include "engine/core/gas_stage.hpp"
+#include "engine/io/gas_io.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fstream>

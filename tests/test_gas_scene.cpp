@@ -2,7 +2,7 @@
 // Gas scenes run through Simulation (the stage `elbow run` runs): the bend's loss against
 // an independent correlation, the loss breakdown's momentum balance, and gas/DEM
 // sub-cycling with particles in the pipe.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "support.hpp"
 #include <cmath>
 #include <doctest/doctest.h>

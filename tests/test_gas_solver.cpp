@@ -5,7 +5,7 @@
 // fast. The bend cases use a shortened H-V bend (0.1 m in, 0.2 m out) with the default
 // 5 mm cells, dt = 5e-4 s and 16 m/s, i.e. the same CFL number (1.6) and cut-cell
 // geometry as the full case at a fifth of its cost.
-#include "engine/gas_stage.hpp"
+#include "engine/core/gas_stage.hpp"
 #include "support.hpp"
 #include "systems/gas/gas_grid.hpp"
 #include "systems/gas/gas_sampling.hpp"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Single-particle wall impacts against the analytic Hertz results (Du et al. 2015,
 // Table 1; scenes/wall_impact.toml with the Table 3 particle).
-#include "engine/simulation.hpp"
-#include "engine/timestep_check.hpp"
+#include "engine/run/simulation.hpp"
+#include "engine/scene/timestep_check.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "tests/support.hpp"
 #include <cmath>
@@ -32,14 +32,14 @@ Impact impact(double g, double e, double v, double c) {
   const double k_n = hertz_stiffness(effective_youngs(g), radius);
   const double dt = c * std::sqrt(mass / k_n);
   const double t_c = hertz_collision_time(mass, radius, effective_youngs(g), v);
-  Simulation sim(test::scene(
-      "scenes/wall_impact.toml",
-      {fmt::format("material.particle.shear_modulus={:.17g}", g),
-       fmt::format("material.wall.shear_modulus={:.17g}", g),
-       fmt::format("material.particle.restitution={:.17g}", e),
-       fmt::format("material.wall.restitution={:.17g}", e),
-       fmt::format("particle[0].velocity=[0.0, 0.0, {:.17g}]", -v),
-       fmt::format("dem.dt={:.17g}", dt), fmt::format("scene.duration={:.17g}", 1e-4 / v + 2 * t_c)}));
+  Simulation sim(test::scene("scenes/wall_impact.toml",
+                             {fmt::format("material.particle.shear_modulus={:.17g}", g),
+                              fmt::format("material.wall.shear_modulus={:.17g}", g),
+                              fmt::format("material.particle.restitution={:.17g}", e),
+                              fmt::format("material.wall.restitution={:.17g}", e),
+                              fmt::format("particle[0].velocity=[0.0, 0.0, {:.17g}]", -v),
+                              fmt::format("dem.dt={:.17g}", dt),
+                              fmt::format("scene.duration={:.17g}", 1e-4 / v + 2 * t_c)}));
   REQUIRE(sim.advance(std::uint64_t(std::ceil((1e-4 / v + 2 * t_c) / dt)), true));
   const auto& collisions = sim.world().get<ImpactMonitor>().collisions;
   REQUIRE(collisions.size() == 1);
@@ -58,7 +58,8 @@ double reference_restitution(double g, double e, double v) {
   auto accel = [&](double x, double xd) {
     const double xp = std::max(x, 0.0);
     const double s_n = 2.0 * es * std::sqrt(radius * xp);
-    return -(k * xp * std::sqrt(xp)) / mass + damping_factor * beta * std::sqrt(s_n * mass) * xd / mass;
+    return -(k * xp * std::sqrt(xp)) / mass +
+           damping_factor * beta * std::sqrt(s_n * mass) * xd / mass;
   };
   const double t_c = hertz_collision_time(mass, radius, es, v);
   const double h = t_c / 2e5;
@@ -93,8 +94,10 @@ TEST_CASE("elastic impact: max overlap and duration match the analytic Hertz val
       CAPTURE(g);
       const Impact r = impact(g, 1.0, v, 0.01);
       const double es = effective_youngs(g);
-      CHECK(r.max_overlap == doctest::Approx(hertz_max_overlap(mass, radius, es, v)).epsilon(0.005));
-      CHECK(r.duration == doctest::Approx(hertz_collision_time(mass, radius, es, v)).epsilon(0.005));
+      CHECK(r.max_overlap ==
+            doctest::Approx(hertz_max_overlap(mass, radius, es, v)).epsilon(0.005));
+      CHECK(r.duration ==
+            doctest::Approx(hertz_collision_time(mass, radius, es, v)).epsilon(0.005));
       CHECK(r.restitution == doctest::Approx(1.0).epsilon(1e-4));
     }
   }

@@ -5,7 +5,7 @@
 // keys, non-UTF-8 bytes, empty files, broken particle CSV and HDF5 files. Each must give
 // exit 2 and one line naming the file (and the line, where the mistake has one), within a
 // time limit (no hang), never a crash. scripts/run_tests.sh also runs this under ASan/UBSan.
-#include "engine/exit_codes.hpp"
+#include "engine/app/exit_codes.hpp"
 #include "tests/support.hpp"
 #include <algorithm>
 #include <doctest/doctest.h>

@@ -2,7 +2,7 @@
 // An install stands alone: `cmake --install` puts elbow with its scenes and plot scripts
 // under a prefix, the installed binary carries no path into the source folder, and from an
 // empty working folder it runs the time-step study and a shipped scene with their plots
-// (engine/data_files.hpp finds the files relative to the binary).
+// (engine/io/data_files.hpp finds the files relative to the binary).
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>

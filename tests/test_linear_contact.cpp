@@ -5,8 +5,8 @@
 // form, on a wall impact (the wall contacts' scalar path) and a head-on pair (the pair
 // block); its elastic peak overlap equals Hertz's at the stiffness speed, which is how its
 // stiffness is defined; and `elbow check` and the time-step study use it.
-#include "engine/simulation.hpp"
-#include "engine/timestep_check.hpp"
+#include "engine/run/simulation.hpp"
+#include "engine/scene/timestep_check.hpp"
 #include "systems/linear_spring_dashpot.hpp"
 #include "tests/support.hpp"
 #include <cmath>

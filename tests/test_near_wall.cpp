@@ -2,9 +2,9 @@
 // Near-wall coupling (docs/coupling.md, "The wall layer"; docs/gas.md, "Wall model"): what a
 // particle next to the wall sees, on the solver's own developed flow, never on a hand-set
 // friction velocity.
-#include "engine/coupling_summary.hpp"
-#include "engine/gas_stage.hpp"
-#include "engine/simulation.hpp"
+#include "engine/core/gas_stage.hpp"
+#include "engine/run/coupling_summary.hpp"
+#include "engine/run/simulation.hpp"
 #include "support.hpp"
 #include "systems/coupling/interpolation.hpp"
 #include "systems/gas/gas_sampling.hpp"

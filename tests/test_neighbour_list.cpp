@@ -2,7 +2,7 @@
 // The Verlet neighbour list never misses a contact: after every step, every pair of
 // particles that overlaps (found by brute force over all pairs) is in the list. Checked
 // through rebuilds, additions of inserted particles and reorderings.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <set>

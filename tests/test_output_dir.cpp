@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Output folders (engine/output_dir.hpp): an earlier run's outputs are not overwritten
+// Output folders (engine/io/output_dir.hpp): an earlier run's outputs are not overwritten
 // without --force; every filesystem failure is one line and exit 2, with nothing left
 // half-written; a run that fails on the way says so in summary.json.
-#include "engine/exit_codes.hpp"
+#include "engine/app/exit_codes.hpp"
 #include "tests/support.hpp"
 #include <algorithm>
 #include <doctest/doctest.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Two spheres colliding head-on: the pair force is applied as +F and -F, so linear
 // momentum is conserved to round-off, and the rebound follows the restitution.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
 #include <cmath>
 #include <doctest/doctest.h>

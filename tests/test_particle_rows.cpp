@@ -4,7 +4,7 @@
 // column's new value, and a system taking ParticleRows is scheduled as a writer of every
 // per-particle component.
 #include "components/particle_rows.hpp"
-#include "engine/scheduler.hpp"
+#include "engine/core/scheduler.hpp"
 #include <doctest/doctest.h>
 #include <tuple>
 
@@ -121,9 +121,9 @@ TEST_CASE("a system taking ParticleRows writes every per-particle component") {
   REQUIRE(node.access.size() == 1 + std::tuple_size_v<decltype(ParticleRows::parts)> + 1);
   CHECK_FALSE(node.access[0].write); // SimClock
   const std::size_t expected[] = {
-      component_index<ParticleState>(), component_index<ParticleProperties>(),
-      component_index<WallContacts>(),  component_index<WallForces>(),
-      component_index<ContactForces>(), component_index<FluidForces>(),
+      component_index<ParticleState>(),   component_index<ParticleProperties>(),
+      component_index<WallContacts>(),    component_index<WallForces>(),
+      component_index<ContactForces>(),   component_index<FluidForces>(),
       component_index<ParticleGasState>()};
   for (std::size_t k = 0; k < 7; ++k) {
     CHECK(node.access[1 + k].component == expected[k]);

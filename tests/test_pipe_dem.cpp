@@ -3,9 +3,9 @@
 // head-on impact on the bend's outer wall, insertion without overlaps, the achieved mass
 // flux, outlet removal and escape counting, 1 vs 2 threads, reordering, probe binning.
 // Scenes: tests/scenes/pipe_leg.toml, pipe_bend.toml, pipe_inlet.toml (Table 4 materials).
-#include "engine/simulation.hpp"
-#include "engine/summary.hpp"
-#include "engine/timestep_check.hpp"
+#include "engine/run/simulation.hpp"
+#include "engine/run/summary.hpp"
+#include "engine/scene/timestep_check.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "systems/probes.hpp"
 #include "tests/support.hpp"

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Bad input is rejected with "FILE:LINE: key: what is wrong", exit code 2, and no output.
-#include "engine/scene_keys.hpp"
+#include "engine/scene/scene_keys.hpp"
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The rules between keys (engine/scene_keys.cpp, scene_rules()): each broken rule gives
+// The rules between keys (engine/scene/scene_keys.cpp, scene_rules()): each broken rule gives
 // its one-line message at the key to change, and every declared rule has a case here (a
 // new rule without a test fails the last check).
-#include "engine/params.hpp"
-#include "engine/scene_keys.hpp"
+#include "engine/scene/params.hpp"
+#include "engine/scene/scene_keys.hpp"
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <fstream>

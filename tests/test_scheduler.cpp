@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The task graph is derived from the systems' signatures and holds only what the
 // scene needs.
-#include "engine/simulation.hpp"
+#include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
 #include <atomic>
 #include <chrono>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `elbow check` before a run: the time step of the stiffest contact at its largest impact
 // speed, the elastic Hertz overlap, and the gas CFL (issue 10, "Stability").
-#include "engine/exit_codes.hpp"
-#include "engine/simulation.hpp"
+#include "engine/app/exit_codes.hpp"
+#include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
 #include <cmath>
 #include <doctest/doctest.h>
@@ -46,7 +46,7 @@ TEST_CASE("check: the pair entry uses the pair's own m* and k, and the inlet's i
 }
 
 TEST_CASE("check: with gas, the impact speed is the gas-carried particles' calibrated one") {
-  // 0.35 x 16 m/s = 5.6 m/s (engine/timestep_check.hpp: the shipped bends' worst overlaps
+  // 0.35 x 16 m/s = 5.6 m/s (engine/scene/timestep_check.hpp: the shipped bends' worst overlaps
   // give 0.29-0.30 x) is below the 7 m/s inlet velocity, which stays the estimate; at
   // 30 m/s the gas-carried speed, 10.5 m/s, is above it.
   Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",

@@ -3,8 +3,8 @@
 // wrong in a known way, run with dem.allow_unstable = true past `elbow check`'s refusal, and
 // the detection asserted (what the guard counts, and the line it prints).
 #include "components/particle_rows.hpp"
-#include "engine/exit_codes.hpp"
-#include "engine/snapshot_writer.hpp"
+#include "engine/app/exit_codes.hpp"
+#include "engine/io/snapshot_writer.hpp"
 #include "systems/stability_guard.hpp"
 #include "tests/support.hpp"
 #include <cmath>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // What cannot fit is refused at load (file:line, exit 2, nothing written); an inlet that
 // falls short of its mass flux says so in the run output and summary.json.
-#include "engine/exit_codes.hpp"
+#include "engine/app/exit_codes.hpp"
 #include "tests/support.hpp"
 #include <doctest/doctest.h>
 #include <filesystem>

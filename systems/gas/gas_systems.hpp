@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Gas phase: incompressible, turbulent (mixing-length RANS) flow on the sparse cut-cell
 // MAC grid (components/fluid_grid.hpp), by a projection method. Each function below is a
-// system of the gas stage (engine/gas_stage.cpp builds the stage, in this order): it takes
+// system of the gas stage (engine/core/gas_stage.cpp builds the stage, in this order): it takes
 // the components it reads as const& and those it writes as &, so the task graph is read
 // off the signatures. See docs/gas.md for the model and its validation.
 #pragma once

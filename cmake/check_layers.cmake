@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: MIT
+# The layer rule (docs/design.md, "Layers"): a file may include its own layer and the layers
+# below it, never one above. Run as a build step (cmake -P, SOURCE_DIR and STAMP set): a
+# back-include fails the build, naming the file, its line and the include.
+set(layers components systems engine/core engine/io engine/scene engine/run engine/app)
+list(LENGTH layers layer_count)
+
+function(layer_of path out)
+  set(rank -1)
+  set(i 0)
+  foreach(layer IN LISTS layers)
+    string(LENGTH "${layer}/" n)
+    string(SUBSTRING "${path}" 0 ${n} head)
+    if(head STREQUAL "${layer}/")
+      set(rank ${i})
+    endif()
+    math(EXPR i "${i} + 1")
+  endforeach()
+  set(${out} ${rank} PARENT_SCOPE)
+endfunction()
+
+set(problems "")
+foreach(layer IN LISTS layers)
+  file(GLOB_RECURSE sources RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/${layer}/*.hpp"
+       "${SOURCE_DIR}/${layer}/*.cpp")
+  foreach(source IN LISTS sources)
+    layer_of("${source}" own)
+    file(READ "${SOURCE_DIR}/${source}" text)
+    string(REPLACE ";" "," text "${text}") # a list of lines: no list separators inside
+    string(REPLACE "\n" ";" lines "${text}")
+    set(at 0)
+    foreach(line IN LISTS lines)
+      math(EXPR at "${at} + 1")
+      if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\"")
+        continue()
+      endif()
+      layer_of("${CMAKE_MATCH_1}" theirs)
+      if(theirs GREATER own)
+        list(GET layers ${own} own_name)
+        list(GET layers ${theirs} their_name)
+        string(APPEND problems "${source}:${at}: includes ${CMAKE_MATCH_1}: ${own_name} may not "
+               "include ${their_name}, a layer above it\n")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(problems)
+  message(FATAL_ERROR "layer check failed (docs/design.md, \"Layers\"):\n${problems}")
+endif()
+file(TOUCH "${STAMP}")

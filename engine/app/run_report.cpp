@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: MIT
+#include "engine/app/run_report.hpp"
+#include <fmt/format.h>
+
+namespace elbow {
+
+namespace {
+
+std::string value_text(const nlohmann::json& v) {
+  if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
+  if (v.is_null()) return "-";
+  return v.dump();
+}
+
+// "collisions 1, max_overlap_percent_of_diameter 0.31, first_collision.restitution 0.4"
+void flatten(const nlohmann::json& j, const std::string& prefix, std::string& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object())
+      flatten(*it, key, out);
+    else
+      out += fmt::format("  {:<40} {}\n", key, value_text(*it));
+  }
+}
+
+} // namespace
+
+std::string steps_text(const nlohmann::json& s) {
+  const auto& t = s.at("time_steps");
+  auto stage = [](const nlohmann::json& j, const char* what) {
+    return fmt::format("{} {} steps of {:g} s", j.at("steps").get<std::uint64_t>(), what,
+                       j.at("dt").get<double>());
+  };
+  if (t.contains("gas") && t.contains("dem"))
+    return stage(t["gas"], "gas") + " (" + stage(t["dem"], "DEM") + ")";
+  if (t.contains("gas")) return stage(t["gas"], "gas");
+  if (t.contains("dem")) return stage(t["dem"], "DEM");
+  return fmt::format("{} steps", s.at("ticks").get<std::uint64_t>());
+}
+
+std::string run_report(const nlohmann::json& s) {
+  std::string out;
+  const auto& p = s.at("particles");
+  if (s.contains("time_steps") && s["time_steps"].contains("dem")) {
+    const char* where = p.contains("mass_flux_requested") ? "in the pipe" : "in the scene";
+    out += fmt::format(
+        "particles: {} inserted, {} removed ({} at the outlet, {} back out of the "
+        "inlet), {} {}, {} escaped\n",
+        p.at("inserted").get<std::uint64_t>(), p.at("removed").get<std::uint64_t>(),
+        p.at("removed_outlet").get<std::uint64_t>(), p.at("removed_inlet").get<std::uint64_t>(),
+        p.at("final").get<std::uint64_t>(), where, p.at("escaped").get<std::uint64_t>());
+    if (p.contains("mass_flux_requested")) {
+      const double req = p.at("mass_flux_requested").get<double>();
+      const double got = p.at("mass_flux_achieved").get<double>();
+      out += fmt::format("mass flux: requested {:.4g} kg/(m^2 s), achieved {:.4g} ({:+.2f} %)\n",
+                         req, got, req > 0 ? 100.0 * (got - req) / req : 0.0);
+    }
+  }
+  if (s.contains("probes"))
+    for (const auto& probe : s.at("probes")) {
+      const auto& window = probe.at("window");
+      const std::string until =
+          window[1].is_null() ? "end" : fmt::format("{:g} s", window[1].get<double>());
+      const int bends = probe.value("bends", 1);
+      const std::string after =
+          bends > 1 ? fmt::format("bend {} of {}", probe.value("bend", bends), bends) : "the bend";
+      out += fmt::format("probe {} ({:g} D after {}, window {:g} s to {}): {} crossings",
+                         probe.at("probe").get<std::string>(), probe.at("station_D").get<double>(),
+                         after, window[0].get<double>(), until,
+                         probe.at("crossings").get<std::uint64_t>());
+      if (probe.contains("peak"))
+        out += fmt::format(
+            ", peak {:.3g} % of the mass at {:.2g}-{:.2g} of the way from the inner to the "
+            "outer wall",
+            probe["peak"]["mass_percent"].get<double>(), probe["peak"]["from"].get<double>(),
+            probe["peak"]["to"].get<double>());
+      if (probe.contains("net_mass_flux_kg_m2_s") && probe["net_mass_flux_kg_m2_s"].is_number() &&
+          probe.contains("backflow_share") && probe["backflow_share"].is_number())
+        out += fmt::format("; net {:.3g} kg/(m^2 s), backflow {:.2g} % of the mass",
+                           probe["net_mass_flux_kg_m2_s"].get<double>(),
+                           100.0 * probe["backflow_share"].get<double>());
+      out += "\n";
+    }
+  if (s.contains("gas") && s["gas"].is_object() && s["gas"].contains("pressure_drop_Pa"))
+    out +=
+        fmt::format("gas: pressure drop {:.4g} Pa over {:.3g} m of pipe (mean of the last fifth of "
+                    "the run, spread {:.3g} Pa)\n",
+                    s["gas"]["pressure_drop_Pa"].get<double>(),
+                    s["gas"]["pressure_drop_stations_m"].get<double>(),
+                    s["gas"]["pressure_drop_spread_Pa"].get<double>());
+  if (s.contains("line") && s["line"].is_object()) {
+    const auto& l = s["line"];
+    out += fmt::format("line: gas {:.4g} m/s, {:.4g} m^3/h ({:.4g} kg/h)",
+                       l["gas_velocity_m_s"].get<double>(), l["gas_volume_flow_m3_h"].get<double>(),
+                       l["gas_mass_flow_kg_h"].get<double>());
+    if (l.contains("solids_rate_kg_h"))
+      out += fmt::format(", solids {:.4g} kg/h, mass loading {:.3g}",
+                         l["solids_rate_kg_h"].get<double>(), l["mass_loading"].get<double>());
+    if (l["froude"].is_number()) out += fmt::format(", Froude {:.3g}", l["froude"].get<double>());
+    out += "\n";
+  }
+  if (s.contains("metrics") && !s["metrics"].empty()) {
+    out += "monitored particle:\n";
+    flatten(s["metrics"], "", out);
+  }
+  if (s.contains("files") && !s["files"].empty()) {
+    out += "files written:\n";
+    for (const auto& f : s["files"])
+      out += "  " + f.get<std::string>() + "\n";
+  }
+  return out;
+}
+
+} // namespace elbow

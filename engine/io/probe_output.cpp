@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#include "engine/io/probe_output.hpp"
+#include "engine/core/input_error.hpp"
+#include "engine/io/data_files.hpp"
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <numbers>
+
+namespace elbow {
+
+nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, double end_time) {
+  nlohmann::json digest = nlohmann::json::array();
+  if (probes.probes.empty()) return digest;
+  const std::string path = dir + "/probes.csv";
+  {
+    std::ofstream f(path + ".part");
+    f << "probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
+         "crossings_total,window_start_s,window_end_s\n";
+    for (const Probe& p : probes.probes) {
+      double total = 0;
+      for (double m : p.mass)
+        total += m;
+      nlohmann::json percent = nlohmann::json::array();
+      for (int b = 0; b < p.bins; ++b) {
+        const double m = p.mass[std::size_t(b)];
+        const double pct = total > 0 ? 100.0 * m / total : 0.0;
+        percent.push_back(pct);
+        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{:g},{}\n", p.name, p.station, b,
+                         double(b) / p.bins, double(b + 1) / p.bins, pct,
+                         m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
+                         m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
+                         p.crossings, p.t_start,
+                         p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
+      }
+      // Where the rope is: the bin with the most mass (the first of equals).
+      int peak = 0;
+      for (int b = 1; b < p.bins; ++b)
+        if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
+      const nlohmann::json window_end =
+          p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json(); // null: end of the run
+      nlohmann::json entry{{"probe", p.name},          {"station_D", p.station},
+                           {"bend", p.bend},           {"bends", p.bends},
+                           {"crossings", p.crossings}, {"window", {p.t_start, window_end}},
+                           {"mass_percent", percent}};
+      if (total > 0)
+        entry["peak"] = {{"bin", peak},
+                         {"from", double(peak) / p.bins},
+                         {"to", double(peak + 1) / p.bins},
+                         {"mass_percent", percent[std::size_t(peak)]}};
+      // Both ways through the plane: the backflow and the net flux over the window.
+      entry["crossings_back"] = p.back_crossings;
+      entry["mass_down_kg"] = total;
+      entry["mass_back_kg"] = p.back_mass;
+      entry["backflow_share"] = total > 0 ? nlohmann::json(p.back_mass / total) : nlohmann::json();
+      const double window = std::min(p.t_end, end_time) - p.t_start;
+      const double area = 0.25 * std::numbers::pi * probes.diameter * probes.diameter;
+      entry["net_mass_flux_kg_m2_s"] =
+          window > 0 ? nlohmann::json((total - p.back_mass) / (area * window)) : nlohmann::json();
+      digest.push_back(entry);
+      if (p.map_bins > 0) {
+        const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
+        std::ofstream g(map_path + ".part");
+        g << "# rows: inner (0) -> outer (1) wall; columns: binormal -0.5 -> 0.5 (D); mass "
+             "percent\n";
+        for (int r = 0; r < p.map_bins; ++r) {
+          for (int c = 0; c < p.map_bins; ++c) {
+            const double m = p.map_mass[std::size_t(r) * std::size_t(p.map_bins) + std::size_t(c)];
+            g << (c ? "," : "") << fmt::format("{:.6g}", total > 0 ? 100.0 * m / total : 0.0);
+          }
+          g << "\n";
+        }
+        g.close();
+        if (!g || std::rename((map_path + ".part").c_str(), map_path.c_str()) != 0) {
+          std::remove((map_path + ".part").c_str());
+          std::remove((path + ".part").c_str());
+          throw InputError(fmt::format("{}: cannot write (disk full?)", map_path));
+        }
+      }
+    }
+    f.close();
+    if (!f) {
+      std::remove((path + ".part").c_str());
+      throw InputError(fmt::format("{}: cannot write (disk full?)", path));
+    }
+  }
+  if (std::rename((path + ".part").c_str(), path.c_str()) != 0)
+    throw InputError(fmt::format("{}: cannot rename the finished file into place", path));
+  return digest;
+}
+
+std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double end_time) {
+  std::vector<std::string> out;
+  for (const Probe& probe : probes.probes)
+    if (probe.t_start >= end_time)
+      out.push_back(fmt::format("probe {}: its averaging window never opened (t_start = {:g} s, "
+                                "the run ended at {:g} s); lower probe[].t_start or lengthen "
+                                "scene.duration",
+                                probe.name, probe.t_start, end_time));
+  return out;
+}
+
+nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir,
+                                   const std::string& title, bool plot, double end_time,
+                                   std::vector<std::string>& files) {
+  nlohmann::json digest = write_probe_csv(probes, dir, end_time);
+  if (probes.probes.empty()) return digest;
+  files.push_back(dir + "/probes.csv");
+  std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
+  if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
+  bool any_window_open = false;
+  for (const Probe& probe : probes.probes) {
+    any_window_open = any_window_open || probe.t_start < end_time;
+    if (probe.map_bins > 0) {
+      files.push_back(dir + "/probe_map_" + probe.name + ".csv");
+      plots.push_back("probe_map_" + probe.name + ".png");
+    }
+  }
+  for (const auto& png : plots)
+    std::filesystem::remove(dir + "/" + png);
+  if (plot && any_window_open) plot_probes(dir, title); // no plot of windows that never opened
+  for (const auto& png : plots)
+    if (std::filesystem::exists(dir + "/" + png)) files.push_back(dir + "/" + png);
+  return digest;
+}
+
+bool plot_probes(const std::string& dir, const std::string& title) {
+  const auto script = data_file_or_note("scripts/plot_probes.py", "probe plots");
+  if (!script) return false;
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", *script, dir, title);
+  // The script's own messages go into the one note line (a full disk would otherwise print
+  // one line per plot before the run's error).
+  std::FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) {
+    fmt::print(stderr, "note: probe plots not written (cannot start {})\n", cmd);
+    return false;
+  }
+  std::string said;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe) != nullptr)
+    said += line;
+  if (::pclose(pipe) != 0) {
+    std::string first = said.substr(0, said.find('\n'));
+    if (first.empty()) first = cmd + " failed";
+    fmt::print(stderr, "note: probe plots not written ({})\n", first);
+    return false;
+  }
+  if (!said.empty()) fmt::print(stderr, "{}", said); // a warning of a successful run
+  return true;
+}
+
+} // namespace elbow
