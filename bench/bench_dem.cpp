@@ -17,6 +17,7 @@
 // overlap by ~1e-3 R, about what the weight of the column gives), stored in the engine's
 // Z-order (what a long run has), S0 steps settle untimed, then S steps are timed.
 #include "engine/io/snapshot_writer.hpp"
+#include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include <chrono>
 #include <cmath>
@@ -42,7 +43,7 @@ struct Timing {
   double ns_per_particle_step() const { return 1e9 * seconds / particle_steps; }
 };
 
-bool sequential_stages = true; // --graph: let independent nodes run concurrently
+StageOrder stage_order = StageOrder::declared; // --graph: let independent nodes run concurrently
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -56,7 +57,7 @@ Timing time_steps_here(const std::string& scene, const std::vector<std::string>&
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < steps; ++k) {
     t.particle_steps += double(sim.world().get<ParticleState>().size());
-    sim.advance(1, sequential_stages);
+    sim.advance(1, stage_order);
   }
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.profile = sim.profiler().table(t.seconds);
@@ -220,7 +221,7 @@ int run_box(const BoxOptions& o) {
     const std::size_t n = sim.world().get<ParticleState>().size();
     const auto t_settle = std::chrono::steady_clock::now();
     // set-up and settling
-    if (!sim.advance(std::max<std::uint64_t>(1, o.settle), sequential_stages))
+    if (!sim.advance(std::max<std::uint64_t>(1, o.settle), stage_order))
       throw std::runtime_error("the simulation stopped while settling");
     const double settle_s = seconds_since(t_settle);
     const ContactCounts c0 = contact_counts(sim.world());
@@ -232,7 +233,7 @@ int run_box(const BoxOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < steps; ++k) {
       particle_steps += double(sim.world().get<ParticleState>().size());
-      if (!sim.advance(1, sequential_stages)) throw std::runtime_error("the simulation stopped");
+      if (!sim.advance(1, stage_order)) throw std::runtime_error("the simulation stopped");
     }
     const double seconds = seconds_since(t0);
     const double cpu = process_cpu_seconds() - cpu0;
@@ -268,7 +269,7 @@ int run_box(const BoxOptions& o) {
     NeighbourList& mutable_list = sim.world().get<NeighbourList>();
     mutable_list.reference_position.x[0] += 1.0;
     const double broadphase_before = broadphase_seconds(sim.profiler());
-    if (!sim.advance(1, sequential_stages)) throw std::runtime_error("the simulation stopped");
+    if (!sim.advance(1, stage_order)) throw std::runtime_error("the simulation stopped");
     const double rebuild_s = broadphase_seconds(sim.profiler()) - broadphase_before;
     if (list.builds != builds1 + 1) throw std::runtime_error("the forced rebuild did not happen");
     getrusage(RUSAGE_SELF, &usage);
@@ -349,7 +350,7 @@ int main(int argc, char** argv) {
     else if (arg == "--reuse-fill")
       reuse_fill = true;
     else if (arg == "--graph")
-      sequential_stages = false;
+      stage_order = StageOrder::graph;
     else if (arg == "--set" && a + 1 < argc)
       extra.push_back(argv[++a]);
     else {
@@ -388,7 +389,7 @@ int main(int argc, char** argv) {
           o.out_dir = fill_dir;
           o.progress = false;
           o.plots = false;
-          const auto r = fill.run(o);
+          const auto r = run(fill, o);
           fmt::print("dry H-V bend filled to t = {:g} s: {} particles ({:.1f} s)\n",
                      r.simulated_time, fill.world().get<ParticleState>().size(), r.wall_seconds);
         });

@@ -299,7 +299,10 @@ PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inle
       if (std::abs(cos_ta) > kPerpendicularTolerance) {
         os << "bend turn " << vec_str(spec.turn) << " must be perpendicular to the axis "
            << vec_str(axis) << " (cosine " << cos_ta << ")";
-        fail_piece(i, "turn", os.str());
+        PipeSpecError e("geometry.segment[" + std::to_string(i) + "].turn", os.str());
+        e.turn_not_perpendicular = true;
+        e.turn = spec.turn, e.axis = axis, e.cosine = cos_ta;
+        throw e;
       }
       if (cos_ta != 0.0) turn = (turn - cos_ta * axis).normalized();
       g.bend_radius = R;

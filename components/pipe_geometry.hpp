@@ -77,6 +77,11 @@ struct PipeSystem {
 // "geometry.segment[2].bend_radius") and what is wrong with it; what() is "key: detail".
 struct PipeSpecError : std::invalid_argument {
   std::string key, detail;
+  // A bend's turn not perpendicular to the axis arriving at it: the turn as given, that
+  // unit axis and their cosine (the scene builder names the nearest perpendicular turn).
+  bool turn_not_perpendicular = false;
+  Vec3 turn = Vec3::Zero(), axis = Vec3::Zero();
+  double cosine = 0;
   PipeSpecError(std::string k, std::string d)
       : std::invalid_argument(k + ": " + d), key(std::move(k)), detail(std::move(d)) {}
 };

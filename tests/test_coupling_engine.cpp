@@ -4,6 +4,7 @@
 // volume, the traditional model reducing to the simplified one without particles, and
 // bitwise-identical results on 1 and 2 threads on the parallel paths.
 #include "engine/core/gas_stage.hpp"
+#include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include "support.hpp"
 #include "systems/coupling/coupling_systems.hpp"
@@ -20,7 +21,7 @@ namespace {
 RunResult run_quietly(Simulation& sim) {
   RunOptions options;
   options.progress = false;
-  return sim.run(options);
+  return run(sim, options);
 }
 
 double sphere_volume(double r) {
@@ -207,7 +208,7 @@ TEST_CASE("coupled runs: 1 and 2 threads give bitwise-identical results on the p
                          "dem.parallel_grain=64", "coupling.serial_below=0"}));
         RunOptions options;
         options.progress = false;
-        REQUIRE(sim.run(options).completed);
+        REQUIRE(run(sim, options).completed);
         const World& w = sim.world();
         for (std::size_t p = 0; p < w.get<ParticleState>().size(); ++p)
           position[k].push_back(w.get<ParticleState>().position.get(p));
@@ -264,7 +265,7 @@ TEST_CASE("coupled runs with overlap: the worker team helps the DEM and changes 
                      "dem.serial_below=0", "dem.parallel_grain=64", "coupling.serial_below=0"}));
     RunOptions options;
     options.progress = false;
-    REQUIRE(sim.run(options).completed);
+    REQUIRE(elbow::run(sim, options).completed);
     const World& w = sim.world();
     Result r;
     for (std::size_t p = 0; p < w.get<ParticleState>().size(); ++p)

@@ -47,13 +47,13 @@ TEST_CASE("a sphere launched sliding decelerates at mu_s g and then rolls at 5/7
   Simulation sim = make_sliding(v0, 0.0, mu, 0.0, dt);
   const double t_star = 2.0 * v0 / (7.0 * mu * g);
   const auto steps = [&](double t) { return std::uint64_t(std::llround(t / dt)); };
-  REQUIRE(sim.advance(steps(0.1 * t_star), true));
+  REQUIRE(sim.advance(steps(0.1 * t_star)));
   const double v_a = vx(sim);
-  REQUIRE(sim.advance(steps(0.7 * t_star), true));
+  REQUIRE(sim.advance(steps(0.7 * t_star)));
   const double v_b = vx(sim);
   const double decel = (v_a - v_b) / (0.7 * t_star);
   CHECK(decel == doctest::Approx(mu * g).epsilon(0.01));
-  REQUIRE(sim.advance(steps(1.2 * t_star), true));
+  REQUIRE(sim.advance(steps(1.2 * t_star)));
   CHECK(vx(sim) == doctest::Approx(5.0 / 7.0 * v0).epsilon(0.01));
   const double omega = sim.world().get<ParticleState>().angular_velocity.y[0];
   CHECK(omega * radius == doctest::Approx(vx(sim)).epsilon(0.01));
@@ -68,9 +68,9 @@ TEST_CASE("rolling resistance: deceleration of a rolling sphere is 5/7 mu_r g") 
   Simulation sim = make_sliding(v0, v0 / radius, 0.3, mu_r, dt);
   const double expected = 5.0 / 7.0 * mu_r * g;
   const double t_stop = v0 / expected;
-  REQUIRE(sim.advance(std::uint64_t(0.1 * t_stop / dt), true));
+  REQUIRE(sim.advance(std::uint64_t(0.1 * t_stop / dt)));
   const double v_a = vx(sim);
-  REQUIRE(sim.advance(std::uint64_t(0.5 * t_stop / dt), true));
+  REQUIRE(sim.advance(std::uint64_t(0.5 * t_stop / dt)));
   const double v_b = vx(sim);
   CHECK((v_a - v_b) / (0.5 * t_stop) == doctest::Approx(expected).epsilon(0.02));
 }
@@ -81,9 +81,9 @@ TEST_CASE("rolling friction stops a slow spin without flipping it back and forth
   // alternate sign every step with amplitude mu_r F_n R dt / I, ~0.2 rad/s here).
   Simulation sim = make_sliding(0.0, 0.0, 0.3, 0.05, 2e-6);
   sim.world().get<ParticleState>().angular_velocity.set(0, Vec3(0.0, 0.0, 0.05));
-  REQUIRE(sim.advance(20000, true));
+  REQUIRE(sim.advance(20000));
   for (int k = 0; k < 5; ++k) {
-    REQUIRE(sim.advance(1, true));
+    REQUIRE(sim.advance(1));
     CHECK(sim.world().get<ParticleState>().angular_velocity.get(0).norm() < 1e-9);
   }
 }

@@ -110,7 +110,7 @@ Simulation pair_impact(double v_n, double v_t, double w_x, double mu, double mu_
 
 // Runs 1 ms (the contacts last ~0.25 ms) and checks the contact is over.
 void run_past_contact(Simulation& sim, double dt) {
-  REQUIRE(sim.advance(std::uint64_t(std::llround(1e-3 / dt)), true));
+  REQUIRE(sim.advance(std::uint64_t(std::llround(1e-3 / dt))));
   for (double overlap : sim.world().get<NeighbourList>().overlap)
     REQUIRE(overlap <= 0.0);
   for (double overlap : sim.world().get<WallContacts>().max_overlap)

@@ -2,6 +2,7 @@
 // Gas scenes run through Simulation (the stage `elbow run` runs): the bend's loss against
 // an independent correlation, the loss breakdown's momentum balance, and gas/DEM
 // sub-cycling with particles in the pipe.
+#include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include "support.hpp"
 #include <cmath>
@@ -30,7 +31,7 @@ TEST_CASE("gas scene: the H-V bend's loss coefficient and the pipe's pressure dr
   Simulation sim(test::scene("scenes/hv_bend_gas.toml", {"scene.duration=0.4"}));
   RunOptions options;
   options.progress = false;
-  const RunResult result = sim.run(options);
+  const RunResult result = run(sim, options);
   REQUIRE(result.completed);
   const auto& gas = result.summary["gas"];
   const auto& b = gas["loss_breakdown"];
@@ -73,7 +74,7 @@ TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share on
   CHECK(sim.info().dem_steps_per_gas_step == 100);
   RunOptions options;
   options.progress = false;
-  const RunResult result = sim.run(options);
+  const RunResult result = run(sim, options);
   REQUIRE(result.completed);
   const auto& gas = result.summary["gas"];
   CHECK(gas["steps"] == 20);

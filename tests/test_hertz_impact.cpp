@@ -40,7 +40,7 @@ Impact impact(double g, double e, double v, double c) {
                               fmt::format("particle[0].velocity=[0.0, 0.0, {:.17g}]", -v),
                               fmt::format("dem.dt={:.17g}", dt),
                               fmt::format("scene.duration={:.17g}", 1e-4 / v + 2 * t_c)}));
-  REQUIRE(sim.advance(std::uint64_t(std::ceil((1e-4 / v + 2 * t_c) / dt)), true));
+  REQUIRE(sim.advance(std::uint64_t(std::ceil((1e-4 / v + 2 * t_c) / dt))));
   const auto& collisions = sim.world().get<ImpactMonitor>().collisions;
   REQUIRE(collisions.size() == 1);
   const Collision& col = collisions.front();

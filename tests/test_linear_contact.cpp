@@ -44,7 +44,7 @@ Collision wall_impact(double e, double v, double dt) {
                               fmt::format("particle[0].velocity=[0.0, 0.0, {:.17g}]", -v),
                               fmt::format("dem.dt={:.17g}", dt),
                               fmt::format("scene.duration={:.17g}", duration)}));
-  REQUIRE(sim.advance(std::uint64_t(std::ceil(duration / dt)), true));
+  REQUIRE(sim.advance(std::uint64_t(std::ceil(duration / dt))));
   const auto& collisions = sim.world().get<ImpactMonitor>().collisions;
   REQUIRE(collisions.size() == 1);
   return collisions.front();
@@ -102,7 +102,7 @@ TEST_CASE("linear law, head-on pair: the pair block gives e and the contact time
   std::size_t touching = 0;
   double peak = 0;
   for (int k = 0; k < 4000; ++k) {
-    REQUIRE(sim.advance(1, true));
+    REQUIRE(sim.advance(1));
     for (double overlap : sim.world().get<NeighbourList>().overlap)
       if (overlap > 0) {
         ++touching;

@@ -4,6 +4,7 @@
 // friction velocity.
 #include "engine/core/gas_stage.hpp"
 #include "engine/run/coupling_summary.hpp"
+#include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include "support.hpp"
 #include "systems/coupling/interpolation.hpp"
@@ -30,7 +31,7 @@ bool run_in_memory(Simulation& sim) {
   RunOptions options;
   options.progress = false;
   options.plots = false;
-  return sim.run(options).completed;
+  return run(sim, options).completed;
 }
 
 double blasius_gradient(double U, const GasSolverSettings& s) {
@@ -314,7 +315,7 @@ TEST_CASE("near wall: the particle snapshots of a coupled run carry the gas each
   options.out_dir = out;
   options.progress = false;
   options.plots = false;
-  REQUIRE(sim.run(options).completed);
+  REQUIRE(run(sim, options).completed);
   const std::string xdmf = test::read_file(out + "/particles.xdmf");
   CHECK(xdmf.find("Attribute Name=\"gas_velocity\"") != std::string::npos);
   CHECK(xdmf.find("Attribute Name=\"slip\"") != std::string::npos);

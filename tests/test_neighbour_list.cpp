@@ -64,7 +64,7 @@ TEST_CASE("neighbour list: no overlapping pair is ever missing (pipe with inlet 
   Simulation sim(test::scene("tests/scenes/pipe_inlet.toml", {"dem.reorder_interval=50"}));
   std::size_t missing = 0, mismatched = 0, touching_steps = 0;
   for (int k = 0; k < 13000; ++k) { // 0.065 s: the first particles reach the outlet
-    REQUIRE(sim.advance(1, true));
+    REQUIRE(sim.advance(1));
     if (k % 20 == 0) {
       missing += missing_pairs(sim);
       mismatched += mirror_mismatches(sim);
@@ -84,7 +84,7 @@ TEST_CASE("neighbour list: no overlapping pair is ever missing (tiny skin, every
   // steps through the whole collision; checked after every step.
   Simulation sim(test::scene("tests/scenes/two_spheres.toml", {"dem.skin_ratio=0.05"}));
   for (int k = 0; k < 4000; ++k) {
-    REQUIRE(sim.advance(1, true));
+    REQUIRE(sim.advance(1));
     CHECK(missing_pairs(sim) == 0);
   }
 }

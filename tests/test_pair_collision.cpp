@@ -25,7 +25,7 @@ TEST_CASE("two spheres colliding head-on conserve momentum to round-off") {
   const Vec3 p0 = momentum(sim);
   const auto& props = sim.world().get<ParticleProperties>();
   const double scale = props.mass[0] * 3.0; // |m v| of the faster sphere
-  REQUIRE(sim.advance(4000, true));
+  REQUIRE(sim.advance(4000));
   for (double overlap : sim.world().get<NeighbourList>().overlap)
     REQUIRE(overlap <= 0.0); // the collision is over
   const Vec3 p1 = momentum(sim);
@@ -50,7 +50,7 @@ TEST_CASE("a head-on collision rebounds with the restitution of the contact law"
       {"particle[1].position=[0.0021, 0.0, 0.0]", "particle[0].angular_velocity=[0.0, 0.0, 0.0]"}));
   const auto& st = sim.world().get<ParticleState>();
   const double before = st.velocity.x[0] - st.velocity.x[1]; // 4 m/s, approaching
-  REQUIRE(sim.advance(4000, true));
+  REQUIRE(sim.advance(4000));
   for (double overlap : sim.world().get<NeighbourList>().overlap)
     REQUIRE(overlap <= 0.0);                                // the collision is over
   const double after = st.velocity.x[1] - st.velocity.x[0]; // separating

@@ -3,6 +3,7 @@
 // head-on impact on the bend's outer wall, insertion without overlaps, the achieved mass
 // flux, outlet removal and escape counting, 1 vs 2 threads, reordering, probe binning.
 // Scenes: tests/scenes/pipe_leg.toml, pipe_bend.toml, pipe_inlet.toml (Table 4 materials).
+#include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include "engine/run/summary.hpp"
 #include "engine/scene/timestep_check.hpp"
@@ -84,7 +85,7 @@ TEST_CASE("a particle rolling along the bottom of a straight pipe leg never esca
     double lo = 1e300, hi = -1e300, y_max = 0;
     const std::uint64_t steps = std::uint64_t(std::llround(1.0 / 5e-6));
     for (std::uint64_t k = 0; k < steps; ++k) {
-      REQUIRE(sim.advance(1, true));
+      REQUIRE(sim.advance(1));
       REQUIRE(state.size() == 1);
       const double y = state.position.y[0], z = state.position.z[0];
       const double dist = std::hypot(y, z);
@@ -157,7 +158,7 @@ TEST_CASE(
             doctest::Approx(0.075 - r - 0.001).epsilon(1e-12));
     REQUIRE((state.velocity.get(0) - v * u).norm() < 1e-12);
     const double t_c = hertz_collision_time(m, r, effective_youngs(), v);
-    REQUIRE(sim.advance(std::uint64_t(std::ceil((0.001 / v + 3.0 * t_c) / k.dt)), true));
+    REQUIRE(sim.advance(std::uint64_t(std::ceil((0.001 / v + 3.0 * t_c) / k.dt))));
     const auto& collisions = sim.world().get<ImpactMonitor>().collisions;
     REQUIRE(collisions.size() == 1);
     const Collision& c = collisions.front();
@@ -224,7 +225,7 @@ TEST_CASE("the achieved mass flux is the requested one over 0.5 s; the outlet re
       test::scene("tests/scenes/pipe_inlet.toml", {"inlet.mass_flux=31.1", "scene.duration=0.5"}));
   RunOptions options;
   options.progress = false;
-  const RunResult result = sim.run(options);
+  const RunResult result = run(sim, options);
   REQUIRE(result.completed);
   const auto& p = result.summary["particles"];
   const double area = pi * pipe_radius * pipe_radius;
@@ -261,7 +262,7 @@ TEST_CASE("the residence time is the coasting time from the inlet to the outlet 
       {"scene.gravity=[0.0, 0.0, 0.0]", "geometry.segment[0].length=0.3", "inlet.mass_flux=1.0",
        "inlet.particle_radius=0.0014", "inlet.velocity=10.0", "scene.duration=0.1",
        "particle[0].position=[0.005, 0.0, -0.0235]", "particle[0].velocity=[-1.0, 0.0, 0.0]"}));
-  REQUIRE(sim.advance(std::uint64_t(std::llround(0.1 / dt)), true));
+  REQUIRE(sim.advance(std::uint64_t(std::llround(0.1 / dt))));
   const auto s = summary_of(sim);
   const auto& residence = s["particles"]["residence_time"];
   REQUIRE(int(residence["count"]) >= 5);
@@ -277,7 +278,7 @@ TEST_CASE(
   const double r = 0.0015, lane = pipe_radius - r;
   auto run = [&](const std::vector<std::string>& overrides, double duration) {
     auto sim = std::make_unique<Simulation>(test::scene("tests/scenes/pipe_leg.toml", overrides));
-    REQUIRE(sim->advance(std::uint64_t(std::llround(duration / 5e-6)), true));
+    REQUIRE(sim->advance(std::uint64_t(std::llround(duration / 5e-6))));
     return sim;
   };
   SUBCASE("outlet: 1 cm before the outlet face at 1 m/s, removed within 0.02 s") {

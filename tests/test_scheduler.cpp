@@ -68,9 +68,9 @@ TEST_CASE("the flow graph and the sequential order give identical results on a b
   REQUIRE(joins >= 1);
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    REQUIRE(a.advance(6000, false));
+    REQUIRE(a.advance(6000, StageOrder::graph));
   }
-  REQUIRE(b.advance(6000, true));
+  REQUIRE(b.advance(6000));
   const auto& sa = a.world().get<ParticleState>();
   const auto& sb = b.world().get<ParticleState>();
   REQUIRE(sa.size() > 50);

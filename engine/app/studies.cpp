@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "engine/app/studies.hpp"
 #include "engine/io/data_files.hpp"
+#include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
+#include "engine/run/summary.hpp"
 #include "engine/scene/params.hpp"
 #include "engine/scene/timestep_check.hpp"
 #include "systems/hertz_mindlin.hpp"
@@ -93,9 +95,9 @@ std::vector<OverlapCase> run_overlap_study(const OverlapStudyOptions& o) {
       RunOptions quiet;
       quiet.threads = 1;
       quiet.progress = false;
-      sim.run(quiet);
+      run(sim, quiet);
     }
-    const auto m = sim.metrics();
+    const auto m = scene_metrics(sim.world());
     c.passed_through = sim.world().get<Diagnostics>().escapes > 0;
     c.max_overlap_percent = m.value("max_overlap_percent_of_diameter", 0.0);
     if (m.contains("first_collision") && m["first_collision"]["restitution"].is_number())
@@ -165,7 +167,7 @@ TimestepStudyResult run_timestep_study(const TimestepStudyOptions& o) {
       RunOptions quiet;
       quiet.threads = 1;
       quiet.progress = false;
-      sim.run(quiet);
+      run(sim, quiet);
     }
     const auto& monitor = sim.world().get<ImpactMonitor>();
     c.collisions = monitor.collisions.size();

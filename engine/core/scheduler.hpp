@@ -71,6 +71,11 @@ SystemNode system_node(std::string name) {
 }
 
 // One stage (e.g. the DEM step): systems in declared order, run as a flow graph.
+// How a stage runs its nodes (`elbow run --schedule ordered|graph`): in declared order (a
+// topological order of the derived graph), each system parallel inside, or as the oneTBB
+// flow graph, independent nodes concurrently. Same results either way.
+enum class StageOrder { declared, graph };
+
 class Stage {
 public:
   explicit Stage(std::string name);
@@ -85,6 +90,7 @@ public:
   void run();
   // Runs the nodes one after another in declared order (same results, no task overhead).
   void run_sequential();
+  void run(StageOrder order) { order == StageOrder::graph ? run() : run_sequential(); }
 
   const std::string& name() const { return name_; }
   const std::vector<SystemNode>& nodes() const { return nodes_; }

@@ -1,65 +1,20 @@
 // SPDX-License-Identifier: MIT
-// A simulation: the world built from a validated scene, the stages the scene needs
-// (and nothing else), the profiler, and the run loop with outputs.
+// A simulation (docs/design.md, "Stages and the tick"): the world built from a validated
+// scene (engine/scene/scene_builder.hpp), the stages the scene needs and nothing else, the
+// profiler, and the tick that advances them. The run loop with its outputs is
+// engine/run/run_loop.hpp.
 #pragma once
 #include "engine/core/profiler.hpp"
 #include "engine/core/scheduler.hpp"
 #include "engine/core/world.hpp"
 #include "engine/run/progress.hpp"
 #include "engine/scene/params.hpp"
+#include "engine/scene/scene_info.hpp"
 #include "engine/scene/timestep_check.hpp"
 #include "systems/work_team.hpp"
-#include <nlohmann/json.hpp>
 #include <string>
 
 namespace elbow {
-
-struct SceneInfo {
-  std::string file, name;
-  double duration = 1.0;
-  double snapshot_interval = 0;
-  double impact_speed = 0;   // largest expected impact speed (check)
-  std::string impact_source; // where impact_speed comes from
-  bool pair_contacts = false;
-  bool wall_contacts = false;
-  bool monitor = false;
-  bool inlet = false;
-  bool dem = false; // particles or an inlet: DEM stages are built
-  bool gas = false; // gas.model != "none"
-  std::string model = "dem";
-  std::uint64_t dem_steps_per_gas_step = 0;
-};
-
-struct RunOptions {
-  std::string out_dir;  // empty: no files written
-  int threads = 0;      // recorded in the summary (the caller limits TBB)
-  bool progress = true; // progress on stderr
-  // Run each stage's nodes in declared order (a topological order of the derived graph),
-  // each system parallel inside, instead of letting independent nodes run concurrently
-  // in the flow graph. Measured faster on 2 cores (README, Benchmarks); same results.
-  bool sequential = true;
-  bool plots = true;                  // PNG plots of probes (needs python3-matplotlib)
-  std::string command_line;           // as typed, recorded in summary.json
-  std::vector<std::string> overrides; // every --set, as typed
-  // Restart files: every `checkpoint_every` s of simulated time (0: none), at the end, and on
-  // SIGINT/SIGTERM, to `checkpoint_path` (default OUT/checkpoint.h5).
-  double checkpoint_every = 0;
-  std::string checkpoint_path;
-  // A restarted run: the snapshot file of the run it continues, whose snapshots up to the
-  // restart time are carried into this run's file (empty: none).
-  std::string continued_snapshots;
-};
-
-struct RunResult {
-  bool completed = false;
-  bool interrupted = false; // stopped by SIGINT/SIGTERM between ticks (state is consistent)
-  std::uint64_t steps = 0;
-  double simulated_time = 0, wall_seconds = 0;
-  std::string failure;    // why the run stopped early
-  bool unstable = false;  // the stability guard stopped it (NaN/Inf, runaway speed)
-  std::string checkpoint; // the last restart file written, if any
-  nlohmann::json summary;
-};
 
 class Simulation {
 public:
@@ -67,11 +22,10 @@ public:
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  RunResult run(const RunOptions& options);
   // Advances `steps` DEM steps without outputs (tests, studies); false on fatal trouble.
-  bool advance(std::uint64_t steps, bool sequential = true);
+  bool advance(std::uint64_t steps, StageOrder order = StageOrder::declared);
   // One tick of the run loop: a DEM step, or (with gas) a gas step and its DEM sub-steps.
-  bool advance_tick(bool sequential = true);
+  bool advance_tick(StageOrder order = StageOrder::declared);
   double tick_seconds() const;
   // What each progress line shows besides the time: particles in the pipe, pressure drop.
   ProgressStatus progress_status() const;
@@ -84,8 +38,6 @@ public:
   const Stage& step_stage() const { return step_; }
   const Stage& coupling_close_stage() const { return close_; }
   const Stage& coupling_freeze_stage() const { return freeze_; }
-  // Scene metrics (collisions, restitution, energy error, ...), also in summary.json.
-  nlohmann::json metrics() const;
   // The time-step assessment (`elbow check`); empty verdict if the scene has no particles.
   const TimestepReport& timestep_report() const { return timestep_; }
   // The gas CFL assessment; empty verdict without gas.
@@ -95,6 +47,8 @@ public:
   // state taken from a restart file.
   std::uint64_t ticks_done() const;
   bool is_set_up() const { return set_up_; }
+  // The scene as resolved TOML (every key, defaults included): recorded in the outputs.
+  const std::string& resolved_config() const { return resolved_config_; }
   const std::string& restart_config_text() const { return restart_config_; }
   const std::string& restart_overrides() const { return restart_overrides_; }
   void restore(World&& world, bool set_up);
@@ -113,12 +67,7 @@ private:
   // The DEM sub-steps' spinning team: the gas thread joins it once its step is done
   // (advance_tick; systems/work_team.hpp). Set into the settings of coupled, overlapped runs.
   WorkTeam team_;
-  void build_world(const Params& params);
   void build_stages();
-  void build_gas(const Params& params);
-  void set_impact_speed(const Params& params, double initial_speed);
-  void build_pipe_and_inlet(const Params& params, std::uint16_t wall_material,
-                            std::uint16_t particle_material);
 };
 
 } // namespace elbow

@@ -2,9 +2,10 @@
 #include "engine/run/summary.hpp"
 #include "engine/io/gas_loss.hpp"
 #include "engine/run/coupling_summary.hpp"
+#include "engine/run/run_loop.hpp"
+#include "engine/run/run_warnings.hpp"
 #include "engine/run/simulation.hpp"
 #include "engine/scene/params.hpp"
-#include "engine/scene/particle_fit.hpp"
 #include "engine/scene/timestep_check.hpp"
 #include <cmath>
 #include <cstdio>
@@ -52,9 +53,6 @@ nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
           {"bend_loss_coefficient", b.bend_loss_coefficient}};
 }
 
-} // namespace
-
-namespace {
 // The pipe's cross-section, m^2.
 double pipe_area(const PipeSystem& pipe) {
   return std::numbers::pi * pipe.radius * pipe.radius;
@@ -137,211 +135,217 @@ nlohmann::json time_steps(const Simulation& sim, const RunResult& result) {
   return t;
 }
 
-nlohmann::json summary_fields(const Simulation& sim, const RunResult& result,
-                              const RunOptions& options) {
-  using nlohmann::json;
-  const World& w = sim.world();
-  const auto& d = w.get<Diagnostics>();
-  json profile = json::array();
-  for (const auto& e : sim.profiler().entries())
+} // namespace
+
+nlohmann::json scene_metrics(const World& world) {
+  nlohmann::json m = nlohmann::json::object();
+  const auto& monitor = world.get<ImpactMonitor>();
+  const auto& props = world.get<ParticleProperties>();
+  if (monitor.enabled && props.size() > 0) {
+    const double diameter = 2.0 * props.radius[0];
+    m["collisions"] = monitor.collisions.size();
+    m["max_overlap_m"] = monitor.max_overlap;
+    m["max_overlap_percent_of_diameter"] = 100.0 * monitor.max_overlap / diameter;
+    if (!monitor.collisions.empty()) {
+      const Collision& c = monitor.collisions.front();
+      const bool ended = c.t_end > c.t_begin;
+      m["first_collision"] = {
+          {"t_begin", c.t_begin},
+          {"t_end", ended ? nlohmann::json(c.t_end) : nlohmann::json()},
+          {"duration", ended ? nlohmann::json(c.t_end - c.t_begin) : nlohmann::json()},
+          {"speed_in", c.speed_in},
+          {"speed_out", ended ? nlohmann::json(c.speed_out) : nlohmann::json()},
+          {"restitution",
+           ended && c.speed_in > 0 ? nlohmann::json(c.speed_out / c.speed_in) : nlohmann::json()},
+          {"max_overlap_m", c.max_overlap}};
+    }
+    if (monitor.plane_enabled) {
+      const double initial = monitor.initial_speed;
+      double err = 0;
+      for (double v : monitor.crossing_speeds)
+        err = std::max(err, std::abs(v - initial));
+      m["plane_crossings"] = monitor.crossing_speeds.size();
+      m["energy_error_percent"] = initial > 0 ? 100.0 * err / initial : 0.0;
+    }
+  }
+  return m;
+}
+
+namespace {
+
+nlohmann::json profile_json(const Profiler& profiler) {
+  nlohmann::json profile = nlohmann::json::array();
+  for (const auto& e : profiler.entries())
     profile.push_back({{"system", e.name}, {"calls", e.calls}, {"seconds", e.seconds}});
-  json events = json::array();
+  return profile;
+}
+
+nlohmann::json events_json(const Diagnostics& d) {
+  nlohmann::json events = nlohmann::json::array();
   for (const auto& e : d.events)
     events.push_back({{"kind", e.kind},
                       {"particle_id", e.particle_id},
                       {"step", e.step},
                       {"time", e.time},
-                      {"position", {e.position.x(), e.position.y(), e.position.z()}},
-                      {"velocity", {e.velocity.x(), e.velocity.y(), e.velocity.z()}},
+                      {"position", vec_json(e.position)},
+                      {"velocity", vec_json(e.velocity)},
                       {"where", e.where},
                       {"value", e.value}});
-  json warnings = json::array();
-  const auto& inlet = w.get<Inlet>();
-  const auto& counts = w.get<ParticleCounts>();
-  if (inlet.enabled && w.get<Walls>().pipe && counts.insertion_time > 0) {
-    // Short by more than 1 % (and by more than the one particle still owed): say so.
-    const double r = w.get<Walls>().pipe->radius, area = 3.141592653589793 * r * r;
-    const double requested = inlet.mass_flux * area * counts.insertion_time;
-    const double particle =
-        inlet.density * 4.0 / 3.0 * 3.141592653589793 * std::pow(inlet.particle_radius, 3);
-    const double short_by = requested - counts.inserted_mass;
-    if (short_by > 0.01 * requested && short_by > particle)
-      warnings.push_back(fmt::format(
-          "the inlet delivered {:.4g} of the requested {:.4g} kg/(m^2 s) ({:.1f} % short): random "
-          "insertion jams near a solids fraction of {:g} at the inlet face, {:.4g} kg/(m^2 s) at "
-          "inlet.velocity = {:g} m/s; lower inlet.mass_flux or raise inlet.velocity",
-          counts.inserted_mass / (area * counts.insertion_time), inlet.mass_flux,
-          100.0 * short_by / requested, random_insertion_jamming,
-          random_insertion_jamming * inlet.density * inlet.velocity, inlet.velocity));
-  }
-  if (w.get<ParticleCounts>().escaped > 0)
-    warnings.push_back(fmt::format("{} particle(s) left the pipe through its wall (removed): the "
-                                   "wall contact is too soft or the time step too large",
-                                   w.get<ParticleCounts>().escaped));
-  if (d.escapes > 0)
-    warnings.push_back(fmt::format("{} particle centre(s) crossed a wall: the contact is too soft "
-                                   "for the impact speed; raise material.*.shear_modulus",
-                                   d.escapes));
-  if (d.overlap_warnings > 0) {
-    const auto& o = d.worst_overlap;
-    warnings.push_back(fmt::format(
-        "overlap above {:.3g} % of the diameter (dem.overlap_warning) in {} contact-steps, worst "
-        "{:.3g} % (particle {} on {} at t = {:.6g} s, {:.3g} m/s); raise the shear modulus or "
-        "accept the overlap via dem.overlap_warning",
-        overlap_percent_of_diameter(w.get<DemSettings>().overlap_warning), d.overlap_warnings,
-        overlap_percent_of_diameter(o.value), o.particle_id, o.where, o.time, o.velocity.norm()));
-  }
-  if (d.max_energy_growth > w.get<DemSettings>().energy_growth_limit)
-    warnings.push_back(fmt::format("energy grew by {:.3g} % of the kinetic energy in a closed "
-                                   "elastic scene: the time step is too large; reduce dem.dt "
-                                   "(`elbow check`)",
-                                   100.0 * d.max_energy_growth));
-  const auto& ts = sim.timestep_report();
-  if (!ts.verdict.empty() && ts.verdict != "ok")
-    warnings.push_back(ts.dt_limited ? fmt::format("elbow check: {}: {}; use dem.dt <= {:.3g} s",
-                                                   ts.verdict, ts.reason, ts.recommended_dt)
-                                     : fmt::format("elbow check: {}: {}", ts.verdict, ts.reason));
-  json notes = json::array(); // said once: not a fault, but what a setting costs
-  if (!ts.note.empty()) notes.push_back(ts.note);
-  if (!sim.gas_cfl_report().note.empty()) notes.push_back(sim.gas_cfl_report().note);
+  return events;
+}
 
-  if (!result.failure.empty()) warnings.push_back(result.failure);
-  const auto& info = sim.info();
-  json gas;
-  if (info.gas) {
-    const auto& m = w.get<GasMonitor>();
-    const auto& grid = w.get<FluidGrid>();
-    const auto& gs = w.get<GasSolverSettings>();
-    // Pressure drop: mean over the last fifth of the run (steady state), and its spread.
-    double mean = 0, lo = 1e300, hi = -1e300;
-    std::size_t from = m.pressure_drop.size() - m.pressure_drop.size() / 5, count = 0;
-    for (std::size_t k = from; k < m.pressure_drop.size(); ++k, ++count) {
-      mean += m.pressure_drop[k];
-      lo = std::min(lo, m.pressure_drop[k]);
-      hi = std::max(hi, m.pressure_drop[k]);
-    }
-    mean = count ? mean / double(count) : 0.0;
-    gas = json{
-        {"model", info.model},
-        {"cells", grid.n_fluid},
-        {"cell_size", grid.h},
-        {"dt", gs.dt},
-        {"steps", m.steps},
-        {"dem_steps_per_gas_step", info.dem_steps_per_gas_step},
-        {"poisson_iterations_mean", m.steps ? double(m.poisson_iterations) / double(m.steps) : 0.0},
-        {"poisson_iterations_max", m.max_poisson_iterations},
-        {"poisson_residual_max", m.max_poisson_residual},
-        {"poisson_residual_last", m.last.poisson_residual},
-        {"cfl_max", m.max_cfl},
-        {"convective_substeps_max", m.max_convective_substeps},
-        {"mass_imbalance_max", m.max_mass_imbalance},
-        {"divergence_max", m.max_divergence},
-        {"inlet_flux_last", m.last.inlet_flux},
-        {"outlet_flux_last", m.last.outlet_flux},
-        {"pressure_drop_Pa", mean},
-        {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
-        {"pressure_drop_stations_m", m.station_distance},
-        {"limiters",
-         {{"nu_t_cap", m.limiters.nu_t_cap},
-          {"wall_distance_floor", m.limiters.wall_distance_floor},
-          {"log_law_floor", m.limiters.log_law_floor}}}};
-    if (w.get<Walls>().pipe && grid.periodic_axis < 0) {
-      gas["loss_breakdown"] = loss_breakdown_json(
-          gas_loss_breakdown(grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(),
-                             w.get<GasPressure>(), w.get<GasTurbulence>()));
-      // With particles the pressure field carries their reaction too: the "excess" loss and
-      // the bend's K are then not the gas's own (a K of 1.0 is no bend coefficient).
-      gas["loss_breakdown"]["includes_solids"] = info.dem;
-      if (info.dem)
-        gas["loss_breakdown"]["note"] =
-            "coupled run: the pressures, the excess loss and bend_loss_coefficient include the "
-            "solids' reaction on the gas; run the scene with inlet.mass_flux = 0 for the gas's "
-            "own bend loss";
-    }
-    if (m.max_cfl > gas_accuracy_cfl)
-      warnings.push_back(
-          fmt::format("gas CFL reached {:.3g} (> {:g}): convection was sub-stepped ({} "
-                      "sub-steps at most) and the flow depends on gas.dt; reduce gas.dt",
-                      m.max_cfl, gas_accuracy_cfl, m.max_convective_substeps));
-    if (m.max_mass_imbalance > 1e-3)
-      warnings.push_back(fmt::format("gas outlet flow differed from the inlet flow by {:.3g} % at "
-                                     "some step; tighten gas.tolerance",
-                                     100.0 * m.max_mass_imbalance));
+// The gas figures (docs/outputs.md, "gas"): solver counters, the pressure drop over the
+// last fifth of the run (steady state) and its spread, the loss breakdown.
+nlohmann::json gas_json(const World& w, const SceneInfo& info) {
+  using nlohmann::json;
+  const auto& m = w.get<GasMonitor>();
+  const auto& grid = w.get<FluidGrid>();
+  const auto& gs = w.get<GasSolverSettings>();
+  double mean = 0, lo = 1e300, hi = -1e300;
+  std::size_t from = m.pressure_drop.size() - m.pressure_drop.size() / 5, count = 0;
+  for (std::size_t k = from; k < m.pressure_drop.size(); ++k, ++count) {
+    mean += m.pressure_drop[k];
+    lo = std::min(lo, m.pressure_drop[k]);
+    hi = std::max(hi, m.pressure_drop[k]);
   }
-  json coupling;
-  if (w.get<CouplingSettings>().enabled) {
-    double window = 0.5 * result.simulated_time;
-    const auto& probes = w.get<ProbeSet>().probes;
-    if (!probes.empty()) {
-      window = probes.front().t_start;
-      for (const Probe& p : probes)
-        window = std::min(window, p.t_start);
-    }
-    std::vector<std::string> said;
-    coupling = coupling_summary(w, window, said);
-    for (auto& x : said)
-      warnings.push_back(x);
+  mean = count ? mean / double(count) : 0.0;
+  json gas{
+      {"model", std::string(model_name(info))},
+      {"cells", grid.n_fluid},
+      {"cell_size", grid.h},
+      {"dt", gs.dt},
+      {"steps", m.steps},
+      {"dem_steps_per_gas_step", info.dem_steps_per_gas_step},
+      {"poisson_iterations_mean", m.steps ? double(m.poisson_iterations) / double(m.steps) : 0.0},
+      {"poisson_iterations_max", m.max_poisson_iterations},
+      {"poisson_residual_max", m.max_poisson_residual},
+      {"poisson_residual_last", m.last.poisson_residual},
+      {"cfl_max", m.max_cfl},
+      {"convective_substeps_max", m.max_convective_substeps},
+      {"mass_imbalance_max", m.max_mass_imbalance},
+      {"divergence_max", m.max_divergence},
+      {"inlet_flux_last", m.last.inlet_flux},
+      {"outlet_flux_last", m.last.outlet_flux},
+      {"pressure_drop_Pa", mean},
+      {"pressure_drop_spread_Pa", count ? hi - lo : 0.0},
+      {"pressure_drop_stations_m", m.station_distance},
+      {"limiters",
+       {{"nu_t_cap", m.limiters.nu_t_cap},
+        {"wall_distance_floor", m.limiters.wall_distance_floor},
+        {"log_law_floor", m.limiters.log_law_floor}}}};
+  if (w.get<Walls>().pipe && grid.periodic_axis < 0) {
+    gas["loss_breakdown"] =
+        loss_breakdown_json(gas_loss_breakdown(grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(),
+                                               w.get<GasPressure>(), w.get<GasTurbulence>()));
+    // With particles the pressure field carries their reaction too: the "excess" loss and
+    // the bend's K are then not the gas's own (a K of 1.0 is no bend coefficient).
+    gas["loss_breakdown"]["includes_solids"] = info.dem;
+    if (info.dem)
+      gas["loss_breakdown"]["note"] =
+          "coupled run: the pressures, the excess loss and bend_loss_coefficient include the "
+          "solids' reaction on the gas; run the scene with inlet.mass_flux = 0 for the gas's "
+          "own bend loss";
   }
+  return gas;
+}
+
+// The coupling's checks average over the probes' window (the earliest t_start), or the
+// second half of the run without probes.
+nlohmann::json coupling_json(const World& w, double simulated_time,
+                             std::vector<std::string>& warnings) {
+  double window = 0.5 * simulated_time;
+  const auto& probes = w.get<ProbeSet>().probes;
+  if (!probes.empty()) {
+    window = probes.front().t_start;
+    for (const Probe& p : probes)
+      window = std::min(window, p.t_start);
+  }
+  return coupling_summary(w, window, warnings);
+}
+
+nlohmann::json stability_json(const World& w, const RunNotes& said) {
+  using nlohmann::json;
+  const auto& d = w.get<Diagnostics>();
   return json{
-      {"scene", info.name},
-      {"scene_file", info.file},
-      {"command", options.command_line},
-      {"overrides", options.overrides},
-      {"model", info.model},
-      {"status", result.completed     ? "completed"
-                 : result.interrupted ? "interrupted"
-                 : result.unstable    ? "unstable"
-                                      : "failed"},
-      {"failure", result.failure.empty() ? json() : json(result.failure)},
-      {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
-      {"parallel_loops", w.get<DemSettings>().parallel.parallel_loops.load()},
-      {"parallel_chunks_on_helper_threads", w.get<DemSettings>().parallel.helper_chunks.load()},
-      {"threads", options.threads},
-      {"ticks", result.steps},
-      {"time_steps", time_steps(sim, result)},
-      {"simulated_time", result.simulated_time},
-      {"wall_time", result.wall_seconds},
-      {"profile", profile},
-      {"particles", particle_counts(sim)},
-      {"stability",
-       {{"nan", d.nan_count},
-        {"overlap_warnings", d.overlap_warnings},
-        {"max_overlap_ratio", d.max_overlap_ratio},
-        {"escapes", d.escapes},
-        {"worst_overlap", d.worst_overlap.kind.empty()
-                              ? json()
-                              : json{{"ratio", d.worst_overlap.value},
-                                     {"particle_id", d.worst_overlap.particle_id},
-                                     {"where", d.worst_overlap.where},
-                                     {"step", d.worst_overlap.step},
-                                     {"time", d.worst_overlap.time},
-                                     {"speed", d.worst_overlap.velocity.norm()}}},
-        {"energy_growth", w.get<DemSettings>().closed_elastic ? json(d.max_energy_growth) : json()},
-        {"wall_contact_overflow", w.get<WallContacts>().overflow},
-        {"particle_steps", d.particle_steps},
-        {"pipe_wall_queries_skipped", d.pipe_queries_skipped},
-        {"events", events},
-        {"warnings", warnings},
-        {"notes", notes}}},
-      {"metrics", sim.metrics()},
-      {"gas", gas},
-      {"line", line_figures(sim)},
-      {"coupling", coupling},
-      {"timestep", ts.verdict.empty() ? nlohmann::json()
-                                      : json{{"verdict", ts.verdict},
-                                             {"fraction_C", ts.fraction},
-                                             {"impact_speed", ts.impact_speed},
-                                             {"impact_speed_from", ts.impact_source},
-                                             {"predicted_overlap_ratio", ts.overlap_ratio},
-                                             {"steps_per_collision", ts.steps_per_collision},
-                                             {"recommended_dt", ts.recommended_dt}}}};
+      {"nan", d.nan_count},
+      {"overlap_warnings", d.overlap_warnings},
+      {"max_overlap_ratio", d.max_overlap_ratio},
+      {"escapes", d.escapes},
+      {"worst_overlap", d.worst_overlap.kind.empty()
+                            ? json()
+                            : json{{"ratio", d.worst_overlap.value},
+                                   {"particle_id", d.worst_overlap.particle_id},
+                                   {"where", d.worst_overlap.where},
+                                   {"step", d.worst_overlap.step},
+                                   {"time", d.worst_overlap.time},
+                                   {"speed", d.worst_overlap.velocity.norm()}}},
+      {"energy_growth", w.get<DemSettings>().closed_elastic ? json(d.max_energy_growth) : json()},
+      {"wall_contact_overflow", w.get<WallContacts>().overflow},
+      {"particle_steps", d.particle_steps},
+      {"pipe_wall_queries_skipped", d.pipe_queries_skipped},
+      {"events", events_json(d)},
+      {"warnings", said.warnings},
+      {"notes", said.notes}};
+}
+
+nlohmann::json timestep_json(const TimestepReport& ts) {
+  if (ts.verdict.empty()) return nlohmann::json();
+  return {{"verdict", ts.verdict},
+          {"fraction_C", ts.fraction},
+          {"impact_speed", ts.impact_speed},
+          {"impact_speed_from", ts.impact_source},
+          {"predicted_overlap_ratio", ts.overlap_ratio},
+          {"steps_per_collision", ts.steps_per_collision},
+          {"recommended_dt", ts.recommended_dt}};
+}
+
+const char* status_name(const RunResult& result) {
+  return result.completed     ? "completed"
+         : result.interrupted ? "interrupted"
+         : result.unstable    ? "unstable"
+                              : "failed";
 }
 
 } // namespace
 
 nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                             const RunOptions& options) {
-  return summary_fields(sim, result, options);
+  using nlohmann::json;
+  const World& w = sim.world();
+  const SceneInfo& info = sim.info();
+  // The warnings in the order they are read: the DEM's, the run's failure, the gas's, the
+  // coupling's (engine/run/run_warnings.hpp).
+  RunNotes said = dem_run_notes(w, sim.timestep_report(), sim.gas_cfl_report());
+  if (!result.failure.empty()) said.warnings.push_back(result.failure);
+  const json gas = info.gas ? gas_json(w, info) : json();
+  if (info.gas) add_gas_warnings(w.get<GasMonitor>(), said.warnings);
+  const json coupling = w.get<CouplingSettings>().enabled
+                            ? coupling_json(w, result.simulated_time, said.warnings)
+                            : json();
+  const auto& parallel = w.get<DemSettings>().parallel;
+  return json{{"scene", info.name},
+              {"scene_file", info.file},
+              {"command", options.command_line},
+              {"overrides", options.overrides},
+              {"model", std::string(model_name(info))},
+              {"status", status_name(result)},
+              {"failure", result.failure.empty() ? json() : json(result.failure)},
+              {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
+              {"parallel_loops", parallel.parallel_loops.load()},
+              {"parallel_chunks_on_helper_threads", parallel.helper_chunks.load()},
+              {"threads", options.threads},
+              {"ticks", result.steps},
+              {"time_steps", time_steps(sim, result)},
+              {"simulated_time", result.simulated_time},
+              {"wall_time", result.wall_seconds},
+              {"profile", profile_json(sim.profiler())},
+              {"particles", particle_counts(sim)},
+              {"stability", stability_json(w, said)},
+              {"metrics", scene_metrics(w)},
+              {"gas", gas},
+              {"line", line_figures(sim)},
+              {"coupling", coupling},
+              {"timestep", timestep_json(sim.timestep_report())}};
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {

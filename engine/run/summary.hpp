@@ -11,6 +11,11 @@ class Simulation;
 struct RunResult;
 struct RunOptions;
 
+struct World;
+
+// The monitored particle's figures (collisions, restitution, energy error, ...), also in
+// summary.json's "metrics".
+nlohmann::json scene_metrics(const World& world);
 nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                             const RunOptions& options);
 // Writes PATH.part then renames it, so a reader never sees half a file.

@@ -1,16 +1,14 @@
 // SPDX-License-Identifier: MIT
-// A bend's `turn` must be perpendicular to the pipe axis arriving at the bend. Checked on
-// the scene before the pipe is built, so that the error names the turn's own line and gives
+// A bend's `turn` must be perpendicular to the pipe axis arriving at the bend. build_pipe
+// (components/pipe_geometry.hpp) checks it once; this says so at the turn's own line, with
 // the perpendicular vector nearest to what was typed.
 #pragma once
-#include "components/pipe_geometry.hpp"
-#include "engine/scene/params.hpp"
-#include <vector>
+#include "components/vec3.hpp"
+#include <string>
 
 namespace elbow {
 
-// Throws InputError at geometry.segment[k].turn for the first bend whose turn is not
-// perpendicular (|cos| > kPerpendicularTolerance) to its incoming axis.
-void check_bend_turns(const Params& p, const std::vector<PipeSegmentSpec>& pieces);
+// `turn` as typed, the unit axis arriving at the bend, and the cosine between them.
+std::string bend_turn_message(const Vec3& turn, const Vec3& axis, double cosine);
 
 } // namespace elbow
