@@ -61,71 +61,68 @@ std::string attribute(const std::string& name, const std::string& type, const st
          "</DataItem>\n      </Attribute>\n";
 }
 
-} // namespace
-
-void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double time,
-                        FluidOutputSeries& s) {
+// The grid file, once: shared corner nodes through a dense node index, the hexahedra, the
+// cells' (i, j, k), volume fractions and wall distances.
+void write_grid_file(const FluidGrid& g, const std::string& path, FluidOutputSeries& s) {
   const std::size_t n = g.n_fluid;
-  const std::string grid_name = s.stem + "_grid.h5";
-  if (!s.grid_written) {
-    // shared corner nodes through a dense node index
-    const std::size_t nx = g.dims[0] + 1, ny = g.dims[1] + 1, nz = g.dims[2] + 1;
-    std::vector<std::int32_t> node_of(nx * ny * nz, -1);
-    std::vector<double> nodes;
-    std::vector<std::int32_t> topo(8 * n), ijk(3 * n);
-    static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                     {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-    for (std::size_t q = 0; q < n; ++q) {
-      ijk[3 * q] = g.ci[q];
-      ijk[3 * q + 1] = g.cj[q];
-      ijk[3 * q + 2] = g.ck[q];
-      for (int k = 0; k < 8; ++k) {
-        const std::size_t i = g.ci[q] + corner[k][0], j = g.cj[q] + corner[k][1],
-                          l = g.ck[q] + corner[k][2];
-        std::int32_t& id = node_of[i + nx * (j + ny * l)];
-        if (id < 0) {
-          id = std::int32_t(nodes.size() / 3);
-          nodes.push_back(g.origin[0] + double(i) * g.h);
-          nodes.push_back(g.origin[1] + double(j) * g.h);
-          nodes.push_back(g.origin[2] + double(l) * g.h);
-        }
-        topo[8 * q + k] = id;
+  const std::size_t nx = g.dims[0] + 1, ny = g.dims[1] + 1, nz = g.dims[2] + 1;
+  std::vector<std::int32_t> node_of(nx * ny * nz, -1);
+  std::vector<double> nodes;
+  std::vector<std::int32_t> topo(8 * n), ijk(3 * n);
+  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                   {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  for (std::size_t q = 0; q < n; ++q) {
+    ijk[3 * q] = g.ci[q];
+    ijk[3 * q + 1] = g.cj[q];
+    ijk[3 * q + 2] = g.ck[q];
+    for (int k = 0; k < 8; ++k) {
+      const std::size_t i = g.ci[q] + corner[k][0], j = g.cj[q] + corner[k][1],
+                        l = g.ck[q] + corner[k][2];
+      std::int32_t& id = node_of[i + nx * (j + ny * l)];
+      if (id < 0) {
+        id = std::int32_t(nodes.size() / 3);
+        nodes.push_back(g.origin[0] + double(i) * g.h);
+        nodes.push_back(g.origin[1] + double(j) * g.h);
+        nodes.push_back(g.origin[2] + double(l) * g.h);
       }
+      topo[8 * q + k] = id;
     }
-    H5File f(s.dir + "/" + grid_name);
-    write(f, "nodes", nodes.data(), nodes.size() / 3, 3);
-    write(f, "topology", topo.data(), n, 8);
-    write(f, "ijk", ijk.data(), n, 3);
-    write(f, "volume_fraction", g.volume_fraction.data(), n, 1);
-    write(f, "wall_distance", g.wall_distance.data(), n, 1);
-    f.finish();
-    s.n_nodes = nodes.size() / 3;
-    s.grid_written = true;
   }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s_%05zu.h5", s.stem.c_str(), s.files.size());
-  const std::string file = buf;
-  {
-    std::vector<double> vel(3 * n), S(3 * n);
-    for (std::size_t q = 0; q < n; ++q) {
-      for (int a = 0; a < 3; ++a) {
-        vel[3 * q + a] = c.centre.uc.component(a)[q];
-        S[3 * q + a] = c.source.S.component(a)[q];
-      }
+  H5File f(path);
+  write(f, "nodes", nodes.data(), nodes.size() / 3, 3);
+  write(f, "topology", topo.data(), n, 8);
+  write(f, "ijk", ijk.data(), n, 3);
+  write(f, "volume_fraction", g.volume_fraction.data(), n, 1);
+  write(f, "wall_distance", g.wall_distance.data(), n, 1);
+  f.finish();
+  s.n_nodes = nodes.size() / 3;
+  s.grid_written = true;
+}
+
+// One time's cell fields.
+void write_field_file(const GasOutputFields& c, std::size_t n, double time,
+                      const std::string& path) {
+  std::vector<double> vel(3 * n), S(3 * n);
+  for (std::size_t q = 0; q < n; ++q) {
+    for (int a = 0; a < 3; ++a) {
+      vel[3 * q + a] = c.centre.uc.component(a)[q];
+      S[3 * q + a] = c.source.S.component(a)[q];
     }
-    H5File f(s.dir + "/" + file);
-    write(f, "velocity", vel.data(), n, 3);
-    write(f, "pressure", c.pressure.p.data(), n, 1);
-    write(f, "nu_t", c.turbulence.nu_t.data(), n, 1);
-    write(f, "u_tau", c.turbulence.u_tau.data(), n, 1);
-    write(f, "eps_g", c.volume_fraction.eps_g.data(), n, 1);
-    write(f, "S", S.data(), n, 3);
-    write(f, "time", &time, 1, 1);
-    f.finish();
   }
-  s.times.push_back(time);
-  s.files.push_back(file);
-  // XDMF: written to a temporary name and renamed, so a reader never sees half a file
+  H5File f(path);
+  write(f, "velocity", vel.data(), n, 3);
+  write(f, "pressure", c.pressure.p.data(), n, 1);
+  write(f, "nu_t", c.turbulence.nu_t.data(), n, 1);
+  write(f, "u_tau", c.turbulence.u_tau.data(), n, 1);
+  write(f, "eps_g", c.volume_fraction.eps_g.data(), n, 1);
+  write(f, "S", S.data(), n, 3);
+  write(f, "time", &time, 1, 1);
+  f.finish();
+}
+
+// The series' XDMF index, written to a temporary name and renamed, so a reader never sees
+// half a file.
+void write_series_index(const FluidOutputSeries& s, std::size_t n, const std::string& grid_name) {
   const std::string xdmf = s.dir + "/" + s.stem + ".xdmf";
   {
     std::ofstream x(xdmf + ".tmp");
@@ -159,6 +156,21 @@ void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double tim
   }
   if (std::rename((xdmf + ".tmp").c_str(), xdmf.c_str()) != 0)
     throw GasOutputError(xdmf + ": cannot rename the finished file into place");
+}
+
+} // namespace
+
+void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double time,
+                        FluidOutputSeries& s) {
+  const std::string grid_name = s.stem + "_grid.h5";
+  if (!s.grid_written) write_grid_file(g, s.dir + "/" + grid_name, s);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%05zu.h5", s.stem.c_str(), s.files.size());
+  const std::string file = buf;
+  write_field_file(c, g.n_fluid, time, s.dir + "/" + file);
+  s.times.push_back(time);
+  s.files.push_back(file);
+  write_series_index(s, g.n_fluid, grid_name);
 }
 
 namespace {

@@ -41,6 +41,97 @@ nlohmann::json near_wall_summary(const NearWallSeen& s) {
               {"median_ratio", median}};
 }
 
+// Exactness of the exchange: sum_c V_c S_c against the particles' deposited force, per gas
+// step, relative to the largest exchange of the run; and what the gas momentum equations
+// received (the face sources integrated over the active faces, per gas step) against what
+// the particles felt over the interval whose reaction it was: minus their whole gas force
+// (simplified: S holds drag + f_B) or minus their drag (traditional: f_B is balanced by the
+// gas's own -eps_g grad p, docs/coupling.md). A sliver cell that no face reads, or a
+// deposit that misses the grid, shows here.
+void add_exchange_checks(const World& w, nlohmann::json& out) {
+  const CouplingReport& r = w.get<CouplingReport>();
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < r.exchange.size(); ++k) {
+    worst = std::max(worst, (r.exchange[k] - r.particle_force[k]).norm());
+    scale = std::max(scale, r.particle_force[k].norm());
+  }
+  out["exchange_mismatch_relative"] = scale > 0 ? worst / scale : 0.0;
+  const bool traditional = w.get<CouplingSettings>().model == GasModel::traditional;
+  const GasMonitor& gm = w.get<GasMonitor>();
+  double felt_worst = 0.0;
+  std::size_t paired = 0;
+  for (std::size_t j = 0, k = 0; j < gm.exchange_interval_end.size(); ++j) {
+    while (k < r.time.size() && r.time[k] < gm.exchange_interval_end[j])
+      ++k;
+    if (k == r.time.size() || r.time[k] != gm.exchange_interval_end[j]) continue;
+    const Vec3 felt = traditional ? r.felt_drag[k] : r.felt_force[k];
+    felt_worst = std::max(felt_worst, (gm.exchange_received[j] - felt).norm());
+    ++paired;
+  }
+  out["received_vs_felt_relative"] = scale > 0 ? felt_worst / scale : 0.0;
+  out["received_vs_felt_gas_steps"] = paired;
+}
+
+// Outlet against inlet mass flux over [begin, last] of the report's history; a warning
+// when they differ by more than 5 %.
+void add_mass_flux_balance(const World& w, std::size_t begin, std::size_t last,
+                           nlohmann::json& steady, std::vector<std::string>& warnings) {
+  const CouplingReport& r = w.get<CouplingReport>();
+  const Inlet& inlet = w.get<Inlet>();
+  const double duration = r.time[last] - r.time[begin];
+  if (!inlet.enabled || !(duration > 0)) return;
+  const double mass =
+      4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) * inlet.density;
+  const double area = std::numbers::pi * std::pow(w.get<Walls>().pipe->radius, 2);
+  const double out_flux =
+      (r.removed_outlet[last] - r.removed_outlet[begin]) * mass / (area * duration);
+  const double in_flux = (r.inserted[last] - r.inserted[begin]) * mass / (area * duration);
+  steady["outlet_mass_flux"] = out_flux;
+  steady["inlet_mass_flux"] = in_flux;
+  steady["outlet_over_inlet"] = in_flux > 0 ? out_flux / in_flux : 0.0;
+  if (in_flux > 0 && std::abs(out_flux / in_flux - 1.0) > 0.05)
+    warnings.push_back(fmt::format(
+        "not at steady state over t = {:.3g}-{:.3g} s: the outlet mass flux {:.4g} kg/(m^2 s) "
+        "differs from the inlet's {:.4g} by {:+.1f} %; lengthen scene.duration or start the "
+        "probes later",
+        r.time[begin], r.time[last], out_flux, in_flux, 100.0 * (out_flux / in_flux - 1.0)));
+}
+
+// The steady-state window from `window_start`: particles in the pipe, momentum exchanged per
+// gas step, the mass flux balance.
+nlohmann::json steady_state(const World& w, double window_start,
+                            std::vector<std::string>& warnings) {
+  const CouplingReport& r = w.get<CouplingReport>();
+  const std::size_t n = r.time.size();
+  std::size_t first = 0;
+  while (first < n && r.time[first] < window_start - 1e-12)
+    ++first;
+  nlohmann::json steady{{"window_start_s", window_start}};
+  if (n < 2 || first + 1 >= n) return steady;
+  const std::size_t last = n - 1;
+  const std::size_t begin = first > 0 ? first - 1 : 0; // counts at the window's start
+  double mean = 0, lo = 1e300, hi = 0;
+  Vec3 exchange = Vec3::Zero();
+  double magnitude = 0;
+  for (std::size_t k = first; k <= last; ++k) {
+    mean += r.particles[k];
+    lo = std::min(lo, r.particles[k]);
+    hi = std::max(hi, r.particles[k]);
+    exchange += r.exchange[k];
+    magnitude += r.exchange[k].norm();
+  }
+  const double m = double(last - first + 1);
+  steady["window_end_s"] = r.time[last];
+  steady["particles_in_pipe_mean"] = mean / m;
+  steady["particles_in_pipe_min"] = lo;
+  steady["particles_in_pipe_max"] = hi;
+  steady["momentum_exchange_per_gas_step_N"] = {exchange.x() / m, exchange.y() / m,
+                                                exchange.z() / m};
+  steady["momentum_exchange_magnitude_mean_N"] = magnitude / m;
+  add_mass_flux_balance(w, begin, last, steady, warnings);
+  return steady;
+}
+
 } // namespace
 
 nlohmann::json coupling_summary(const World& w, double window_start,
@@ -48,7 +139,6 @@ nlohmann::json coupling_summary(const World& w, double window_start,
   using nlohmann::json;
   const CouplingSettings& s = w.get<CouplingSettings>();
   const CouplingReport& r = w.get<CouplingReport>();
-  const Inlet& inlet = w.get<Inlet>();
   json out{{"model", s.model == GasModel::traditional ? "traditional" : "simplified"},
            {"drag_law", s.drag_law == DragLaw::di_felice ? "di_felice" : "schiller_naumann"},
            {"refresh_steps", s.refresh_steps},
@@ -63,80 +153,8 @@ nlohmann::json coupling_summary(const World& w, double window_start,
            {"eps_min_unclamped", r.min_eps_g},
            {"leaving_deposits", r.leaving_deposits}};
   out["near_wall"] = near_wall_summary(r.near_wall);
-  // Exactness of the exchange: sum_c V_c S_c against the particles' deposited force, per
-  // gas step, relative to the largest exchange of the run.
-  double worst = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < r.exchange.size(); ++k) {
-    worst = std::max(worst, (r.exchange[k] - r.particle_force[k]).norm());
-    scale = std::max(scale, r.particle_force[k].norm());
-  }
-  out["exchange_mismatch_relative"] = scale > 0 ? worst / scale : 0.0;
-  // What the gas momentum equations received (the face sources integrated over the active
-  // faces, per gas step) against what the particles felt over the interval whose reaction
-  // it was: minus their whole gas force (simplified: S holds drag + f_B) or minus their drag
-  // (traditional: f_B is balanced by the gas's own -eps_g grad p, docs/coupling.md). A
-  // sliver cell that no face reads, or a deposit that misses the grid, shows here.
-  const bool traditional = s.model == GasModel::traditional;
-  const GasMonitor& gm = w.get<GasMonitor>();
-  double felt_worst = 0.0;
-  std::size_t paired = 0;
-  for (std::size_t j = 0, k = 0; j < gm.exchange_interval_end.size(); ++j) {
-    while (k < r.time.size() && r.time[k] < gm.exchange_interval_end[j])
-      ++k;
-    if (k == r.time.size() || r.time[k] != gm.exchange_interval_end[j]) continue;
-    const Vec3 felt = traditional ? r.felt_drag[k] : r.felt_force[k];
-    felt_worst = std::max(felt_worst, (gm.exchange_received[j] - felt).norm());
-    ++paired;
-  }
-  out["received_vs_felt_relative"] = scale > 0 ? felt_worst / scale : 0.0;
-  out["received_vs_felt_gas_steps"] = paired;
-  // The steady-state window.
-  const std::size_t n = r.time.size();
-  std::size_t first = 0;
-  while (first < n && r.time[first] < window_start - 1e-12)
-    ++first;
-  json steady{{"window_start_s", window_start}};
-  if (n >= 2 && first + 1 < n) {
-    const std::size_t last = n - 1;
-    const std::size_t begin = first > 0 ? first - 1 : 0; // counts at the window's start
-    double mean = 0, lo = 1e300, hi = 0;
-    Vec3 exchange = Vec3::Zero();
-    double magnitude = 0;
-    for (std::size_t k = first; k <= last; ++k) {
-      mean += r.particles[k];
-      lo = std::min(lo, r.particles[k]);
-      hi = std::max(hi, r.particles[k]);
-      exchange += r.exchange[k];
-      magnitude += r.exchange[k].norm();
-    }
-    const double m = double(last - first + 1);
-    const double duration = r.time[last] - r.time[begin];
-    steady["window_end_s"] = r.time[last];
-    steady["particles_in_pipe_mean"] = mean / m;
-    steady["particles_in_pipe_min"] = lo;
-    steady["particles_in_pipe_max"] = hi;
-    steady["momentum_exchange_per_gas_step_N"] = {exchange.x() / m, exchange.y() / m,
-                                                  exchange.z() / m};
-    steady["momentum_exchange_magnitude_mean_N"] = magnitude / m;
-    if (inlet.enabled && duration > 0) {
-      const double mass =
-          4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) * inlet.density;
-      const double area = std::numbers::pi * std::pow(w.get<Walls>().pipe->radius, 2);
-      const double out_flux =
-          (r.removed_outlet[last] - r.removed_outlet[begin]) * mass / (area * duration);
-      const double in_flux = (r.inserted[last] - r.inserted[begin]) * mass / (area * duration);
-      steady["outlet_mass_flux"] = out_flux;
-      steady["inlet_mass_flux"] = in_flux;
-      steady["outlet_over_inlet"] = in_flux > 0 ? out_flux / in_flux : 0.0;
-      if (in_flux > 0 && std::abs(out_flux / in_flux - 1.0) > 0.05)
-        warnings.push_back(fmt::format(
-            "not at steady state over t = {:.3g}-{:.3g} s: the outlet mass flux {:.4g} kg/(m^2 s) "
-            "differs from the inlet's {:.4g} by {:+.1f} %; lengthen scene.duration or start the "
-            "probes later",
-            r.time[begin], r.time[last], out_flux, in_flux, 100.0 * (out_flux / in_flux - 1.0)));
-    }
-  }
-  out["steady_state"] = steady;
+  add_exchange_checks(w, out);
+  out["steady_state"] = steady_state(w, window_start, warnings);
   return out;
 }
 

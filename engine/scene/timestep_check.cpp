@@ -28,7 +28,7 @@ LawScales law_scales(const PairConstants& pc, double m_eff, double r_eff, double
 }
 
 namespace {
-// The shear moduli that bring the elastic Hertz overlap `ratio` (of the radius) down to the
+// The shear moduli that bring the elastic overlap `ratio` (of the radius) down to the
 // warning limit: delta ~ E*^(-2/5) at a given speed, so both moduli times (ratio/limit)^(5/2).
 std::string stiffer_advice(const TimestepCheckInput& in, double ratio) {
   const double k = std::pow(ratio / in.overlap_limit, 2.5);
@@ -37,6 +37,92 @@ std::string stiffer_advice(const TimestepCheckInput& in, double ratio) {
       "material.wall.shear_modulus = {:.2g} Pa) to meet it",
       k, k * in.particle.shear_modulus, k * in.wall.shear_modulus);
 }
+
+// Each contact with its own m* and R*: a pair of equal particles has m* = m/2, R* = R/2.
+ContactTimescales contact_timescales(const TimestepCheckInput& in, const char* name,
+                                     const Material& other, double r_eff, double m_eff) {
+  const double v = in.impact_speed;
+  PairConstants pc = mix_materials(in.particle, other);
+  pc.model = in.model;
+  pc.characteristic_speed = v;
+  ContactTimescales c;
+  c.pair = name;
+  c.effective_mass = m_eff;
+  c.effective_radius = r_eff;
+  const LawScales law = law_scales(pc, m_eff, r_eff, v);
+  c.stiffness = law.stiffness;
+  c.sqrt_m_over_k = std::sqrt(m_eff / c.stiffness);
+  c.fraction = in.dt / c.sqrt_m_over_k;
+  if (v > 0) {
+    c.collision_time = law.collision_time;
+    c.steps_per_collision = c.collision_time / in.dt;
+    c.overlap_ratio = law.max_overlap / in.radius;
+  }
+  return c;
+}
+
+// The verdict and its reason, from the worst contact (fewest steps per collision when the
+// impact speed is known, else the largest C).
+void set_verdict(const TimestepCheckInput& in, const ContactTimescales& worst, TimestepReport& r) {
+  const double v = in.impact_speed;
+  const ContactTimescales* wall = in.walls || !in.pairs ? &r.contacts.front() : nullptr;
+  const std::string at = fmt::format("at {:g} m/s ({})", v, in.impact_source);
+  const char* law = in.model == ContactModel::linear_spring_dashpot ? "linear-spring" : "Hertz";
+  if (v > 0 && r.steps_per_collision < min_steps_per_collision) {
+    r.verdict = "unstable";
+    r.reason = fmt::format("{}: {:.3g} steps per collision {} (need >= {:g})", worst.pair,
+                           r.steps_per_collision, at, min_steps_per_collision);
+    r.dt_limited = true;
+  } else if (r.fraction > max_time_step_fraction) {
+    r.verdict = "unstable";
+    r.reason = fmt::format("{}: C = {:.3g} > {:g}: far beyond the energy-conservation limit",
+                           worst.pair, r.fraction, max_time_step_fraction);
+    r.dt_limited = true;
+  } else if (wall && wall->overlap_ratio >= 1.0) {
+    r.verdict = "unstable";
+    r.reason = fmt::format("particle-wall: the elastic {} overlap {} is {:.3g} % of the "
+                           "diameter: the particle passes through the wall; {}",
+                           law, at, overlap_percent_of_diameter(wall->overlap_ratio),
+                           stiffer_advice(in, wall->overlap_ratio));
+  } else if (r.overlap_ratio > in.overlap_limit) {
+    r.verdict = "warning";
+    r.reason = fmt::format("expect overlaps up to {:.2g} % of the diameter {}, above "
+                           "dem.overlap_warning ({:g} % of the diameter): {}, or accept them via "
+                           "dem.overlap_warning",
+                           overlap_percent_of_diameter(r.overlap_ratio), at,
+                           overlap_percent_of_diameter(in.overlap_limit),
+                           stiffer_advice(in, r.overlap_ratio));
+  } else {
+    r.verdict = "ok";
+    r.reason = v > 0 ? fmt::format("C = {:.3g}, {:.3g} steps per collision", r.fraction,
+                                   r.steps_per_collision)
+                     : fmt::format("C = {:.3g}", r.fraction);
+  }
+}
+
+// Above the strict bound but resolved: say once what it costs. Measured by the energy test
+// (`elbow study timestep`, README): < 0.05 % from 26 steps per collision up (C <= 0.9 on
+// G = 1e7, C <= 1.4 on 1e9); 0.13 % at 17 steps (C = 1.4, 1e7); at most 0.34 % above 10.
+std::string strict_bound_note(double v, const ContactTimescales& worst, const TimestepReport& r) {
+  const bool strict = v > 0 ? r.steps_per_collision >= strict_steps_per_collision
+                            : r.fraction <= accepted_time_step_fraction * (1 + 1e-9);
+  if (r.verdict == "unstable" || strict) return "";
+  if (v > 0)
+    return fmt::format(
+        "{}: {:.3g} steps per collision (C = {:.3g}) is below Elbow's strict {:g} (the paper's "
+        "own bend step, 5e-6 s, gives 19 for pairs at 7 m/s). In the 500-collision elastic "
+        "energy test this costs up to 0.34 % of the rebound speed (0.13 % at 17 steps), against "
+        "< 0.05 % from {:g} steps up; for strict energy conservation use dem.dt <= {:.3g} s",
+        worst.pair, worst.steps_per_collision, worst.fraction, strict_steps_per_collision,
+        strict_steps_per_collision, r.recommended_dt);
+  return fmt::format(
+      "{}: C = {:.3g} is above Elbow's strict C = {:g} (the paper's own bend step, 5e-6 s, "
+      "gives 1.40 for pairs). In the 500-collision elastic energy test C up to 2 costs up to "
+      "0.34 % of the rebound speed, against < 0.05 % at C <= 0.9; for strict energy "
+      "conservation use dem.dt <= {:.3g} s",
+      worst.pair, worst.fraction, accepted_time_step_fraction, r.recommended_dt);
+}
+
 } // namespace
 
 TimestepReport check_timestep(const TimestepCheckInput& in) {
@@ -51,28 +137,11 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
   const double mass = particle.density * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
   r.rayleigh = std::numbers::pi * radius * std::sqrt(particle.density / particle.shear_modulus) /
                (0.1631 * particle.poisson + 0.8766);
-  // Each contact with its own m* and R*: a pair of equal particles has m* = m/2, R* = R/2.
-  auto add = [&](const char* name, const Material& other, double r_eff, double m_eff) {
-    PairConstants pc = mix_materials(particle, other);
-    pc.model = in.model;
-    pc.characteristic_speed = v;
-    ContactTimescales c;
-    c.pair = name;
-    c.effective_mass = m_eff;
-    c.effective_radius = r_eff;
-    const LawScales law = law_scales(pc, m_eff, r_eff, v);
-    c.stiffness = law.stiffness;
-    c.sqrt_m_over_k = std::sqrt(m_eff / c.stiffness);
-    c.fraction = in.dt / c.sqrt_m_over_k;
-    if (v > 0) {
-      c.collision_time = law.collision_time;
-      c.steps_per_collision = c.collision_time / in.dt;
-      c.overlap_ratio = law.max_overlap / radius;
-    }
-    r.contacts.push_back(c);
-  };
-  if (in.walls || !in.pairs) add("particle-wall", in.wall, radius, mass);
-  if (in.pairs) add("particle-particle", particle, 0.5 * radius, 0.5 * mass);
+  if (in.walls || !in.pairs)
+    r.contacts.push_back(contact_timescales(in, "particle-wall", in.wall, radius, mass));
+  if (in.pairs)
+    r.contacts.push_back(
+        contact_timescales(in, "particle-particle", particle, 0.5 * radius, 0.5 * mass));
 
   double sqrt_mk = 1e300, t_c = 1e300;
   const ContactTimescales* worst =
@@ -91,60 +160,8 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
   r.recommended_dt =
       t_c < 1e300 ? std::min(t_c / strict_steps_per_collision, max_time_step_fraction * sqrt_mk)
                   : accepted_time_step_fraction * sqrt_mk;
-
-  const ContactTimescales* wall = in.walls || !in.pairs ? &r.contacts.front() : nullptr;
-  const std::string at = fmt::format("at {:g} m/s ({})", v, in.impact_source);
-  if (v > 0 && r.steps_per_collision < min_steps_per_collision) {
-    r.verdict = "unstable";
-    r.reason = fmt::format("{}: {:.3g} steps per collision {} (need >= {:g})", worst->pair,
-                           r.steps_per_collision, at, min_steps_per_collision);
-    r.dt_limited = true;
-  } else if (r.fraction > max_time_step_fraction) {
-    r.verdict = "unstable";
-    r.reason = fmt::format("{}: C = {:.3g} > {:g}: far beyond the energy-conservation limit",
-                           worst->pair, r.fraction, max_time_step_fraction);
-    r.dt_limited = true;
-  } else if (wall && wall->overlap_ratio >= 1.0) {
-    r.verdict = "unstable";
-    r.reason = fmt::format("particle-wall: the elastic Hertz overlap {} is {:.3g} % of the "
-                           "diameter: the particle passes through the wall; {}",
-                           at, overlap_percent_of_diameter(wall->overlap_ratio),
-                           stiffer_advice(in, wall->overlap_ratio));
-  } else if (r.overlap_ratio > in.overlap_limit) {
-    r.verdict = "warning";
-    r.reason = fmt::format("expect overlaps up to {:.2g} % of the diameter {}, above "
-                           "dem.overlap_warning ({:g} % of the diameter): {}, or accept them via "
-                           "dem.overlap_warning",
-                           overlap_percent_of_diameter(r.overlap_ratio), at,
-                           overlap_percent_of_diameter(in.overlap_limit),
-                           stiffer_advice(in, r.overlap_ratio));
-  } else {
-    r.verdict = "ok";
-    r.reason = v > 0 ? fmt::format("C = {:.3g}, {:.3g} steps per collision", r.fraction,
-                                   r.steps_per_collision)
-                     : fmt::format("C = {:.3g}", r.fraction);
-  }
-  // Above the strict bound but resolved: say once what it costs. Measured by the energy test
-  // (`elbow study timestep`, README): < 0.05 % from 26 steps per collision up (C <= 0.9 on
-  // G = 1e7, C <= 1.4 on 1e9); 0.13 % at 17 steps (C = 1.4, 1e7); at most 0.34 % above 10.
-  const bool strict = v > 0 ? r.steps_per_collision >= strict_steps_per_collision
-                            : r.fraction <= accepted_time_step_fraction * (1 + 1e-9);
-  if (r.verdict != "unstable" && !strict)
-    r.note = v > 0
-                 ? fmt::format(
-                       "{}: {:.3g} steps per collision (C = {:.3g}) is below Elbow's strict {:g} "
-                       "(the paper's own bend step, 5e-6 s, gives 19 for pairs at 7 m/s). In the "
-                       "500-collision elastic energy test this costs up to 0.34 % of the rebound "
-                       "speed (0.13 % at 17 steps), against < 0.05 % from {:g} steps up; for "
-                       "strict energy conservation use dem.dt <= {:.3g} s",
-                       worst->pair, worst->steps_per_collision, worst->fraction,
-                       strict_steps_per_collision, strict_steps_per_collision, r.recommended_dt)
-                 : fmt::format(
-                       "{}: C = {:.3g} is above Elbow's strict C = {:g} (the paper's own bend "
-                       "step, 5e-6 s, gives 1.40 for pairs). In the 500-collision elastic energy "
-                       "test C up to 2 costs up to 0.34 % of the rebound speed, against < 0.05 % "
-                       "at C <= 0.9; for strict energy conservation use dem.dt <= {:.3g} s",
-                       worst->pair, worst->fraction, accepted_time_step_fraction, r.recommended_dt);
+  set_verdict(in, *worst, r);
+  r.note = strict_bound_note(v, *worst, r);
   return r;
 }
 
