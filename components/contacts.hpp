@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Contact components with their tangential-displacement history (structure of arrays).
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <cstdint>
 #include <vector>
@@ -35,6 +36,19 @@ struct WallContacts {
   // Rows are added, removed and reordered with the particles (components/particle_rows.hpp,
   // which also holds the value of a new row).
   std::size_t particles() const { return max_overlap.size(); }
+  static constexpr std::string_view component_name = "WallContacts";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{column("wall", &WallContacts::wall, slots, std::int16_t(-1)),
+                      column("side", &WallContacts::side, slots, std::int8_t(0)),
+                      column("tangential", &WallContacts::tangential, slots, 0.0),
+                      column("normal_force", &WallContacts::normal_force, slots, 0.0),
+                      column("max_overlap", &WallContacts::max_overlap, 1, -1e300),
+                      column("flags", &WallContacts::flags, 1, std::uint8_t(0)),
+                      column("clearance", &WallContacts::clearance, 1, -1.0),
+                      column("clearance_origin", &WallContacts::clearance_origin, 1, 0.0),
+                      field("overflow", &WallContacts::overflow)};
+  }
 };
 
 // Verlet neighbour list with the contact history of each pair, stored as a full list: each
@@ -77,6 +91,24 @@ struct NeighbourList {
     Vec3Array tangential;
     std::vector<double> overlap;
   } scratch;
+  static constexpr std::string_view component_name = "NeighbourList";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("offsets", &NeighbourList::offsets),
+                      field("partner", &NeighbourList::partner),
+                      field("partner_id", &NeighbourList::partner_id),
+                      field("row_id", &NeighbourList::row_id),
+                      field("tangential", &NeighbourList::tangential),
+                      field("overlap", &NeighbourList::overlap),
+                      field("reference_position", &NeighbourList::reference_position),
+                      field("allowance", &NeighbourList::allowance),
+                      field("built_for_version", &NeighbourList::built_for_version),
+                      field("builds", &NeighbourList::builds),
+                      field("extensions", &NeighbourList::extensions),
+                      field("max_overlap_ratio", &NeighbourList::max_overlap_ratio),
+                      field("overlaps_over_limit", &NeighbourList::overlaps_over_limit),
+                      field("touching_entries", &NeighbourList::touching_entries)};
+  }
 };
 
 } // namespace elbow

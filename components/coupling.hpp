@@ -3,6 +3,7 @@
 // state each particle carries between refreshes, the interval accumulators of the
 // momentum sink, and the run-long coupling report. Plain data.
 #pragma once
+#include "components/fields.hpp"
 #include "components/gas_settings.hpp"
 #include "components/vec3.hpp"
 #include <array>
@@ -37,6 +38,8 @@ struct CouplingSettings {
   // The gas step to t_k+1 runs beside the DEM sub-steps of [t_k, t_k+1] (on another core),
   // with the particle reaction of [t_k-1, t_k]: a lag of one gas step (docs/coupling.md).
   bool overlap = false;
+  static constexpr std::string_view component_name = "CouplingSettings";
+  static constexpr Persistence persistence = Persistence::scene;
 };
 
 // One row per particle (registered in components/particle_rows.hpp). The gas state at the
@@ -51,6 +54,18 @@ struct ParticleGasState {
   Vec3Array pending_position;          // sum over the same sub-steps of the position, m
   std::vector<double> pending_steps;   // the number of those sub-steps
   std::vector<std::uint8_t> evaluated; // 0: a new row with no gas state yet
+  static constexpr std::string_view component_name = "ParticleGasState";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{column("gas_velocity", &ParticleGasState::gas_velocity, 1, 0.0),
+                      column("pressure_force", &ParticleGasState::pressure_force, 1, 0.0),
+                      column("eps_g", &ParticleGasState::eps_g, 1, 1.0),
+                      column("pending_force", &ParticleGasState::pending_force, 1, 0.0),
+                      column("pending_beta", &ParticleGasState::pending_beta, 1, 0.0),
+                      column("pending_position", &ParticleGasState::pending_position, 1, 0.0),
+                      column("pending_steps", &ParticleGasState::pending_steps, 1, 0.0),
+                      column("evaluated", &ParticleGasState::evaluated, 1, std::uint8_t(0))};
+  }
 };
 
 // The momentum sink and drag coefficient summed over the sub-steps of the current gas
@@ -64,6 +79,15 @@ struct CouplingAccumulator {
   // check of the bookkeeping): the whole gas force, and its drag part.
   Vec3 felt = Vec3::Zero();
   Vec3 felt_drag = Vec3::Zero();
+  static constexpr std::string_view component_name = "CouplingAccumulator";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("S_sum", &CouplingAccumulator::S_sum),
+                      field("B_sum", &CouplingAccumulator::B_sum),
+                      field("deposited", &CouplingAccumulator::deposited),
+                      field("felt", &CouplingAccumulator::felt),
+                      field("felt_drag", &CouplingAccumulator::felt_drag)};
+  }
 };
 
 // The gas field the DEM sub-steps of one interval see, frozen at the interval's start
@@ -75,6 +99,13 @@ struct FrozenGasField {
   Vec3Array grad_p;          // (p_c - p_m) / h on the usable faces, Pa/m (for f_B)
   std::vector<double> eps_g; // cell gas volume fraction (traditional model)
   double time = 0;           // s, the field's time
+  static constexpr std::string_view component_name = "FrozenGasField";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("u", &FrozenGasField::u), field("uc", &FrozenGasField::uc),
+                      field("grad_p", &FrozenGasField::grad_p),
+                      field("eps_g", &FrozenGasField::eps_g), field("time", &FrozenGasField::time)};
+  }
 };
 
 // What the particles within one cell of the wall see, against the gas's wall model at their
@@ -87,6 +118,10 @@ struct NearWallSeen {
   static constexpr double bin_width = 0.1;
   std::array<std::uint64_t, bins> ratio{}; // evaluations per bin of seen / wall law
   std::uint64_t no_reference = 0;          // no whole cell in reach of the reference point
+  static constexpr auto fields() {
+    return std::tuple{field("ratio", &NearWallSeen::ratio),
+                      field("no_reference", &NearWallSeen::no_reference)};
+  }
 };
 
 // Run-long coupling counters and the per-gas-step history the summary's steady-state
@@ -112,6 +147,36 @@ struct CouplingReport {
   std::vector<Vec3> felt_drag;        // the same, drag only, N
   std::vector<double> removed_outlet; // particles removed at the outlet so far
   std::vector<double> inserted;       // particles inserted so far
+  static constexpr std::string_view component_name = "CouplingReport";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("refreshes", &CouplingReport::refreshes),
+                      field("wall_function", &CouplingReport::wall_function),
+                      field("no_friction_velocity", &CouplingReport::no_friction_velocity),
+                      field("no_fluid_face", &CouplingReport::no_fluid_face),
+                      field("unresolved", &CouplingReport::unresolved),
+                      field("eps_clamped", &CouplingReport::eps_clamped),
+                      field("min_eps_g", &CouplingReport::min_eps_g),
+                      field("leaving_deposits", &CouplingReport::leaving_deposits),
+                      field("near_wall", &CouplingReport::near_wall),
+                      field("time", &CouplingReport::time),
+                      field("particles", &CouplingReport::particles),
+                      field("exchange", &CouplingReport::exchange),
+                      field("particle_force", &CouplingReport::particle_force),
+                      field("felt_force", &CouplingReport::felt_force),
+                      field("felt_drag", &CouplingReport::felt_drag),
+                      field("removed_outlet", &CouplingReport::removed_outlet),
+                      field("inserted", &CouplingReport::inserted)};
+  }
+  // The restart check (engine/io/hdf5_archive.hpp): one history entry per gas step.
+  static std::string restored_problem(const CouplingReport& r) {
+    const std::size_t n = r.time.size();
+    const bool same = r.particles.size() == n && r.exchange.size() == n &&
+                      r.particle_force.size() == n && r.felt_force.size() == n &&
+                      r.felt_drag.size() == n && r.removed_outlet.size() == n &&
+                      r.inserted.size() == n;
+    return same ? "" : "histories of different lengths";
+  }
 };
 
 } // namespace elbow

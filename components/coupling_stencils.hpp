@@ -2,6 +2,7 @@
 // Per-particle coupling-kernel stencils on the gas cell centres (docs/coupling.md),
 // rebuilt from the particle positions by build_cell_stencils. Plain data.
 #pragma once
+#include "components/fields.hpp"
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -34,6 +35,8 @@ struct CellStencils {
   std::uint64_t unresolved = 0;           // particles of the last build touching no fluid cell
   std::size_t serial_below = 8192;        // particles: fewer are handled serially
   std::size_t size() const { return cell.size() / width; }
+  static constexpr std::string_view component_name = "CellStencils";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 } // namespace elbow

@@ -10,6 +10,7 @@
 // are cell-centred. Fluid cells (the pressure unknowns) come first: [0, n_fluid); ghost
 // cells follow.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <array>
 #include <cstddef>
@@ -126,6 +127,8 @@ struct FluidGrid {
   double fluid_volume = 0;
 
   std::size_t size() const { return n_cells; }
+  static constexpr std::string_view component_name = "FluidGrid";
+  static constexpr Persistence persistence = Persistence::scene;
 };
 
 } // namespace elbow

@@ -4,6 +4,7 @@
 // live on the cells' minus faces (u.x[c] on the face between c and its -x neighbour);
 // everything else is cell-centred. Fluid cells [0, n_fluid) come first, ghosts after.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <array>
 #include <vector>
@@ -13,12 +14,18 @@ namespace elbow {
 // Face-normal velocities, m/s: the solution (boundary conditions, correction write it).
 struct GasVelocity {
   Vec3Array u;
+  static constexpr std::string_view component_name = "GasVelocity";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() { return std::tuple{field("u", &GasVelocity::u)}; }
 };
 
 // Cell-centre velocity, m/s (mean of each cell's two faces): derived from GasVelocity for
 // the turbulence model, the coupling and the output.
 struct GasCellVelocity {
   Vec3Array uc;
+  static constexpr std::string_view component_name = "GasCellVelocity";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() { return std::tuple{field("uc", &GasCellVelocity::uc)}; }
 };
 
 // Pressure, Pa (outlet ghosts hold the fixed value 0), and the last step's increment:
@@ -26,6 +33,11 @@ struct GasCellVelocity {
 struct GasPressure {
   std::vector<double> p;
   std::vector<double> increment;
+  static constexpr std::string_view component_name = "GasPressure";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("p", &GasPressure::p), field("increment", &GasPressure::increment)};
+  }
 };
 
 // Explicit acceleration of each interior/outlet face over the step, m/s^2: the previous
@@ -38,6 +50,8 @@ struct GasFaceForcing {
   // the coupling interval whose reaction S holds (-1: none).
   Vec3 received = Vec3::Zero();
   double interval_end = -1;
+  static constexpr std::string_view component_name = "GasFaceForcing";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 // Turbulence model state: turbulent kinematic viscosity (m^2/s) and the wall cells'
@@ -45,6 +59,11 @@ struct GasFaceForcing {
 struct GasTurbulence {
   std::vector<double> nu_t;
   std::vector<double> u_tau; // wall cells: the law of the wall at the cell's own speed, m/s
+  static constexpr std::string_view component_name = "GasTurbulence";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("nu_t", &GasTurbulence::nu_t), field("u_tau", &GasTurbulence::u_tau)};
+  }
 };
 
 // Gas volume fraction (traditional model), written by the coupling before a gas step;
@@ -52,6 +71,12 @@ struct GasTurbulence {
 struct GasVolumeFraction {
   std::vector<double> eps_g;
   std::vector<double> eps_g_prev;
+  static constexpr std::string_view component_name = "GasVolumeFraction";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("eps_g", &GasVolumeFraction::eps_g),
+                      field("eps_g_prev", &GasVolumeFraction::eps_g_prev)};
+  }
 };
 
 // Particle reaction per unit volume, N/m^3 (the momentum equation carries -S), docs/gas.md,
@@ -59,6 +84,12 @@ struct GasVolumeFraction {
 struct GasMomentumSource {
   Vec3Array S;
   double interval_end = -1; // s: end of the coupling interval S is the reaction of (-1: none)
+  static constexpr std::string_view component_name = "GasMomentumSource";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("S", &GasMomentumSource::S),
+                      field("interval_end", &GasMomentumSource::interval_end)};
+  }
 };
 
 // Drag coefficient of the particles per unit volume, kg/(m^3 s): the mean over the DEM
@@ -70,23 +101,35 @@ struct GasDragCoefficient {
   // their interval): the point the drag is linearised about, S(u) ~ S + B (u - u_ref). With
   // coupling.overlap the gas step starts one step later than that field (docs/coupling.md).
   Vec3Array reference_u;
+  static constexpr std::string_view component_name = "GasDragCoefficient";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("B", &GasDragCoefficient::B),
+                      field("reference_u", &GasDragCoefficient::reference_u)};
+  }
 };
 
 // Effective viscosity at each face, eps_f (nu + nu_t), m^2/s (predictor input).
 struct GasFaceViscosity {
   Vec3Array nu_face;
+  static constexpr std::string_view component_name = "GasFaceViscosity";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 // Advecting velocity at each face frozen at u^n: the two tangential components (each the
 // mean of the four nearest faces of that axis); the normal one is GasVelocity itself.
 struct GasAdvectingVelocity {
   std::array<Vec3Array, 2> tangential; // [0]: axis (a+1)%3, [1]: axis (a+2)%3 at an a-face
+  static constexpr std::string_view component_name = "GasAdvectingVelocity";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 // The predicted velocity u* of the projection method and its sub-step buffer.
 struct GasPredictedVelocity {
   Vec3Array u_star;
   Vec3Array scratch;
+  static constexpr std::string_view component_name = "GasPredictedVelocity";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 } // namespace elbow

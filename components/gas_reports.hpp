@@ -2,6 +2,7 @@
 // What the gas systems report about each step (one component per system, so reporting
 // adds no false dependencies), and the run-long monitor that gas_monitor_update fills.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <cstdint>
 #include <vector>
@@ -20,10 +21,17 @@ struct GasLimiterCounts {
     log_law_floor += o.log_law_floor;
     return *this;
   }
+  static constexpr auto fields() {
+    return std::tuple{field("nu_t_cap", &GasLimiterCounts::nu_t_cap),
+                      field("wall_distance_floor", &GasLimiterCounts::wall_distance_floor),
+                      field("log_law_floor", &GasLimiterCounts::log_law_floor)};
+  }
 };
 
 struct GasTurbulenceReport {
   GasLimiterCounts limiters;
+  static constexpr std::string_view component_name = "GasTurbulenceReport";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 struct GasConvectionReport {
@@ -31,22 +39,30 @@ struct GasConvectionReport {
   double max_cfl_sum = 0;      // max over faces of sum_d |u_d| dt / h
   int convective_substeps = 0; // largest per-direction sub-step count
   int convective_passes = 0;   // 1D sweeps in all (sum over the three directions)
+  static constexpr std::string_view component_name = "GasConvectionReport";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 struct GasDiffusionReport {
   int diffusive_substeps = 0;
   GasLimiterCounts limiters;
+  static constexpr std::string_view component_name = "GasDiffusionReport";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 struct GasPressureReport {
   int iterations = 0;
   double residual = 0; // final max |div| h / U_ref
+  static constexpr std::string_view component_name = "GasPressureReport";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 struct GasFluxReport {
   double inlet = 0, outlet = 0; // eps-weighted volume flows, m^3/s
   double storage = 0;           // traditional: sum_c V_c d eps_g/dt, m^3/s (in = out + this)
   double max_divergence = 0;    // max over fluid cells |div| h / U_ref (with d eps/dt)
+  static constexpr std::string_view component_name = "GasFluxReport";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 // One gas step, assembled from the reports above.
@@ -57,6 +73,19 @@ struct GasStepReport {
   int convective_substeps = 0, convective_passes = 0, diffusive_substeps = 0;
   double inlet_flux = 0, outlet_flux = 0, max_divergence = 0;
   GasLimiterCounts limiters;
+  static constexpr auto fields() {
+    return std::tuple{field("poisson_iterations", &GasStepReport::poisson_iterations),
+                      field("poisson_residual", &GasStepReport::poisson_residual),
+                      field("max_cfl", &GasStepReport::max_cfl),
+                      field("max_cfl_sum", &GasStepReport::max_cfl_sum),
+                      field("convective_substeps", &GasStepReport::convective_substeps),
+                      field("convective_passes", &GasStepReport::convective_passes),
+                      field("diffusive_substeps", &GasStepReport::diffusive_substeps),
+                      field("inlet_flux", &GasStepReport::inlet_flux),
+                      field("outlet_flux", &GasStepReport::outlet_flux),
+                      field("max_divergence", &GasStepReport::max_divergence),
+                      field("limiters", &GasStepReport::limiters)};
+  }
 };
 
 // Per-run gas diagnostics, kept for summary.json and the stability report.
@@ -81,6 +110,34 @@ struct GasMonitor {
   // what the face momentum equations received of it (GasFaceForcing::received), N.
   std::vector<double> exchange_interval_end;
   std::vector<Vec3> exchange_received;
+  static constexpr std::string_view component_name = "GasMonitor";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("steps", &GasMonitor::steps),
+                      field("last", &GasMonitor::last),
+                      field("poisson_iterations", &GasMonitor::poisson_iterations),
+                      field("max_poisson_iterations", &GasMonitor::max_poisson_iterations),
+                      field("max_poisson_residual", &GasMonitor::max_poisson_residual),
+                      field("max_cfl", &GasMonitor::max_cfl),
+                      field("max_convective_substeps", &GasMonitor::max_convective_substeps),
+                      field("max_mass_imbalance", &GasMonitor::max_mass_imbalance),
+                      field("max_divergence", &GasMonitor::max_divergence),
+                      field("non_finite", &GasMonitor::non_finite),
+                      field("limiters", &GasMonitor::limiters),
+                      field("time", &GasMonitor::time),
+                      field("pressure_drop", &GasMonitor::pressure_drop),
+                      field("inlet_flux", &GasMonitor::inlet_flux),
+                      field("outlet_flux", &GasMonitor::outlet_flux),
+                      field("exchange_interval_end", &GasMonitor::exchange_interval_end),
+                      field("exchange_received", &GasMonitor::exchange_received)};
+  }
+  // The restart check (engine/io/hdf5_archive.hpp): one history entry per gas step.
+  static std::string restored_problem(const GasMonitor& m) {
+    const std::size_t n = m.time.size();
+    const bool same =
+        m.pressure_drop.size() == n && m.inlet_flux.size() == n && m.outlet_flux.size() == n;
+    return same ? "" : "histories of different lengths";
+  }
 };
 
 } // namespace elbow

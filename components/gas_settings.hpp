@@ -2,6 +2,7 @@
 // Settings of the gas phase (a World component: every gas system reads it). Scene keys
 // gas.* (engine/scene/scene_keys.cpp) fill it; docs/gas.md.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <optional>
 #include <string>
@@ -28,6 +29,8 @@ struct GasSolverSettings {
   double max_substep_cfl = 0.9; // convective sub-step CFL limit of each 1D sweep
   Vec3 gravity{0, 0, 0};        // m/s^2 (the scene passes its gravity)
   double reference_velocity() const { return inlet_velocity > 0 ? inlet_velocity : 1.0; }
+  static constexpr std::string_view component_name = "GasSolverSettings";
+  static constexpr Persistence persistence = Persistence::scene;
 };
 
 std::string to_string(GasModel m);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Material table and the per-pair contact constants of Du et al. 2015, Table 1.
 #pragma once
+#include "components/fields.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,6 +53,8 @@ struct MaterialTable {
     return pairs[std::size_t(a) * materials.size() + b];
   }
   int find(const std::string& name) const;
+  static constexpr std::string_view component_name = "MaterialTable";
+  static constexpr Persistence persistence = Persistence::scene;
 };
 
 } // namespace elbow

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Per-particle data in one place: the registry of every component that holds one row per
-// particle slot, and of each one's columns. Insertion, removal and reordering walk it, so a
-// new per-particle field is one line here (a new per-particle component: one entry in
-// ParticleRows and its column list). Systems that change the population take ParticleRows,
-// which the scheduler reads as a write of each listed component.
+// particle slot. Insertion, removal and reordering walk their declared columns
+// (components/fields.hpp), so a new per-particle field is one line in its component (a new
+// per-particle component: one entry in ParticleRows). Systems that change the population take
+// ParticleRows, which the scheduler reads as a write of each listed component.
 //
 // Invariant: every column holds rows() * width entries (rows() = particle count). Derived
 // per-particle data rebuilt from the positions (NeighbourList, coupling stencils) is not
@@ -37,51 +37,8 @@ struct ComponentRefs {
 using ParticleRows = ComponentRefs<ParticleState, ParticleProperties, WallContacts, WallForces,
                                    ContactForces, FluidForces, ParticleGasState>;
 
-// The columns of each: f(column, entries per particle, value of a new entry).
-template <class F>
-void for_each_column(ParticleState& s, F&& f) {
-  f(s.position, 1, 0.0);
-  f(s.velocity, 1, 0.0);
-  f(s.angular_velocity, 1, 0.0);
-}
-template <class F>
-void for_each_column(ParticleProperties& p, F&& f) {
-  f(p.radius, 1, 0.0);
-  f(p.mass, 1, 0.0);
-  f(p.inertia, 1, 0.0);
-  f(p.material, 1, std::uint16_t(0));
-  f(p.id, 1, std::uint64_t(0));
-  f(p.birth_time, 1, 0.0);
-}
-template <class F>
-void for_each_column(WallContacts& c, F&& f) {
-  constexpr std::size_t w = WallContacts::slots;
-  f(c.wall, w, std::int16_t(-1)); // free slot
-  f(c.side, w, std::int8_t(0));
-  f(c.tangential, w, 0.0);
-  f(c.normal_force, w, 0.0);
-  f(c.max_overlap, 1, -1e300); // no wall seen yet
-  f(c.flags, 1, std::uint8_t(0));
-  f(c.clearance, 1, -1.0); // unknown: query the pipe
-  f(c.clearance_origin, 1, 0.0);
-}
-template <class F>
-void for_each_column(ForceBuffer& b, F&& f) {
-  f(b.force, 1, 0.0); // a new particle has felt no force yet
-  f(b.torque, 1, 0.0);
-}
-
-template <class F>
-void for_each_column(ParticleGasState& g, F&& f) {
-  f(g.gas_velocity, 1, 0.0);
-  f(g.pressure_force, 1, 0.0);
-  f(g.eps_g, 1, 1.0);
-  f(g.pending_force, 1, 0.0); // a new particle owes the gas nothing yet
-  f(g.pending_beta, 1, 0.0);
-  f(g.pending_position, 1, 0.0);
-  f(g.pending_steps, 1, 0.0);
-  f(g.evaluated, 1, std::uint8_t(0)); // evaluated at the next DEM step
-}
+// The columns of each are declared in the component (components/fields.hpp):
+// for_each_column(component, f) calls f(column, entries per particle, value of a new entry).
 
 // Sizes every column to the particle count (new entries take their column's new value):
 // after particles were appended to the state and properties.

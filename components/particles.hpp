@@ -2,6 +2,7 @@
 // Particle components (structure of arrays). Index i is the storage slot; `id` is the
 // stable identity used for outputs and contact history (slots change on reordering).
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <cstdint>
 #include <vector>
@@ -14,6 +15,14 @@ struct ParticleState {
   Vec3Array velocity;         // m/s
   Vec3Array angular_velocity; // rad/s
   std::size_t size() const { return position.size(); }
+  static constexpr std::string_view component_name = "ParticleState";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{
+        column("position", &ParticleState::position, 1, 0.0, in_snapshots),
+        column("velocity", &ParticleState::velocity, 1, 0.0, in_snapshots),
+        column("angular_velocity", &ParticleState::angular_velocity, 1, 0.0, in_snapshots)};
+  }
 };
 
 // Per-particle constants (spheres).
@@ -28,6 +37,17 @@ struct ParticleProperties {
   // change). Appending keeps existing slots and does not bump it.
   std::uint64_t version = 0;
   std::size_t size() const { return radius.size(); }
+  static constexpr std::string_view component_name = "ParticleProperties";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{column("radius", &ParticleProperties::radius, 1, 0.0, in_snapshots),
+                      column("mass", &ParticleProperties::mass, 1, 0.0),
+                      column("inertia", &ParticleProperties::inertia, 1, 0.0),
+                      column("material", &ParticleProperties::material, 1, std::uint16_t(0)),
+                      column("id", &ParticleProperties::id, 1, std::uint64_t(0), in_snapshots),
+                      column("birth_time", &ParticleProperties::birth_time, 1, 0.0),
+                      field("version", &ParticleProperties::version)};
+  }
 };
 
 // Force and torque on each particle from one source. Each force source writes its own
@@ -44,10 +64,25 @@ struct ForceBuffer {
     force.resize(n);
     torque.resize(n);
   }
+  static constexpr std::string_view component_name = "ForceBuffer";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{column("force", &ForceBuffer::force, 1, 0.0),
+                      column("torque", &ForceBuffer::torque, 1, 0.0)};
+  }
 };
-struct WallForces : ForceBuffer {};    // particle-wall contacts
-struct ContactForces : ForceBuffer {}; // particle-particle contacts
-struct FluidForces : ForceBuffer {};   // gas-particle forces (drag, pressure gradient)
+// Particle-wall contacts.
+struct WallForces : ForceBuffer {
+  static constexpr std::string_view component_name = "WallForces";
+};
+// Particle-particle contacts.
+struct ContactForces : ForceBuffer {
+  static constexpr std::string_view component_name = "ContactForces";
+};
+// Gas-particle forces (drag, pressure gradient).
+struct FluidForces : ForceBuffer {
+  static constexpr std::string_view component_name = "FluidForces";
+};
 
 // Appends one particle to state and properties only (density from its material); a
 // system adds particles with append_particle(ParticleRows, ...), which sizes every other

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Particle inlet and particle bookkeeping.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <cstdint>
 #include <random>
@@ -21,6 +22,14 @@ struct Inlet {
   std::uint64_t next_id = 0;
   std::uint64_t placement_retries = 0; // failed draws (overlap), retried
   std::uint64_t deferred_steps = 0;    // steps where a particle had to wait
+  static constexpr std::string_view component_name = "Inlet";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("rng", &Inlet::rng), field("mass_owed", &Inlet::mass_owed),
+                      field("next_id", &Inlet::next_id),
+                      field("placement_retries", &Inlet::placement_retries),
+                      field("deferred_steps", &Inlet::deferred_steps)};
+  }
 };
 
 struct ParticleCounts {
@@ -32,6 +41,19 @@ struct ParticleCounts {
   double insertion_time = 0;       // s during which the inlet was open
   // Residence time (insertion to the outlet face) of the particles that left by the outlet.
   double residence_sum = 0, residence_sum_sq = 0, residence_max = 0; // s, s^2, s
+  static constexpr std::string_view component_name = "ParticleCounts";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("inserted", &ParticleCounts::inserted),
+                      field("inserted_mass", &ParticleCounts::inserted_mass),
+                      field("removed_outlet", &ParticleCounts::removed_outlet),
+                      field("removed_inlet", &ParticleCounts::removed_inlet),
+                      field("escaped", &ParticleCounts::escaped),
+                      field("insertion_time", &ParticleCounts::insertion_time),
+                      field("residence_sum", &ParticleCounts::residence_sum),
+                      field("residence_sum_sq", &ParticleCounts::residence_sum_sq),
+                      field("residence_max", &ParticleCounts::residence_max)};
+  }
 };
 
 } // namespace elbow

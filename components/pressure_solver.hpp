@@ -2,6 +2,7 @@
 // State of the pressure Poisson solver: the multigrid hierarchy, the Krylov vectors and
 // the warm start (systems/gas/gas_pressure.cpp).
 #pragma once
+#include "components/fields.hpp"
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +31,8 @@ struct PressureSolverState {
   bool singular = false;             // no Dirichlet face (periodic): zero-mean system
   std::vector<double> x, r, z, d, q; // PCG vectors (scaled pressure x = p dt h / rho)
   std::vector<double> rhs;
+  static constexpr std::string_view component_name = "PressureSolverState";
+  static constexpr Persistence persistence = Persistence::derived;
 };
 
 } // namespace elbow

@@ -3,6 +3,7 @@
 // downstream of the bend exit (the paper's x/D or y/D, whichever axis the leg runs along),
 // binned across the pipe from the bend's inner wall (0) to its outer wall (1).
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <string>
 #include <vector>
@@ -27,11 +28,23 @@ struct Probe {
   std::size_t crossings = 0;      // downstream crossings (what the bins hold)
   std::size_t back_crossings = 0; // upstream crossings: backflow through the plane
   double back_mass = 0;           // kg that crossed upstream
+  static constexpr auto fields() {
+    return std::tuple{field("mass", &Probe::mass),
+                      field("speed_mass", &Probe::speed_mass),
+                      field("axial_mass", &Probe::axial_mass),
+                      field("map_mass", &Probe::map_mass),
+                      field("crossings", &Probe::crossings),
+                      field("back_crossings", &Probe::back_crossings),
+                      field("back_mass", &Probe::back_mass)};
+  }
 };
 
 struct ProbeSet {
   double diameter = 0;
   std::vector<Probe> probes;
+  static constexpr std::string_view component_name = "ProbeSet";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() { return std::tuple{field("probes", &ProbeSet::probes)}; }
 };
 
 } // namespace elbow

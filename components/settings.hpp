@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Run-wide constants and the clock, as components so systems declare that they read them.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include <atomic>
 #include <cstdint>
@@ -49,12 +50,33 @@ struct DemSettings {
   bool closed_elastic = false;
   double energy_growth_limit = 0.01; // relative growth that the guard reports
   ParallelPolicy parallel;
+  static constexpr std::string_view component_name = "DemSettings";
+  static constexpr Persistence persistence = Persistence::scene;
 };
 
-struct SimClock {
-  std::uint64_t step = 0;     // DEM steps done
-  std::uint64_t gas_step = 0; // gas steps done
-  double time = 0;            // s, time at the end of the step being computed
+// The DEM's clock: written by the DEM sub-steps (engine/run/simulation.cpp, advance), read by
+// the DEM systems. The gas has a clock of its own, so that the gas step may run beside the
+// DEM sub-steps (docs/design.md, "The schedule").
+struct DemClock {
+  std::uint64_t step = 0; // DEM steps done
+  double time = 0;        // s, time at the end of the step being computed
+  static constexpr std::string_view component_name = "DemClock";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("step", &DemClock::step), field("time", &DemClock::time)};
+  }
+};
+
+// The gas's clock: set before each gas step (its count and the time at its end), read by
+// the gas stage and by the coupling's freeze of the gas field.
+struct GasClock {
+  std::uint64_t step = 0; // gas steps done
+  double time = 0;        // s
+  static constexpr std::string_view component_name = "GasClock";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("step", &GasClock::step), field("time", &GasClock::time)};
+  }
 };
 
 } // namespace elbow

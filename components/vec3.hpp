@@ -29,9 +29,7 @@ struct Vec3Array {
   void clear() { resize(0); }
   // Component a (0 x, 1 y, 2 z) as a raw array.
   double* component(int a) { return a == 0 ? x.data() : a == 1 ? y.data() : z.data(); }
-  const double* component(int a) const {
-    return a == 0 ? x.data() : a == 1 ? y.data() : z.data();
-  }
+  const double* component(int a) const { return a == 0 ? x.data() : a == 1 ? y.data() : z.data(); }
   Vec3 get(std::size_t i) const { return {x[i], y[i], z[i]}; }
   void set(std::size_t i, const Vec3& v) {
     x[i] = v.x();

@@ -5,7 +5,7 @@
 namespace elbow {
 
 void impact_monitor(const ParticleState& state, const WallContacts& wall_contacts,
-                    const DemSettings& settings, const SimClock& clock, ImpactMonitor& monitor) {
+                    const DemSettings& settings, const DemClock& clock, ImpactMonitor& monitor) {
   if (!monitor.enabled || state.size() == 0) return;
   const Vec3 v = state.velocity.get(0);
   const double overlap = wall_contacts.particles() > 0 ? wall_contacts.max_overlap[0] : -1e300;

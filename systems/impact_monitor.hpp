@@ -11,6 +11,6 @@ namespace elbow {
 // the signed overlap, speeds before and after, max overlap) and its speed at crossings of
 // the monitor plane (the energy test samples the speed at the gap's centre).
 void impact_monitor(const ParticleState& state, const WallContacts& wall_contacts,
-                    const DemSettings& settings, const SimClock& clock, ImpactMonitor& monitor);
+                    const DemSettings& settings, const DemClock& clock, ImpactMonitor& monitor);
 
 } // namespace elbow

@@ -5,7 +5,7 @@
 
 namespace elbow {
 
-void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+void inlet_insertion(const Walls& walls, const DemSettings& settings, const DemClock& clock,
                      Inlet& inlet, ParticleRows rows, ParticleCounts& counts) {
   if (!inlet.enabled || !walls.pipe) return;
   const ParticleState& state = rows.get<ParticleState>();

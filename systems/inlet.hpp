@@ -14,7 +14,7 @@ namespace elbow {
 // step's travel inside it; a draw that would overlap a particle is redrawn, and after
 // 32 failed draws the particle waits for the next step (the mass stays owed).
 // A new particle gets a new row in every per-particle component.
-void inlet_insertion(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+void inlet_insertion(const Walls& walls, const DemSettings& settings, const DemClock& clock,
                      Inlet& inlet, ParticleRows rows, ParticleCounts& counts);
 
 } // namespace elbow

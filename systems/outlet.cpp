@@ -46,7 +46,7 @@ std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& 
   return reason;
 }
 
-void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+void outlet_removal(const Walls& walls, const DemSettings& settings, const DemClock& clock,
                     ParticleRows rows, ParticleCounts& counts, Diagnostics& diagnostics) {
   if (!walls.pipe) return;
   const ParticleState& state = rows.get<ParticleState>();

@@ -34,7 +34,7 @@ std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& 
 // Removes particles whose centre has passed the outlet face (or fallen back out of the
 // open inlet face), and particles outside the pipe by more than their radius (escaped:
 // recorded with id, place and step). Every per-particle component is compacted alike.
-void outlet_removal(const Walls& walls, const DemSettings& settings, const SimClock& clock,
+void outlet_removal(const Walls& walls, const DemSettings& settings, const DemClock& clock,
                     ParticleRows rows, ParticleCounts& counts, Diagnostics& diagnostics);
 
 } // namespace elbow

@@ -16,7 +16,7 @@ struct Crossing {
 } // namespace
 
 void probe_sample(const ParticleState& state, const ParticleProperties& props,
-                  const DemSettings& settings, const SimClock& clock, ProbeSet& probes) {
+                  const DemSettings& settings, const DemClock& clock, ProbeSet& probes) {
   const double dt = settings.dt;
   const double half_d = 0.5 * probes.diameter;
   std::vector<Crossing> crossings, back;

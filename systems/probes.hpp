@@ -12,6 +12,6 @@ namespace elbow {
 // wall 1), and its drift speed. The mass-weighted count of downstream crossings is the
 // gross solids flux through each bin (particles falling back are not subtracted).
 void probe_sample(const ParticleState& state, const ParticleProperties& props,
-                  const DemSettings& settings, const SimClock& clock, ProbeSet& probes);
+                  const DemSettings& settings, const DemClock& clock, ProbeSet& probes);
 
 } // namespace elbow

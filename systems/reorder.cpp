@@ -6,7 +6,7 @@
 
 namespace elbow {
 
-void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleRows rows) {
+void reorder_particles(const DemSettings& settings, const DemClock& clock, ParticleRows rows) {
   const ParticleState& state = rows.get<ParticleState>();
   const ParticleProperties& props = rows.get<ParticleProperties>();
   const std::size_t n = state.size();

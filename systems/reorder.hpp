@@ -10,6 +10,6 @@ namespace elbow {
 // of one diameter (then by id) so that neighbours sit close in memory. Ids, and therefore all
 // outputs, are unchanged; forces are gathered in id order, so results are bitwise the same.
 // Every per-particle component is permuted alike.
-void reorder_particles(const DemSettings& settings, const SimClock& clock, ParticleRows rows);
+void reorder_particles(const DemSettings& settings, const DemClock& clock, ParticleRows rows);
 
 } // namespace elbow

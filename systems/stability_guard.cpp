@@ -13,7 +13,7 @@ bool finite(const Vec3Array& a, std::size_t i) {
 }
 
 TroubleEvent event(const char* kind, const ParticleState& s, const ParticleProperties& p,
-                   std::size_t i, const SimClock& clock, std::string where, double value) {
+                   std::size_t i, const DemClock& clock, std::string where, double value) {
   return {
       kind, p.id[i], clock.step, clock.time, s.position.get(i), s.velocity.get(i), std::move(where),
       value};
@@ -42,7 +42,7 @@ struct Scan {
 // this sum never exceeds the total). Serial: closed elastic scenes are small test scenes,
 // and a fixed order keeps the sum identical at any thread count.
 void track_energy(const ParticleState& state, const ParticleProperties& props,
-                  const DemSettings& settings, const SimClock& clock, Diagnostics& diagnostics) {
+                  const DemSettings& settings, const DemClock& clock, Diagnostics& diagnostics) {
   double kinetic = 0, potential = 0;
   for (std::size_t i = 0; i < state.size(); ++i) {
     kinetic += 0.5 * props.mass[i] * state.velocity.get(i).squaredNorm() +
@@ -71,7 +71,7 @@ void track_energy(const ParticleState& state, const ParticleProperties& props,
 
 void stability_guard(const ParticleState& state, const ParticleProperties& props,
                      const WallContacts& wall_contacts, const NeighbourList& neighbours,
-                     const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                     const Walls& walls, const DemSettings& settings, const DemClock& clock,
                      Diagnostics& diagnostics) {
   const std::size_t n = state.size();
   const double limit = settings.overlap_warning;

@@ -12,7 +12,7 @@ namespace elbow {
 // crossed a wall, and records each with the particle, step and place.
 void stability_guard(const ParticleState& state, const ParticleProperties& props,
                      const WallContacts& wall_contacts, const NeighbourList& neighbours,
-                     const Walls& walls, const DemSettings& settings, const SimClock& clock,
+                     const Walls& walls, const DemSettings& settings, const DemClock& clock,
                      Diagnostics& diagnostics);
 
 } // namespace elbow

@@ -70,7 +70,7 @@ TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law pr
   std::fill(gas.u.y.begin(), gas.u.y.end(), 0.0);
   std::fill(gas.u.z.begin(), gas.u.z.end(), 0.0);
   std::fill(w.get<GasPressure>().p.begin(), w.get<GasPressure>().p.end(), 0.0);
-  coupling_freeze_gas_field(w.get<FluidGrid>(), w.get<SimClock>(), w.get<GasSolverSettings>(), gas,
+  coupling_freeze_gas_field(w.get<FluidGrid>(), w.get<GasClock>(), w.get<GasSolverSettings>(), gas,
                             w.get<GasCellVelocity>(), w.get<GasPressure>(),
                             w.get<GasVolumeFraction>(), w.get<FrozenGasField>());
   const double r = 0.0014, m = 1123.0 * sphere_volume(r);
@@ -88,7 +88,7 @@ TEST_CASE("a particle at rest in a uniform stream accelerates as the drag law pr
       t += h;
     }
     const std::uint64_t steps =
-        std::uint64_t(std::llround(t_check / 5e-6)) - w.get<SimClock>().step;
+        std::uint64_t(std::llround(t_check / 5e-6)) - w.get<DemClock>().step;
     REQUIRE(sim.advance(steps));
     const Vec3 engine = w.get<ParticleState>().velocity.get(0);
     MESSAGE("t = ", t_check, " s: ODE ", v, " m/s, engine ", engine.x(), " m/s");

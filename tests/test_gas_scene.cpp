@@ -79,8 +79,8 @@ TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share on
   const auto& gas = result.summary["gas"];
   CHECK(gas["steps"] == 20);
   CHECK(gas["dem_steps_per_gas_step"] == 100);
-  CHECK(sim.world().get<SimClock>().step == 2000);
-  CHECK(sim.world().get<SimClock>().gas_step == 20);
+  CHECK(sim.world().get<DemClock>().step == 2000);
+  CHECK(sim.world().get<GasClock>().step == 20);
   CHECK(result.simulated_time == doctest::Approx(0.01).epsilon(1e-9));
   CHECK(double(gas["mass_imbalance_max"]) < 1e-3);
   CHECK(int(result.summary["particles"]["inserted"]) > 0);

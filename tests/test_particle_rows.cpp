@@ -70,7 +70,7 @@ bool carries(Bag& b, std::size_t p, double id) {
   return ok;
 }
 
-void system_changing_the_population(const SimClock&, ParticleRows, ParticleCounts&) {}
+void system_changing_the_population(const DemClock&, ParticleRows, ParticleCounts&) {}
 
 } // namespace
 
@@ -119,7 +119,7 @@ TEST_CASE("particle rows: append, remove and permute keep every per-particle col
 TEST_CASE("a system taking ParticleRows writes every per-particle component") {
   const SystemNode node = system_node<&system_changing_the_population>("population");
   REQUIRE(node.access.size() == 1 + std::tuple_size_v<decltype(ParticleRows::parts)> + 1);
-  CHECK_FALSE(node.access[0].write); // SimClock
+  CHECK_FALSE(node.access[0].write); // DemClock
   const std::size_t expected[] = {
       component_index<ParticleState>(),   component_index<ParticleProperties>(),
       component_index<WallContacts>(),    component_index<WallForces>(),

@@ -43,8 +43,8 @@ std::string vec(double x, double y, double z) {
 nlohmann::json summary_of(const Simulation& sim) {
   RunResult r;
   r.completed = true;
-  r.steps = sim.world().get<SimClock>().step;
-  r.simulated_time = sim.world().get<SimClock>().time;
+  r.steps = sim.world().get<DemClock>().step;
+  r.simulated_time = sim.world().get<DemClock>().time;
   RunOptions o;
   o.progress = false;
   return make_summary(sim, r, o);
@@ -392,7 +392,7 @@ TEST_CASE("probe_sample bins a particle crossing the plane by its place across t
   add(6, {1.000, 0.0, 0.0}, {1.0, 0.0, 0.0}, 0.0016);      // exactly on the plane: counts; bin 5
   DemSettings settings;
   settings.dt = 1e-3;
-  SimClock clock;
+  DemClock clock;
   clock.time = 0.5;
   ProbeSet probes;
   probes.diameter = 0.05;

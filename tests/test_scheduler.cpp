@@ -123,3 +123,21 @@ TEST_CASE("the flow graph runs independent nodes concurrently; the ordered polic
   stage.run_sequential();
   CHECK(met.load() == 1); // b waited in vain; c found b done
 }
+
+TEST_CASE("the schedule's check: stages that share a written component may not overlap") {
+  // overlap_conflict (engine/core/scheduler.hpp) is what lets the gas step run beside the
+  // DEM sub-steps; it must name the component and both systems, whichever side writes.
+  Stage gas("gas"), dem("dem"), other("other");
+  gas.add(system_node<&read_a_write_b>("reads_state"));
+  dem.add(system_node<&write_a>("writes_state"));
+  other.add(system_node<&read_a_write_c>("also_reads_state"));
+  const std::string why = overlap_conflict(gas, dem);
+  CHECK(why == "ParticleState: written by dem/writes_state, read by gas/reads_state");
+  CHECK(overlap_conflict(dem, gas) == why);
+  CHECK(overlap_conflict(gas, other).empty()); // both only read ParticleState
+  // The shipped coupled bend passes it (Simulation checks it when built, with overlap).
+  Simulation sim(test::scene("scenes/hv_bend.toml", {"scene.duration=0.01"}));
+  CHECK(sim.world().get<CouplingSettings>().overlap);
+  CHECK(overlap_conflict(sim.gas_stage(), sim.step_stage()).empty());
+  CHECK(overlap_conflict(sim.gas_stage(), sim.setup_stage()).empty());
+}

@@ -136,7 +136,7 @@ TEST_CASE("guard: NaN or Inf in any particle component is fatal and located") {
     NeighbourList nl;
     Walls walls;
     DemSettings settings;
-    SimClock clock;
+    DemClock clock;
     clock.step = 7;
     Diagnostics d;
     stability_guard(state, props, wc, nl, walls, settings, clock, d);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `elbow graph SCENE`: the stages the scene's Simulation runs, each with its systems, what
-// they read and write and the edges derived from that (docs/design.md, "Stages and the
-// tick"), and what one tick does.
+// they read and write and the edges derived from that (docs/design.md, "Stages and
+// the schedule"), and what one tick does.
 #include "engine/app/exit_codes.hpp"
 #include "engine/app/scene_commands.hpp"
 #include "engine/run/simulation.hpp"
@@ -26,6 +26,9 @@ int run_graph_command(const GraphCommand& command) {
     fmt::print("{}{}", sim.coupling_close_stage().describe(),
                sim.coupling_freeze_stage().describe());
     const bool overlap = sim.world().get<CouplingSettings>().overlap;
+    if (overlap) // checked when the Simulation was built (engine/run/simulation.cpp)
+      fmt::print("schedule: 'gas_step' beside 'setup' and 'dem_step' (no component that one "
+                 "writes is read or written by the other; DEM and gas clocks apart)\n");
     fmt::print("each tick: {} DEM steps on the frozen gas field {} the gas step; then "
                "'coupling_close' and 'coupling_freeze'\n",
                info.dem_steps_per_gas_step,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The `elbow` command line: run, check, graph, keys, study, new (one file per command in
-// engine/app/). Here: the parse, the thread limit, the dispatch and the exit codes.
+// engine/app/, docs/design.md, "Layers"). Here: the parse, the thread limit, the dispatch and the exit codes.
 #include "engine/app/cli_support.hpp"
 #include "engine/app/exit_codes.hpp"
 #include "engine/app/keys_command.hpp"

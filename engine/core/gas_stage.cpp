@@ -64,9 +64,9 @@ GasRig::GasRig(const PipeSystem& pipe, const GasSolverSettings& settings,
 }
 
 const GasStepReport& GasRig::step(bool graph) {
-  SimClock& clock = world_->get<SimClock>();
-  clock.gas_step += 1;
-  clock.time = double(clock.gas_step) * world_->get<GasSolverSettings>().dt;
+  GasClock& clock = world_->get<GasClock>();
+  clock.step += 1;
+  clock.time = double(clock.step) * world_->get<GasSolverSettings>().dt;
   graph ? stage_.run() : stage_.run_sequential();
   return world_->get<GasMonitor>().last;
 }

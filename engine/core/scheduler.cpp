@@ -98,6 +98,24 @@ void Stage::run_sequential() {
     run_node(k);
 }
 
+std::string overlap_conflict(const Stage& a, const Stage& b) {
+  auto conflict = [](const Stage& writer, const Stage& other) -> std::string {
+    for (const SystemNode& w : writer.nodes())
+      for (const ComponentAccess& wa : w.access) {
+        if (!wa.write) continue;
+        for (const SystemNode& o : other.nodes())
+          for (const ComponentAccess& oa : o.access)
+            if (oa.component == wa.component)
+              return fmt::format("{}: written by {}/{}, {} by {}/{}", component_names[wa.component],
+                                 writer.name(), w.name, oa.write ? "written" : "read", other.name(),
+                                 o.name);
+      }
+    return "";
+  };
+  const std::string ab = conflict(a, b);
+  return ab.empty() ? conflict(b, a) : ab;
+}
+
 std::string Stage::describe() const {
   std::string out = fmt::format("stage '{}': {} systems\n", name_, nodes_.size());
   const auto deps = deps_.empty() && !nodes_.empty() ? derive_dependencies(nodes_) : deps_;

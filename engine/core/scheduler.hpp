@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Builds a oneTBB flow graph from systems whose access is read off their signatures:
+// Builds a oneTBB flow graph from systems whose access is read off their signatures
+// (docs/design.md, "Access sets and the derived graph"):
 // a `const T&` parameter reads component T, a `T&` parameter writes it, and a
 // ComponentRefs<Ts...> parameter (e.g. ParticleRows) writes each of Ts. A node depends
 // on the last writer of everything it touches and, if it writes, on the readers since.
@@ -70,12 +71,12 @@ SystemNode system_node(std::string name) {
   return SystemNode{std::move(name), sig::access(), &sig::template call<Fn>};
 }
 
-// One stage (e.g. the DEM step): systems in declared order, run as a flow graph.
 // How a stage runs its nodes (`elbow run --schedule ordered|graph`): in declared order (a
 // topological order of the derived graph), each system parallel inside, or as the oneTBB
 // flow graph, independent nodes concurrently. Same results either way.
 enum class StageOrder { declared, graph };
 
+// One stage (e.g. the DEM step): systems in declared order, run as a flow graph.
 class Stage {
 public:
   explicit Stage(std::string name);
@@ -109,6 +110,12 @@ private:
   std::unique_ptr<Graph> graph_;
   void run_node(std::size_t k);
 };
+
+// The schedule's check (docs/design.md, "The schedule"): two stages may run at the same
+// time when neither writes a component the other reads or writes. Returns the first
+// conflict, "GasVelocity: written by gas_step/gas_correction, read by dem_step/...", or
+// empty when they may overlap.
+std::string overlap_conflict(const Stage& a, const Stage& b);
 
 // Pure dependency derivation, exposed for tests.
 std::vector<std::vector<std::size_t>> derive_dependencies(const std::vector<SystemNode>& nodes);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The world: one instance of every component type. Systems never see the world; the
-// scheduler hands each system exactly the components its signature names.
+// The world: one instance of every component type (docs/design.md, "Data and state").
+// Systems never see the world; the scheduler hands each system exactly the components its
+// signature names.
 #pragma once
 #include "components/contacts.hpp"
 #include "components/coupling.hpp"
@@ -25,7 +26,7 @@ namespace elbow {
 
 using ComponentTypes =
     std::tuple<ParticleState, ParticleProperties, WallForces, ContactForces, FluidForces,
-               WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, SimClock,
+               WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, DemClock, GasClock,
                Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, FluidGrid,
                GasSolverSettings, GasVelocity, GasCellVelocity, GasPressure, GasTurbulence,
                GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasFaceForcing,
@@ -34,49 +35,17 @@ using ComponentTypes =
                GasMonitor, GasDragCoefficient, CouplingSettings, ParticleGasState, CellStencils,
                CouplingAccumulator, FrozenGasField, CouplingReport>;
 
-inline constexpr std::array<std::string_view, std::tuple_size_v<ComponentTypes>> component_names{
-    "ParticleState",
-    "ParticleProperties",
-    "WallForces",
-    "ContactForces",
-    "FluidForces",
-    "WallContacts",
-    "NeighbourList",
-    "Walls",
-    "MaterialTable",
-    "DemSettings",
-    "SimClock",
-    "Diagnostics",
-    "ImpactMonitor",
-    "Inlet",
-    "ParticleCounts",
-    "ProbeSet",
-    "FluidGrid",
-    "GasSolverSettings",
-    "GasVelocity",
-    "GasCellVelocity",
-    "GasPressure",
-    "GasTurbulence",
-    "GasVolumeFraction",
-    "GasMomentumSource",
-    "GasFaceViscosity",
-    "GasFaceForcing",
-    "GasAdvectingVelocity",
-    "GasPredictedVelocity",
-    "PressureSolverState",
-    "GasTurbulenceReport",
-    "GasConvectionReport",
-    "GasDiffusionReport",
-    "GasPressureReport",
-    "GasFluxReport",
-    "GasMonitor",
-    "GasDragCoefficient",
-    "CouplingSettings",
-    "ParticleGasState",
-    "CellStencils",
-    "CouplingAccumulator",
-    "FrozenGasField",
-    "CouplingReport"};
+// Every component says what a restart does with it and declares its name beside its struct
+// (components/fields.hpp): a new component that does not, does not compile.
+template <class... Ts>
+constexpr auto names_of(std::tuple<Ts...>*) {
+  static_assert((DeclaresPersistence<Ts> && ...),
+                "every component declares component_name and persistence (components/fields.hpp)");
+  static_assert(((Ts::persistence != Persistence::state || DeclaresFields<Ts>)&&...),
+                "a component whose state evolves declares the fields a restart file stores");
+  return std::array<std::string_view, sizeof...(Ts)>{Ts::component_name...};
+}
+inline constexpr auto component_names = names_of(static_cast<ComponentTypes*>(nullptr));
 
 template <class T, class Tuple>
 struct tuple_index;

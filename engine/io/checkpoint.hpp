@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Restart files (HDF5): every component whose state evolves, one group per component, so
-// a continued run is bitwise identical to an uninterrupted one. Each component has one
-// function that both writes and reads it (engine/io/checkpoint.cpp, the component table), so
+// a continued run is bitwise identical to an uninterrupted one. Each component declares its
+// fields once (components/fields.hpp), and one visit of them both writes and reads it, so
 // the two directions cannot drift apart. The file records a format version, a hash of the
 // scene's physics keys (keys declared restart_safe may differ) and a hash of its content;
 // a mismatched, truncated or corrupted file is refused with an InputError (exit 2).
@@ -15,8 +15,9 @@ namespace elbow {
 
 struct World;
 
-inline constexpr std::int64_t checkpoint_format_version =
-    4; // 2: birth time, residence sums; 3: near-wall; 4: probe backflow
+// 2: birth time, residence sums; 3: near-wall; 4: probe backflow; 5: the fields each
+// component declares (components/fields.hpp), the worst overlap and energy growth included
+inline constexpr std::int64_t checkpoint_format_version = 5;
 
 // What a restart file says about itself, read without loading the state.
 struct CheckpointHeader {
@@ -34,6 +35,7 @@ struct CheckpointRecord {
   std::string restart_config; // restart_config() of the scene (engine/scene/restart_match.hpp)
   std::string overrides;      // given_overrides() of the scene
   std::uint64_t ticks = 0;    // run-loop ticks done
+  double time = 0;            // s, at the end of the last tick
   bool set_up = false;        // whether the t = 0 contact forces were computed
 };
 

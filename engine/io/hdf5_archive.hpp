@@ -4,15 +4,20 @@
 // so the two directions cannot drift apart; every field also feeds an FNV-1a content hash,
 // in visiting order, which catches flipped bits and swapped datasets.
 #pragma once
+#include "components/fields.hpp"
 #include "components/vec3.hpp"
 #include "engine/core/input_error.hpp"
 #include <array>
 #include <cstdint>
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <random>
+#include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace elbow {
@@ -89,24 +94,27 @@ public:
   }
 
   template <class T>
-  void field(const char* name, std::vector<T>& v) {
+  void field(const std::string& name, std::vector<T>& v) {
     const std::string path = group_ + "/" + name;
     hash_.add(path);
+    const std::size_t scene_size = v.size();
     if (writing_) {
       write(path, native_type<T>(), v.data(), v.size());
     } else {
       v.resize(extent(path));
       read(path, native_type<T>(), v.data(), v.size());
+      if (scene_shaped_ > 0 && v.size() != scene_size)
+        fail(path, fmt::format("{} values where the scene has {}", v.size(), scene_size));
     }
     const std::uint64_t n = v.size();
     hash_.add(&n, sizeof n);
     hash_.add(v.data(), v.size() * sizeof(T));
   }
-  void field(const char* name, std::vector<char>& v) { field<char>(name, v); }
+  void field(const std::string& name, std::vector<char>& v) { field<char>(name, v); }
 
   template <class T>
   requires std::is_arithmetic_v<T>
-  void field(const char* name, T& x) {
+  void field(const std::string& name, T& x) {
     using Stored = std::conditional_t<std::is_same_v<T, bool>, std::uint8_t, T>;
     std::vector<Stored> v{Stored(x)};
     field(name, v);
@@ -115,29 +123,29 @@ public:
       x = T(v[0]);
     }
   }
-  void field(const char* name, Vec3Array& a) {
-    field((std::string(name) + ".x").c_str(), a.x);
-    field((std::string(name) + ".y").c_str(), a.y);
-    field((std::string(name) + ".z").c_str(), a.z);
+  void field(const std::string& name, Vec3Array& a) {
+    field(name + ".x", a.x);
+    field(name + ".y", a.y);
+    field(name + ".z", a.z);
     if (a.x.size() != a.y.size() || a.x.size() != a.z.size())
       fail(group_ + "/" + name, "components of different lengths");
   }
   template <class T, std::size_t N>
-  void field(const char* name, std::array<T, N>& x) {
+  void field(const std::string& name, std::array<T, N>& x) {
     std::vector<T> v(x.begin(), x.end());
     field(name, v);
     if (writing_) return;
     if (v.size() != N) fail(group_ + "/" + name, fmt::format("expected {} values", N));
     std::copy(v.begin(), v.end(), x.begin());
   }
-  void field(const char* name, Vec3& x) {
+  void field(const std::string& name, Vec3& x) {
     std::vector<double> v{x.x(), x.y(), x.z()};
     field(name, v);
     if (writing_) return;
     if (v.size() != 3) fail(group_ + "/" + name, "expected 3 values");
     x = Vec3(v[0], v[1], v[2]);
   }
-  void field(const char* name, std::vector<Vec3>& list) {
+  void field(const std::string& name, std::vector<Vec3>& list) {
     Vec3Array a;
     a.resize(list.size());
     for (std::size_t k = 0; k < list.size(); ++k)
@@ -148,19 +156,19 @@ public:
     for (std::size_t k = 0; k < list.size(); ++k)
       list[k] = a.get(k);
   }
-  void field(const char* name, std::string& s) {
+  void field(const std::string& name, std::string& s) {
     std::vector<char> v(s.begin(), s.end());
     field(name, v);
     if (!writing_) s.assign(v.begin(), v.end());
   }
   // A list of strings: their bytes one after the other and their lengths.
-  void field(const char* name, std::vector<std::string>& list) {
+  void field(const std::string& name, std::vector<std::string>& list) {
     std::vector<char> bytes;
     std::vector<std::uint64_t> lengths;
     for (const auto& s : list)
       bytes.insert(bytes.end(), s.begin(), s.end()), lengths.push_back(s.size());
-    field((std::string(name) + ".bytes").c_str(), bytes);
-    field((std::string(name) + ".lengths").c_str(), lengths);
+    field(name + ".bytes", bytes);
+    field(name + ".lengths", lengths);
     if (writing_) return;
     list.clear();
     std::size_t at = 0;
@@ -170,16 +178,56 @@ public:
       at += n;
     }
   }
-  // A vector of records, one field function per member, stored as one array per member.
-  template <class T, class F>
-  void records(const char* name, std::vector<T>& v, F&& members) {
-    std::uint64_t n = v.size();
-    field((std::string(name) + ".count").c_str(), n);
-    if (!writing_) {
-      if (n > (std::uint64_t(1) << 32)) fail(group_ + "/" + name, "implausible record count");
-      v.resize(n);
+  // A random engine: its full state as text (exact).
+  void field(const std::string& name, std::mt19937_64& rng) {
+    std::ostringstream os;
+    os << rng;
+    std::string text = os.str();
+    field(name, text);
+    if (writing_) return;
+    std::istringstream is(text);
+    is >> rng;
+    expect(!is.fail(), group_ + "/" + name, "not a random-engine state");
+  }
+  // A struct that declares its fields (components/fields.hpp): its fields as "name.field".
+  template <DeclaresFields T>
+  void field(const std::string& name, T& nested) {
+    for_each_field(nested,
+                   [&](std::string_view f, auto& m) { field(name + "." + std::string(f), m); });
+  }
+  // A list of records that declare their fields. Records of plain values (numbers, strings,
+  // vectors) are a history that grows: one array per field, "name.field". Records holding
+  // arrays come from the scene (the probes): the file must have as many, each field
+  // "name.k.field" of the scene's size.
+  template <DeclaresFields T>
+  void field(const std::string& name, std::vector<T>& list) {
+    std::uint64_t n = list.size();
+    field(name + ".count", n);
+    if constexpr (plain_record<T>()) {
+      if (!writing_) {
+        if (n > (std::uint64_t(1) << 32)) fail(group_ + "/" + name, "implausible record count");
+        list.resize(n);
+      }
+      std::apply([&](const auto&... d) { (column_of(name, list, d), ...); }, T::fields());
+    } else {
+      expect(n == list.size(), group_ + "/" + name,
+             fmt::format("{} records where the scene has {}", n, list.size()));
+      ++scene_shaped_;
+      for (std::size_t k = 0; k < list.size(); ++k)
+        field(fmt::format("{}.{}", name, k), list[k]);
+      --scene_shaped_;
     }
-    members(*this, v);
+  }
+
+  // A component: its group, its declared fields, and its own consistency check if it has
+  // one (`static std::string restored_problem(const C&)`, empty when consistent).
+  template <class C>
+  void component(C& c) {
+    begin(C::component_name);
+    for_each_field(c, [&](std::string_view f, auto& m) { field(std::string(f), m); });
+    if constexpr (requires { C::restored_problem(c); })
+      if (!writing_)
+        if (const std::string why = C::restored_problem(c); !why.empty()) fail(group_, why);
   }
 
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
@@ -195,6 +243,35 @@ private:
   bool writing_;
   std::string path_, group_;
   Fnv hash_;
+  int scene_shaped_ = 0; // > 0: inside records whose sizes the scene sets
+
+  template <class T>
+  static constexpr bool plain_record() {
+    return std::apply(
+        [](const auto&... d) {
+          return (plain<std::remove_cvref_t<decltype(std::declval<T&>().*(d.member))>>() && ...);
+        },
+        T::fields());
+  }
+  template <class M>
+  static constexpr bool plain() {
+    return std::is_arithmetic_v<M> || std::is_same_v<M, std::string> || std::is_same_v<M, Vec3>;
+  }
+  // One declared field of every record, as one array.
+  template <class T, class D>
+  void column_of(const std::string& name, std::vector<T>& list, const D& d) {
+    using M = std::remove_cvref_t<decltype(list.front().*(d.member))>;
+    static_assert(!std::is_same_v<M, bool>, "store a flag as std::uint8_t");
+    std::vector<M> values;
+    for (const T& r : list)
+      values.push_back(r.*(d.member));
+    field(name + "." + std::string(d.name), values);
+    if (writing_) return;
+    expect(values.size() == list.size(), group_ + "/" + name + "." + std::string(d.name),
+           "fields of different lengths");
+    for (std::size_t k = 0; k < list.size(); ++k)
+      list[k].*(d.member) = values[k];
+  }
 
   void write(const std::string& path, hid_t type, const void* data, std::size_t n) {
     const hsize_t dims[1] = {n};

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/core/input_error.hpp"
+#include "engine/io/hdf5_archive.hpp"
 #include "engine/io/hdf5_files.hpp"
 #include "engine/io/quiet_hdf5.hpp"
 #include <algorithm>
@@ -96,12 +97,8 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
     }
     return out;
   };
-  std::vector<double> radius(n);
-  std::vector<std::uint64_t> id(n);
   std::vector<std::int32_t> vertex(n); // the point of each vertex cell (XDMF connectivity)
-  for (std::size_t k = 0; k < n; ++k)
-    radius[k] = props.radius[order[k]], id[k] = props.id[order[k]], vertex[k] = std::int32_t(k);
-
+  std::iota(vertex.begin(), vertex.end(), 0);
   QuietHdf5 quiet;
   const std::string name = fmt::format("snapshots/{:06d}", times_.size());
   const hid_t gcpl = untimed(H5P_GROUP_CREATE);
@@ -109,16 +106,29 @@ void SnapshotWriter::write(const ParticleState& state, const ParticleProperties&
   H5Pclose(gcpl);
   if (g < 0) abandon(fmt::format("cannot write snapshot /{} at t = {:.6g} s", name, time));
   write_double_attribute(g, "time", time);
-  const auto p = pack(state.position), v = pack(state.velocity), w = pack(state.angular_velocity);
   const bool gas = gas_velocity && gas_velocity->size() == n;
-  bool ok = write_dataset(g, "position", H5T_NATIVE_DOUBLE, p.data(), {n, 3}) &&
-            write_dataset(g, "velocity", H5T_NATIVE_DOUBLE, v.data(), {n, 3}) &&
-            write_dataset(g, "angular_velocity", H5T_NATIVE_DOUBLE, w.data(), {n, 3}) &&
-            write_dataset(g, "radius", H5T_NATIVE_DOUBLE, radius.data(), {n}) &&
-            write_dataset(g, "id", H5T_NATIVE_UINT64, id.data(), {n}) &&
-            write_dataset(g, "vertex", H5T_NATIVE_INT32, vertex.data(), {n});
+  // The columns the particle components declare in_snapshots (components/fields.hpp), in
+  // declared order, each sorted by id; then the vertex cells.
+  bool ok = true;
+  auto write_column = [&](std::string_view field, const auto& column) {
+    const std::string dataset(field);
+    using Column = std::remove_cvref_t<decltype(column)>;
+    if constexpr (std::is_same_v<Column, Vec3Array>) {
+      const auto packed = pack(column);
+      ok = ok && write_dataset(g, dataset.c_str(), H5T_NATIVE_DOUBLE, packed.data(), {n, 3});
+    } else {
+      using T = typename Column::value_type;
+      std::vector<T> sorted(n);
+      for (std::size_t k = 0; k < n; ++k)
+        sorted[k] = column[order[k]];
+      ok = ok && write_dataset(g, dataset.c_str(), native_type<T>(), sorted.data(), {n});
+    }
+  };
+  for_each_snapshot_column(state, write_column);
+  for_each_snapshot_column(props, write_column);
+  ok = ok && write_dataset(g, "vertex", H5T_NATIVE_INT32, vertex.data(), {n});
   if (ok && gas) {
-    const auto u = pack(*gas_velocity);
+    const auto u = pack(*gas_velocity), v = pack(state.velocity);
     std::vector<double> slip(u.size());
     for (std::size_t k = 0; k < u.size(); ++k)
       slip[k] = u[k] - v[k];

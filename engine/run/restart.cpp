@@ -8,7 +8,8 @@ namespace elbow {
 void write_checkpoint(const Simulation& sim, const std::string& path) {
   write_checkpoint(sim.world(),
                    CheckpointRecord{sim.info().file, sim.restart_config_text(),
-                                    sim.restart_overrides(), sim.ticks_done(), sim.is_set_up()},
+                                    sim.restart_overrides(), sim.ticks_done(), sim.time(),
+                                    sim.is_set_up()},
                    path);
 }
 

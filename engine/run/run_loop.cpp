@@ -57,14 +57,14 @@ public:
       snapshots_ =
           std::make_unique<SnapshotWriter>(options_.out_dir, "particles", sim_.resolved_config());
       if (first > 0 && !options_.continued_snapshots.empty())
-        snapshots_->carry_over(options_.continued_snapshots, clock().time);
+        snapshots_->carry_over(options_.continued_snapshots, time());
       // The first snapshot, or (on restart) the one due at the restart time.
       if (snapshots_->count() == 0 || due) write_snapshot();
     }
     if (first == 0)
       write_gas();
     else if (sim_.info().gas) { // a restart: continue the gas series already in the folder
-      gas_output([&] { resume_fluid_output(gas_series_, clock().time); });
+      gas_output([&] { resume_fluid_output(gas_series_, time()); });
       // as the particles: the one due at the restart time (the earlier run's last one,
       // written at its end off the interval, is not part of the continued series)
       if (due) write_gas();
@@ -128,19 +128,18 @@ private:
   FluidOutputSeries gas_series_;
   std::unique_ptr<SnapshotWriter> snapshots_;
 
-  const SimClock& clock() const { return world_.get<SimClock>(); }
+  double time() const { return sim_.time(); }
   void write_snapshot() {
     const Vec3Array* seen_gas = world_.get<CouplingSettings>().enabled
                                     ? &world_.get<ParticleGasState>().gas_velocity
                                     : nullptr;
-    snapshots_->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), clock().time,
+    snapshots_->write(world_.get<ParticleState>(), world_.get<ParticleProperties>(), time(),
                       seen_gas);
   }
   void write_gas() {
     if (!sim_.info().gas || options_.out_dir.empty()) return;
     gas_output([&] {
-      write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), clock().time,
-                         gas_series_);
+      write_fluid_output(world_.get<FluidGrid>(), gas_output_fields(world_), time(), gas_series_);
     });
   }
   void checkpoint() {
@@ -153,7 +152,7 @@ private:
 // Why a tick failed, and what to change.
 void record_failure(const Simulation& sim, bool has_snapshots, RunResult& result) {
   const World& world = sim.world();
-  const double time = world.get<SimClock>().time;
+  const double time = sim.time();
   if (world.get<GasMonitor>().non_finite > 0) {
     result.failure = fmt::format(
         "non-finite gas velocity at t = {:.6g} s (max CFL {:.3g}); reduce gas.dt or refine "
@@ -191,7 +190,6 @@ bool summarise(const Simulation& sim, const RunOptions& options, RunResult& resu
 
 RunResult run(Simulation& sim, const RunOptions& options) {
   RunResult result;
-  const SimClock& clock = sim.world().get<SimClock>();
   const double tick = sim.tick_seconds();
   const std::uint64_t steps = std::uint64_t(std::llround(sim.info().duration / tick));
   auto every = [&](double interval) -> std::uint64_t {
@@ -214,7 +212,7 @@ RunResult run(Simulation& sim, const RunOptions& options) {
       }
       sinks.tick(k, steps);
       result.checkpoint = sinks.checkpoint_written();
-      progress.update(clock.time, k, [&] { return sim.progress_status(); });
+      progress.update(sim.time(), k, [&] { return sim.progress_status(); });
       // Between ticks the state is consistent: stop here when asked to.
       if (interrupt_requested() && k < steps) {
         result.interrupted = true;
@@ -226,7 +224,7 @@ RunResult run(Simulation& sim, const RunOptions& options) {
     if (steps <= first) result.steps = first;
     progress.finish();
     result.wall_seconds = std::chrono::duration<double>(ProfileClock::now() - t0).count();
-    result.simulated_time = clock.time;
+    result.simulated_time = sim.time();
     result.completed = result.failure.empty() && !result.interrupted;
     const bool probes_unused = summarise(sim, options, result);
     sinks.finish(result, probes_unused);
@@ -235,7 +233,7 @@ RunResult run(Simulation& sim, const RunOptions& options) {
     if (!options.out_dir.empty()) {
       result.failure = e.what();
       result.completed = result.interrupted = false;
-      result.simulated_time = clock.time;
+      result.simulated_time = sim.time();
       try {
         write_json_atomically(options.out_dir + "/summary.json",
                               make_summary(sim, result, options));

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The run loop (docs/design.md, "The run"): ticks a Simulation to its scene's duration and
+// The run loop (docs/design.md, "Layers"): ticks a Simulation to its scene's duration and
 // feeds the output sinks: particle snapshots, the gas series, restart files, the pipe
 // surface, the probes and summary.json. Stops cleanly on trouble, on SIGINT/SIGTERM and on
 // an output that cannot be written.

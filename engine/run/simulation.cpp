@@ -15,6 +15,8 @@
 #include "systems/stability_guard.hpp"
 #include "systems/wall_contact.hpp"
 #include <atomic>
+#include <fmt/format.h>
+#include <stdexcept>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
@@ -26,14 +28,18 @@ Simulation::Simulation(const Params& params) {
   timestep_ = std::move(built.timestep);
   gas_cfl_ = std::move(built.gas_cfl);
   build_stages();
+  check_schedule();
   resolved_config_ = params.resolved_toml();
   restart_config_ = restart_config(params);
   restart_overrides_ = given_overrides(params);
 }
 
 std::uint64_t Simulation::ticks_done() const {
-  const auto& clock = world_.get<SimClock>();
-  return info_.gas ? clock.gas_step : clock.step;
+  return info_.gas ? world_.get<GasClock>().step : world_.get<DemClock>().step;
+}
+
+double Simulation::time() const {
+  return info_.gas ? world_.get<GasClock>().time : world_.get<DemClock>().time;
 }
 
 void Simulation::restore(World&& world, bool set_up) {
@@ -91,9 +97,21 @@ void Simulation::build_stages() {
   step_.build(world_, profiler_);
 }
 
+// The declared schedule (docs/design.md, "The schedule"): with coupling.overlap the gas step
+// runs beside the DEM's setup and sub-steps, so they must share no component one of them
+// writes. Each tick writes the clocks apart: the DEM clock in advance(), the gas clock
+// before the fork. A conflict is a bug in a system's signature or in the stage lists.
+void Simulation::check_schedule() const {
+  if (!world_.get<CouplingSettings>().overlap || !info_.dem || !info_.gas) return;
+  for (const Stage* dem : {&setup_, &step_})
+    if (const std::string why = overlap_conflict(gas_, *dem); !why.empty())
+      throw std::logic_error(fmt::format("the gas step may not run beside the DEM's '{}' stage: {}",
+                                         dem->name(), why));
+}
+
 bool Simulation::advance(std::uint64_t steps, StageOrder order) {
   const auto& settings = world_.get<DemSettings>();
-  auto& clock = world_.get<SimClock>();
+  auto& clock = world_.get<DemClock>();
   if (!set_up_) {
     setup_.run(order);
     set_up_ = true;
@@ -109,27 +127,30 @@ bool Simulation::advance(std::uint64_t steps, StageOrder order) {
 
 bool Simulation::advance_tick(StageOrder order) {
   if (!info_.gas) return advance(1, order);
-  auto& clock = world_.get<SimClock>();
+  auto& gas_clock = world_.get<GasClock>();
   const double gas_dt = world_.get<GasSolverSettings>().dt;
+  auto next_gas_step = [&] {
+    gas_clock.step += 1;
+    gas_clock.time = double(gas_clock.step) * gas_dt;
+  };
   auto gas_failed = [&] {
     if (world_.get<GasMonitor>().non_finite == 0) return false;
     world_.get<Diagnostics>().fatal = true;
     return true;
   };
   if (!info_.dem) {
-    clock.gas_step += 1;
-    clock.time = double(clock.gas_step) * gas_dt;
+    next_gas_step();
     gas_.run(order);
     return !gas_failed();
   }
   // Time contract (docs/coupling.md): the DEM sub-steps of [t_k, t_k+1] run on the frozen gas
   // field of t_k. Without overlap the gas step to t_k+1 then takes their mean reaction;
   // with overlap it runs beside them (the DEM only reads the frozen copy and writes the
-  // particle components; the gas stage reads the clock's gas_step only) and takes the
-  // reaction of [t_k-1, t_k].
+  // particle components and the DEM clock; the gas stage reads the gas clock: build_stages
+  // checks that the two share nothing one writes) and takes the reaction of [t_k-1, t_k].
   bool dem_ok = true;
   if (world_.get<CouplingSettings>().overlap) {
-    clock.gas_step += 1;
+    next_gas_step();
     // The DEM runs isolated: while it waits inside a loop of its own it cannot take up the
     // gas branch, so the thread that serves the team below never serves itself.
     std::atomic<bool> dem_started{false}, dem_done{false};
@@ -153,11 +174,10 @@ bool Simulation::advance_tick(StageOrder order) {
   } else {
     if (!advance(info_.dem_steps_per_gas_step, order)) return false;
     close_.run(order);
-    clock.gas_step += 1;
+    next_gas_step();
     gas_.run(order);
     if (gas_failed()) return false;
   }
-  clock.time = double(clock.gas_step) * gas_dt;
   freeze_.run(order);
   return true;
 }

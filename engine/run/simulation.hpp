@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// A simulation (docs/design.md, "Stages and the tick"): the world built from a validated
+// A simulation (docs/design.md, "The tick"): the world built from a validated
 // scene (engine/scene/scene_builder.hpp), the stages the scene needs and nothing else, the
 // profiler, and the tick that advances them. The run loop with its outputs is
 // engine/run/run_loop.hpp.
@@ -27,6 +27,8 @@ public:
   // One tick of the run loop: a DEM step, or (with gas) a gas step and its DEM sub-steps.
   bool advance_tick(StageOrder order = StageOrder::declared);
   double tick_seconds() const;
+  // The simulated time at the end of the last tick (the gas clock's with gas, else the DEM's).
+  double time() const;
   // What each progress line shows besides the time: particles in the pipe, pressure drop.
   ProgressStatus progress_status() const;
   const Stage& gas_stage() const { return gas_; }
@@ -68,6 +70,7 @@ private:
   // (advance_tick; systems/work_team.hpp). Set into the settings of coupled, overlapped runs.
   WorkTeam team_;
   void build_stages();
+  void check_schedule() const;
 };
 
 } // namespace elbow

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The scene builder (docs/design.md, "Scene building"): turns validated parameters into the
+// The scene builder (docs/design.md, "Layers"): turns validated parameters into the
 // World they describe: materials and walls, the pipe, inlet and probes, the particles, the
 // gas and its coupling, the DEM settings, and the time-step assessment. It refuses, with an
 // InputError at the key's line, what the key table alone cannot: a particle that does not

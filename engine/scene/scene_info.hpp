@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // What a scene is, as the stages, the run loop and the outputs need it (docs/design.md,
-// "Scene building"): which phases and contacts it has, how long it runs, how fast its
-// particles may hit a wall.
+// "Layers"): which phases and contacts it has, how long it runs, how fast its particles may
+// hit a wall.
 #pragma once
 #include "components/gas_settings.hpp"
 #include <cstdint>

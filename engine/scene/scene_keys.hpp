@@ -29,7 +29,7 @@ struct KeySpec {
 
 std::span<const KeySpec> scene_keys();
 
-// A rule linking keys to one another (declared once, beside the keys in scene_keys.cpp):
+// A rule linking keys to one another (declared once, in engine/scene/scene_rules.cpp):
 // `check` throws the InputError (Params::fail at the key to change) when the rule is broken.
 class Params;
 struct SceneRule {

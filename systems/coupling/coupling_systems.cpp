@@ -105,7 +105,7 @@ void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu,
 } // namespace
 
 void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
-                      const SimClock& clock, const FrozenGasField& field,
+                      const DemClock& clock, const FrozenGasField& field,
                       const ParticleState& state, const ParticleProperties& props,
                       ParticleGasState& gs, CouplingReport& report) {
   const std::size_t n = state.size();
@@ -229,7 +229,7 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
 }
 
 void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
-                             const SimClock& clock, const FrozenGasField& field,
+                             const DemClock& clock, const FrozenGasField& field,
                              const ParticleCounts& counts, const ParticleState& state,
                              const ParticleProperties& props, ParticleGasState& gs,
                              CellStencils& stencils, CouplingAccumulator& acc,
@@ -265,7 +265,7 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
     deposit_gas_fraction(grid, settings, state, props, stencils, vf, report);
 }
 
-void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
+void coupling_freeze_gas_field(const FluidGrid& grid, const GasClock& clock,
                                const GasSolverSettings& gas, const GasVelocity& velocity,
                                const GasCellVelocity& centre, const GasPressure& pressure,
                                const GasVolumeFraction& vf, FrozenGasField& field) {
@@ -273,7 +273,7 @@ void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
   field.uc = centre.uc;
   face_pressure_gradient(grid, pressure.p, field.grad_p);
   field.eps_g = vf.eps_g;
-  field.time = double(clock.gas_step) * gas.dt;
+  field.time = double(clock.step) * gas.dt;
 }
 
 void coupling_initial_state(const FluidGrid& grid, const CouplingSettings& settings,

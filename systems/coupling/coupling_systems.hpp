@@ -24,14 +24,14 @@ namespace elbow {
 
 // True on the DEM steps that refresh the gas state: the first of every refresh_steps
 // steps of a gas interval (DEM steps are numbered from 1).
-inline bool coupling_refresh_step(const CouplingSettings& s, const SimClock& clock) {
+inline bool coupling_refresh_step(const CouplingSettings& s, const DemClock& clock) {
   return (clock.step - 1) % s.refresh_steps == 0;
 }
 
 // DEM step, after the drift. On a refresh step every particle's gas state is evaluated on
 // the frozen field; between refreshes only new rows (evaluated == 0).
 void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingSettings& settings,
-                      const SimClock& clock, const FrozenGasField& field,
+                      const DemClock& clock, const FrozenGasField& field,
                       const ParticleState& state, const ParticleProperties& props,
                       ParticleGasState& gas_state, CouplingReport& report);
 
@@ -57,7 +57,7 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
 // sub-steps; traditional model: eps_g at the end of the interval from the solids volume (clamped to
 // the floor, counted). Records the momentum exchanged and the particle count.
 void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& settings,
-                             const SimClock& clock, const FrozenGasField& field,
+                             const DemClock& clock, const FrozenGasField& field,
                              const ParticleCounts& counts, const ParticleState& state,
                              const ParticleProperties& props, ParticleGasState& gas_state,
                              CellStencils& stencils, CouplingAccumulator& accumulator,
@@ -67,7 +67,7 @@ void coupling_close_interval(const FluidGrid& grid, const CouplingSettings& sett
 // Before the next interval's DEM sub-steps: freezes the gas field they will see (velocity,
 // cell-centre velocity, face pressure gradient for f_B, eps_g) at its time. Nothing of an
 // older gas step: the particles' wall-layer u_tau comes from this velocity itself.
-void coupling_freeze_gas_field(const FluidGrid& grid, const SimClock& clock,
+void coupling_freeze_gas_field(const FluidGrid& grid, const GasClock& clock,
                                const GasSolverSettings& gas, const GasVelocity& velocity,
                                const GasCellVelocity& centre, const GasPressure& pressure,
                                const GasVolumeFraction& volume_fraction, FrozenGasField& field);

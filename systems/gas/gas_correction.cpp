@@ -74,7 +74,7 @@ void gas_volume_fraction_advance(GasVolumeFraction& vf) {
   vf.eps_g_prev = vf.eps_g;
 }
 
-void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
+void gas_monitor_update(const FluidGrid& grid, const GasClock& clock,
                         const GasSolverSettings& settings, const GasPressure& pressure,
                         const GasTurbulenceReport& turbulence,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
@@ -111,8 +111,7 @@ void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
   monitor.max_divergence = std::max(monitor.max_divergence, f.max_divergence);
   if (!std::isfinite(f.outlet) || !std::isfinite(f.max_divergence)) ++monitor.non_finite;
   if (!monitor.has_stations) return;
-  // gas_step x dt, not clock.time: the DEM may be advancing the clock meanwhile (overlap)
-  monitor.time.push_back(double(clock.gas_step) * settings.dt);
+  monitor.time.push_back(double(clock.step) * settings.dt);
   monitor.pressure_drop.push_back(gas_sample_pressure(grid, pressure, monitor.upstream_point) -
                                   gas_sample_pressure(grid, pressure, monitor.downstream_point));
   monitor.inlet_flux.push_back(f.inlet);

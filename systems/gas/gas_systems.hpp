@@ -101,7 +101,7 @@ void gas_flux_diagnostics(const FluidGrid& grid, const GasSolverSettings& settin
 void gas_volume_fraction_advance(GasVolumeFraction& volume_fraction);
 
 // Collects the step's reports into the run-long monitor (and the pressure-drop history).
-void gas_monitor_update(const FluidGrid& grid, const SimClock& clock,
+void gas_monitor_update(const FluidGrid& grid, const GasClock& clock,
                         const GasSolverSettings& settings, const GasPressure& pressure,
                         const GasTurbulenceReport& turbulence,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,

@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: MIT
+// The rules between scene keys (engine/scene/scene_keys.hpp, SceneRule), each reported at
+// the key to change, and checked in declared order after the per-key checks.
+#include "engine/scene/params.hpp"
+#include "engine/scene/scene_keys.hpp"
+#include <array>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace elbow {
+namespace {
+
+// ---- Rules between keys. Each is reported at the key to change.
+bool has_dem(const Params& p) { // particles move: explicit ones, a file, or an inlet
+  return p.count("particle") > 0 || p.has("particles.file") ||
+         (p.real("inlet.mass_flux") > 0 && p.has("geometry.diameter"));
+}
+bool has_gas(const Params& p) {
+  return p.text("gas.model") != "none";
+}
+double quarter_diameter(const Params& p) {
+  return 0.25 * p.real("geometry.diameter");
+}
+
+void rule_dem_dt(const Params& p) {
+  if (p.real("dem.dt") > p.real("scene.duration"))
+    p.fail("dem.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", p.real("dem.dt"),
+                                 p.real("scene.duration")));
+}
+void rule_gas_dt(const Params& p) {
+  if (has_gas(p) && p.real("gas.dt") > p.real("scene.duration"))
+    p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", p.real("gas.dt"),
+                                 p.real("scene.duration")));
+}
+void rule_gas_dt_multiple(const Params& p) {
+  if (!has_gas(p) || !has_dem(p)) return;
+  const double ratio = p.real("gas.dt") / p.real("dem.dt");
+  const double n = std::round(ratio);
+  if (n < 1 || std::abs(ratio - n) > 1e-6 * ratio)
+    p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
+                                 p.real("gas.dt"), p.real("dem.dt")));
+}
+void rule_refresh_divides(const Params& p) {
+  if (!has_gas(p) || !has_dem(p)) return;
+  const auto substeps = std::llround(p.real("gas.dt") / p.real("dem.dt"));
+  const auto k = p.integer("coupling.refresh_steps");
+  if (substeps % k != 0)
+    p.fail("coupling.refresh_steps",
+           fmt::format("{} must divide the {} DEM sub-steps per gas step (gas.dt / dem.dt)", k,
+                       substeps));
+}
+void rule_nothing(const Params& p) {
+  if (!has_dem(p) && !has_gas(p))
+    p.fail("scene.duration",
+           "nothing to simulate: no particles, no inlet and gas.model = \"none\"");
+}
+void rule_segments_need_diameter(const Params& p) {
+  if (p.count("geometry.segment") > 0 && !p.has("geometry.diameter"))
+    p.fail("geometry.diameter", "[[geometry.segment]] needs geometry.diameter");
+}
+void rule_pipe_needs_segment(const Params& p) {
+  if (p.has("geometry.diameter") && p.count("geometry.segment") == 0)
+    p.fail("geometry.diameter", "the pipe needs at least one [[geometry.segment]]");
+}
+void rule_segment_keys(const Params& p) {
+  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k) {
+    auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
+    const bool bend = p.text(key("kind")) == "bend";
+    const char* what = bend ? "bend" : "straight leg";
+    for (const char* f : {"length", "bend_radius", "angle", "turn"}) {
+      const bool used = bend ? std::string_view(f) != "length" : std::string_view(f) == "length";
+      if (used && !p.has(key(f))) p.fail(key("kind"), fmt::format("a {} needs {}", what, key(f)));
+      if (!used && p.has(key(f))) p.fail(key(f), fmt::format("not used by a {}", what));
+    }
+  }
+}
+void rule_inlet_needs_pipe(const Params& p) {
+  if (p.real("inlet.mass_flux") > 0 && !p.has("geometry.diameter"))
+    p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
+}
+void rule_inlet_particle_fits(const Params& p) {
+  if (p.real("inlet.mass_flux") > 0 && p.has("geometry.diameter") &&
+      p.real("inlet.particle_radius") >= quarter_diameter(p))
+    p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
+}
+void rule_probes_need_bend(const Params& p) {
+  if (p.count("probe") == 0) return;
+  if (!p.has("geometry.diameter")) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
+  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k)
+    if (p.text(Params::element("geometry.segment", k, "kind")) == "bend") return;
+  p.fail("probe[0].station", "probes are placed downstream of a bend; the pipe has none");
+}
+void rule_monitor_needs_particle(const Params& p) {
+  if (p.boolean("output.monitor") && p.count("particle") == 0 && !p.has("particles.file"))
+    p.fail("output.monitor", "needs at least one [[particle]] to follow");
+}
+void rule_monitor_plane(const Params& p) {
+  const bool point = p.has("output.monitor_plane_point");
+  if (point != p.has("output.monitor_plane_normal"))
+    p.fail(point ? "output.monitor_plane_point" : "output.monitor_plane_normal",
+           "output.monitor_plane_point and output.monitor_plane_normal go together");
+}
+void rule_gas_needs_pipe(const Params& p) {
+  if (has_gas(p) && !p.has("geometry.diameter"))
+    p.fail("gas.model", "a gas phase needs a pipe (geometry.*)");
+}
+void rule_gas_cell_fits(const Params& p) {
+  if (has_gas(p) && p.has("geometry.diameter") && p.real("gas.cell_size") > quarter_diameter(p))
+    p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m",
+                                        p.real("gas.cell_size"), quarter_diameter(p)));
+}
+// The gas solver is incompressible: valid to Mach 0.3, here in air at 20 °C (c = 343 m/s).
+constexpr double kSpeedOfSound = 343.0;     // m/s
+constexpr double kIncompressibleMach = 0.3; // density changes below ~5 %
+void rule_gas_conveys(const Params& p) {
+  if (has_gas(p) && p.real("inlet.mass_flux") > 0 && !(p.real("gas.inlet_velocity") > 0))
+    p.fail("gas.inlet_velocity",
+           fmt::format("0 m/s with an inlet of particles (inlet.mass_flux = {:g} kg/(m^2 s)): no "
+                       "gas conveys them; give the superficial gas velocity (the paper's bends: "
+                       "11.9 and 16 m/s)",
+                       p.real("inlet.mass_flux")));
+}
+void rule_gas_incompressible(const Params& p) {
+  const double u = p.real("gas.inlet_velocity"), limit = kIncompressibleMach * kSpeedOfSound;
+  if (has_gas(p) && u > limit)
+    p.fail("gas.inlet_velocity",
+           fmt::format("{:g} m/s is Mach {:.2g} in air at 20 °C: the gas solver is "
+                       "incompressible, valid to Mach {:g} ({:.0f} m/s)",
+                       u, u / kSpeedOfSound, kIncompressibleMach, limit));
+}
+
+const std::array rules{
+    SceneRule{"dem_dt", "dem.dt <= scene.duration.", &rule_dem_dt},
+    SceneRule{"segments_need_diameter", "[[geometry.segment]] needs geometry.diameter.",
+              &rule_segments_need_diameter},
+    SceneRule{"pipe_needs_segment", "geometry.diameter needs at least one [[geometry.segment]].",
+              &rule_pipe_needs_segment},
+    SceneRule{"segment_keys",
+              "A bend needs bend_radius, angle and turn and no length; a straight leg needs "
+              "length and none of the bend keys.",
+              &rule_segment_keys},
+    SceneRule{"inlet_needs_pipe", "inlet.mass_flux > 0 needs a pipe (geometry.*).",
+              &rule_inlet_needs_pipe},
+    SceneRule{"inlet_particle_fits",
+              "With an inlet, inlet.particle_radius < geometry.diameter / 4.",
+              &rule_inlet_particle_fits},
+    SceneRule{"probes_need_bend",
+              "[[probe]] needs a pipe with a bend (stations are measured from its exit).",
+              &rule_probes_need_bend},
+    SceneRule{"gas_needs_pipe", "gas.model other than \"none\" needs a pipe.",
+              &rule_gas_needs_pipe},
+    SceneRule{"gas_cell_fits", "gas.cell_size <= geometry.diameter / 4.", &rule_gas_cell_fits},
+    SceneRule{"gas_dt", "gas.dt <= scene.duration (with gas).", &rule_gas_dt},
+    SceneRule{"gas_conveys", "With gas and an inlet of particles, gas.inlet_velocity > 0.",
+              &rule_gas_conveys},
+    SceneRule{"gas_incompressible",
+              "With gas, gas.inlet_velocity <= 103 m/s: Mach 0.3 in air at 20 °C (the gas "
+              "solver is incompressible).",
+              &rule_gas_incompressible},
+    SceneRule{"nothing_to_simulate", "A scene needs particles, an inlet or a gas phase.",
+              &rule_nothing},
+    SceneRule{"gas_dt_multiple", "With gas and particles, gas.dt is a whole multiple of dem.dt.",
+              &rule_gas_dt_multiple},
+    SceneRule{"refresh_divides",
+              "With gas and particles, coupling.refresh_steps divides gas.dt / dem.dt.",
+              &rule_refresh_divides},
+    SceneRule{"monitor_needs_particle", "output.monitor needs a particle to follow.",
+              &rule_monitor_needs_particle},
+    SceneRule{"monitor_plane",
+              "output.monitor_plane_point and output.monitor_plane_normal go together.",
+              &rule_monitor_plane},
+};
+
+} // namespace
+
+std::span<const SceneRule> scene_rules() {
+  return rules;
+}
+void check_scene_rules(const Params& params) {
+  for (const auto& r : rules)
+    r.check(params);
+}
+
+} // namespace elbow
