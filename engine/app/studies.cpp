@@ -5,6 +5,7 @@
 #include "engine/run/simulation.hpp"
 #include "engine/run/summary.hpp"
 #include "engine/scene/params.hpp"
+#include "engine/scene/scene_params.hpp"
 #include "engine/scene/timestep_check.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include <cmath>
@@ -24,29 +25,35 @@ struct Timescales {
 };
 
 Timescales timescales(const Params& p, double speed) {
+  const SceneParams sp = typed_parameters(p);
   Material particle, wall;
-  particle.density = p.real("material.particle.density");
-  particle.shear_modulus = p.real("material.particle.shear_modulus");
-  particle.poisson = p.real("material.particle.poisson");
-  wall.shear_modulus = p.real("material.wall.shear_modulus");
-  wall.poisson = p.real("material.wall.poisson");
-  const double radius = p.real("particle[0].radius");
+  particle.density = sp.particle_material.density;
+  particle.shear_modulus = sp.particle_material.shear_modulus;
+  particle.poisson = sp.particle_material.poisson;
+  wall.shear_modulus = sp.wall_material.shear_modulus;
+  wall.poisson = sp.wall_material.poisson;
+  if (sp.particle.empty())
+    p.fail("particle", "the study follows [[particle]] 0: the scene has none");
+  const double radius = sp.particle[0].radius;
   const double mass = particle.density * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
   PairConstants pc = mix_materials(particle, wall);
-  pc.model = contact_model_named(p.text("dem.contact_model"));
+  pc.model = contact_model_named(sp.dem.contact_model);
   pc.characteristic_speed = speed; // the study's impact speed, as the engine's check.impact_speed
   const LawScales law = law_scales(pc, mass, radius, speed);
   return {std::sqrt(mass / law.stiffness), law.collision_time, 0.0};
 }
 
 double distance_to_nearest_wall(const Params& p) {
-  const Vec3 x = p.vec3("particle[0].position");
+  const SceneParams sp = typed_parameters(p);
+  if (sp.particle.empty())
+    p.fail("particle", "the study follows [[particle]] 0: the scene has none");
+  const Vec3 x = sp.particle[0].position;
   double d = 1e300;
-  for (std::size_t w = 0; w < p.count("wall"); ++w) {
-    const Vec3 n = p.vec3(Params::element("wall", w, "normal")).normalized();
-    d = std::min(d, std::abs((x - p.vec3(Params::element("wall", w, "point"))).dot(n)));
+  for (const WallEntry& w : sp.wall) {
+    const Vec3 n = w.normal.normalized();
+    d = std::min(d, std::abs((x - w.point).dot(n)));
   }
-  return d - p.real("particle[0].radius");
+  return d - sp.particle[0].radius;
 }
 
 std::string g_str(double v) {

@@ -12,52 +12,53 @@ namespace elbow {
 
 namespace {
 
-Material material_from(const Params& p, const std::string& prefix, const std::string& name) {
+Material material_from(const MaterialSection& s, const std::string& name) {
   Material m;
   m.name = name;
-  m.density = p.real(prefix + ".density");
-  m.shear_modulus = p.real(prefix + ".shear_modulus");
-  m.poisson = p.real(prefix + ".poisson");
-  m.restitution = p.real(prefix + ".restitution");
-  m.friction = p.real(prefix + ".friction");
-  m.rolling_friction = p.real(prefix + ".rolling_friction");
+  m.density = s.density;
+  m.shear_modulus = s.shear_modulus;
+  m.poisson = s.poisson;
+  m.restitution = s.restitution;
+  m.friction = s.friction;
+  m.rolling_friction = s.rolling_friction;
   return m;
 }
 
 // The [[particle]] list, each checked against the pipe; returns the largest speed.
-double build_listed_particles(const Params& p, World& world, std::uint16_t material) {
+double build_listed_particles(const Params& p, const SceneParams& sp, World& world,
+                              std::uint16_t material) {
   auto& state = world.get<ParticleState>();
   auto& props = world.get<ParticleProperties>();
   const double density = world.get<MaterialTable>().materials[material].density;
   const auto& pipe = world.get<Walls>().pipe;
   const double overlap_warning = world.get<DemSettings>().overlap_warning;
   double max_speed = 0;
-  for (std::size_t k = 0; k < p.count("particle"); ++k) {
-    auto key = [&](const char* f) { return Params::element("particle", k, f); };
-    const Vec3 v = p.vec3(key("velocity"));
+  for (std::size_t k = 0; k < sp.particle.size(); ++k) {
+    const ParticleEntry& e = sp.particle[k];
     if (pipe) {
-      const FitProblem why = particle_fit_problem(*pipe, p.vec3(key("position")),
-                                                  p.real(key("radius")), overlap_warning);
-      if (!why.message.empty()) p.fail(key(why.radius ? "radius" : "position"), why.message);
+      const FitProblem why = particle_fit_problem(*pipe, e.position, e.radius, overlap_warning);
+      if (!why.message.empty())
+        p.fail(Params::element("particle", k, why.radius ? "radius" : "position"), why.message);
     }
-    append_particle(state, props, k, p.vec3(key("position")), v, p.vec3(key("angular_velocity")),
-                    p.real(key("radius")), density, material);
-    max_speed = std::max(max_speed, v.norm());
+    append_particle(state, props, k, e.position, e.velocity, e.angular_velocity, e.radius, density,
+                    material);
+    max_speed = std::max(max_speed, e.velocity.norm());
   }
   return max_speed;
 }
 
 // particles.file (relative to the scene's folder), each particle checked against the pipe;
 // returns the largest speed.
-double build_file_particles(const Params& p, World& world, std::uint16_t material) {
-  if (!p.has("particles.file")) return 0;
+double build_file_particles(const Params& p, const SceneParams& sp, World& world,
+                            std::uint16_t material) {
+  if (!sp.particles.file) return 0;
   auto& state = world.get<ParticleState>();
   auto& props = world.get<ParticleProperties>();
   const double density = world.get<MaterialTable>().materials[material].density;
   const auto& pipe = world.get<Walls>().pipe;
   const double overlap_warning = world.get<DemSettings>().overlap_warning;
   const std::filesystem::path scene_dir = std::filesystem::path(p.file()).parent_path();
-  std::filesystem::path file = p.text("particles.file");
+  std::filesystem::path file = *sp.particles.file;
   if (file.is_relative()) file = scene_dir / file;
   const std::size_t explicit_count = state.size();
   double max_speed = 0;
@@ -78,56 +79,57 @@ double build_file_particles(const Params& p, World& world, std::uint16_t materia
 
 } // namespace
 
-MaterialIds build_materials(const Params& p, World& world) {
+MaterialIds build_materials(const SceneParams& sp, World& world) {
   auto& materials = world.get<MaterialTable>();
   MaterialIds ids;
-  ids.particle = materials.add(material_from(p, "material.particle", "particle"));
-  ids.wall = materials.add(material_from(p, "material.wall", "wall"));
+  ids.particle = materials.add(material_from(sp.particle_material, "particle"));
+  ids.wall = materials.add(material_from(sp.wall_material, "wall"));
   materials.build_pairs();
   return ids;
 }
 
-void build_planes(const Params& p, World& world, std::uint16_t wall_material) {
+void build_planes(const SceneParams& sp, World& world, std::uint16_t wall_material) {
   auto& walls = world.get<Walls>();
-  for (std::size_t w = 0; w < p.count("wall"); ++w) {
+  for (std::size_t w = 0; w < sp.wall.size(); ++w) {
     Plane plane;
-    plane.point = p.vec3(Params::element("wall", w, "point"));
-    plane.normal = p.vec3(Params::element("wall", w, "normal")).normalized();
+    plane.point = sp.wall[w].point;
+    plane.normal = sp.wall[w].normal.normalized();
     plane.material = wall_material;
-    plane.name = p.text(Params::element("wall", w, "name"));
+    plane.name = sp.wall[w].name;
     if (plane.name.empty()) plane.name = fmt::format("wall[{}]", w);
     walls.planes.push_back(plane);
   }
 }
 
-double build_particles(const Params& p, World& world, std::uint16_t particle_material) {
-  const double listed = build_listed_particles(p, world, particle_material);
-  return std::max(listed, build_file_particles(p, world, particle_material));
+double build_particles(const Params& p, const SceneParams& sp, World& world,
+                       std::uint16_t particle_material) {
+  const double listed = build_listed_particles(p, sp, world, particle_material);
+  return std::max(listed, build_file_particles(p, sp, world, particle_material));
 }
 
-void build_impact_monitor(const Params& p, World& world) {
+void build_impact_monitor(const Params& p, const SceneParams& sp, World& world) {
   const auto& state = world.get<ParticleState>();
   auto& monitor = world.get<ImpactMonitor>();
-  monitor.enabled = p.boolean("output.monitor");
+  monitor.enabled = sp.output.monitor;
   if (monitor.enabled && state.size() == 0) // an empty particle file
     p.fail("output.monitor", "needs at least one [[particle]] to follow");
   if (!monitor.enabled) return;
   monitor.last_velocity = state.velocity.get(0);
   monitor.initial_speed = monitor.last_velocity.norm();
-  monitor.plane_enabled = p.has("output.monitor_plane_point"); // with its normal (rule)
+  monitor.plane_enabled = sp.output.monitor_plane_point.has_value(); // with its normal (rule)
   if (monitor.plane_enabled) {
-    monitor.plane_point = p.vec3("output.monitor_plane_point");
-    monitor.plane_normal = p.vec3("output.monitor_plane_normal").normalized();
+    monitor.plane_point = *sp.output.monitor_plane_point;
+    monitor.plane_normal = sp.output.monitor_plane_normal->normalized();
   }
 }
 
-void build_dem_settings(const Params& p, World& world, const SceneInfo& info) {
+void build_dem_settings(const SceneParams& sp, World& world, const SceneInfo& info) {
   auto& settings = world.get<DemSettings>();
-  settings.skin_ratio = p.real("dem.skin_ratio");
-  settings.skin_steps = std::uint64_t(p.integer("dem.skin_steps"));
-  settings.reorder_interval = std::uint64_t(p.integer("dem.reorder_interval"));
-  settings.parallel.serial_below = std::size_t(p.integer("dem.serial_below"));
-  settings.parallel.grain = std::size_t(p.integer("dem.parallel_grain"));
+  settings.skin_ratio = sp.dem.skin_ratio;
+  settings.skin_steps = std::uint64_t(sp.dem.skin_steps);
+  settings.reorder_interval = std::uint64_t(sp.dem.reorder_interval);
+  settings.parallel.serial_below = std::size_t(sp.dem.serial_below);
+  settings.parallel.grain = std::size_t(sp.dem.parallel_grain);
   settings.parallel.team = world.get<CouplingSettings>().team;
   settings.runaway_speed = std::max(100.0, 10.0 * info.impact_speed);
   bool elastic = true;

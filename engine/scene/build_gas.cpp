@@ -7,25 +7,27 @@
 
 namespace elbow {
 
-void build_gas(const Params& p, World& world, SceneInfo& info, GasCflReport& cfl) {
-  const std::string model = p.text("gas.model");
+void build_gas(const Params& p, const SceneParams& sp, World& world, SceneInfo& info,
+               GasCflReport& cfl) {
+  const GasSection& gas = sp.gas;
+  const std::string& model = gas.model;
   info.gas = model != "none";
   if (!info.gas) return;
   info.gas_model = model == "traditional" ? GasModel::traditional : GasModel::simplified;
   GasSolverSettings& s = world.get<GasSolverSettings>();
   s.model = info.gas_model;
-  s.density = p.real("gas.density");
-  s.viscosity = p.real("gas.viscosity");
-  s.inlet_velocity = p.real("gas.inlet_velocity");
-  s.dt = p.real("gas.dt");
-  s.cell_size = p.real("gas.cell_size");
-  s.turbulence = p.text("gas.turbulence") == "laminar" ? TurbulenceModel::laminar
-                                                       : TurbulenceModel::mixing_length;
+  s.density = gas.density;
+  s.viscosity = gas.viscosity;
+  s.inlet_velocity = gas.inlet_velocity;
+  s.dt = gas.dt;
+  s.cell_size = gas.cell_size;
+  s.turbulence =
+      gas.turbulence == "laminar" ? TurbulenceModel::laminar : TurbulenceModel::mixing_length;
   s.inlet_profile =
-      p.text("gas.inlet_profile") == "developed" ? InletProfile::developed : InletProfile::uniform;
-  s.tolerance = p.real("gas.tolerance");
-  s.max_iterations = int(p.integer("gas.max_iterations"));
-  s.gravity = p.vec3("scene.gravity");
+      gas.inlet_profile == "developed" ? InletProfile::developed : InletProfile::uniform;
+  s.tolerance = gas.tolerance;
+  s.max_iterations = int(gas.max_iterations);
+  s.gravity = sp.scene.gravity;
   cfl = check_gas_cfl(s.inlet_velocity, s.dt, s.cell_size, s.max_substep_cfl);
   const PipeSystem& pipe = *world.get<Walls>().pipe; // scene rule gas_needs_pipe
   try {
@@ -36,7 +38,7 @@ void build_gas(const Params& p, World& world, SceneInfo& info, GasCflReport& cfl
   set_gas_pressure_stations(world, pipe);
 }
 
-void build_coupling(const Params& p, World& world, SceneInfo& info, WorkTeam& team) {
+void build_coupling(const SceneParams& sp, World& world, SceneInfo& info, WorkTeam& team) {
   if (!info.gas || !info.dem) return;
   const GasSolverSettings& gas = world.get<GasSolverSettings>();
   // a whole multiple (scene rule gas_dt_multiple)
@@ -44,14 +46,14 @@ void build_coupling(const Params& p, World& world, SceneInfo& info, WorkTeam& te
   CouplingSettings& c = world.get<CouplingSettings>();
   c.enabled = true;
   c.model = gas.model;
-  c.drag_law =
-      p.text("coupling.drag_law") == "di_felice" ? DragLaw::di_felice : DragLaw::schiller_naumann;
+  const CouplingSection& keys = sp.coupling;
+  c.drag_law = keys.drag_law == "di_felice" ? DragLaw::di_felice : DragLaw::schiller_naumann;
   c.gas = GasProperties{gas.density, gas.viscosity};
-  c.eps_floor = p.real("coupling.eps_floor");
-  c.refresh_steps = std::uint64_t(p.integer("coupling.refresh_steps")); // divides (rule)
+  c.eps_floor = keys.eps_floor;
+  c.refresh_steps = std::uint64_t(keys.refresh_steps); // divides (rule)
   c.substeps = info.dem_steps_per_gas_step;
-  c.serial_below = std::size_t(p.integer("coupling.serial_below"));
-  c.overlap = p.boolean("coupling.overlap");
+  c.serial_below = std::size_t(keys.serial_below);
+  c.overlap = keys.overlap;
   if (c.overlap) c.team = &team;
 }
 

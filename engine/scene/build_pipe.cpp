@@ -11,19 +11,18 @@ namespace elbow {
 
 namespace {
 
-std::vector<PipeSegmentSpec> segment_specs(const Params& p) {
+std::vector<PipeSegmentSpec> segment_specs(const GeometrySection& geometry) {
   std::vector<PipeSegmentSpec> pieces;
-  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k) {
-    auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
+  for (const SegmentEntry& e : geometry.segment) {
     PipeSegmentSpec spec;
-    const bool bend = p.text(key("kind")) == "bend";
+    const bool bend = e.kind == "bend";
     spec.kind = bend ? PipeSegmentSpec::Kind::bend : PipeSegmentSpec::Kind::straight;
     if (bend) { // the keys each kind needs are checked by the scene rule segment_keys
-      spec.bend_radius = p.real(key("bend_radius"));
-      spec.angle = p.real(key("angle")) * std::numbers::pi / 180.0;
-      spec.turn = p.vec3(key("turn"));
+      spec.bend_radius = *e.bend_radius;
+      spec.angle = *e.angle * std::numbers::pi / 180.0;
+      spec.turn = *e.turn;
     } else {
-      spec.length = p.real(key("length"));
+      spec.length = *e.length;
     }
     pieces.push_back(spec);
   }
@@ -32,10 +31,10 @@ std::vector<PipeSegmentSpec> segment_specs(const Params& p) {
 
 // One probe (docs/cases.md, "Probes"): a station `probe[k].station` diameters past the exit
 // of bend `probe[k].bend`, with its inner -> outer direction.
-Probe make_probe(const Params& p, std::size_t k, const PipeSystem& pipe,
+Probe make_probe(const Params& p, const ProbeEntry& e, std::size_t k, const PipeSystem& pipe,
                  const std::vector<std::size_t>& bends, double diameter) {
   auto key = [&](const char* f) { return Params::element("probe", k, f); };
-  const std::int64_t asked = p.integer(key("bend"));
+  const std::int64_t asked = e.bend;
   if (asked > std::int64_t(bends.size()))
     p.fail(key("bend"), fmt::format("bend {} of a pipe with {} bend(s): count them along the "
                                     "pipe from 1 (0: the last)",
@@ -44,7 +43,7 @@ Probe make_probe(const Params& p, std::size_t k, const PipeSystem& pipe,
   probe.bend = asked == 0 ? int(bends.size()) : int(asked);
   probe.bends = int(bends.size());
   const PipeSegment& bend = pipe.segments[bends[std::size_t(probe.bend - 1)]];
-  probe.station = p.real(key("station"));
+  probe.station = e.station;
   const double s = bend.s_end + probe.station * diameter;
   if (s > pipe.total_length)
     p.fail(key("station"),
@@ -65,14 +64,14 @@ Probe make_probe(const Params& p, std::size_t k, const PipeSystem& pipe,
                        probe.station, probe.bend));
   probe.radial = radial.normalized();
   probe.binormal = probe.axis.cross(probe.radial);
-  probe.name = p.text(key("name"));
+  probe.name = e.name;
   if (probe.name.empty()) // s/D after the bend (b2sD3: after bend 2, not the last)
     probe.name = probe.bend == probe.bends ? fmt::format("sD{:g}", probe.station)
                                            : fmt::format("b{}sD{:g}", probe.bend, probe.station);
-  probe.t_start = p.real(key("t_start"));
-  probe.t_end = p.has(key("t_end")) ? p.real(key("t_end")) : 1e300;
-  probe.bins = int(p.integer(key("bins")));
-  probe.map_bins = int(p.integer(key("map_bins")));
+  probe.t_start = e.t_start;
+  probe.t_end = e.t_end.value_or(1e300);
+  probe.bins = int(e.bins);
+  probe.map_bins = int(e.map_bins);
   probe.mass.assign(std::size_t(probe.bins), 0.0);
   probe.speed_mass.assign(std::size_t(probe.bins), 0.0);
   probe.axial_mass.assign(std::size_t(probe.bins), 0.0);
@@ -82,30 +81,32 @@ Probe make_probe(const Params& p, std::size_t k, const PipeSystem& pipe,
 
 } // namespace
 
-void build_pipe(const Params& p, World& world, std::uint16_t wall_material) {
-  if (!p.has("geometry.diameter")) return; // no pipe: no inlet, no probes (scene rules)
+void build_pipe(const Params& p, const SceneParams& sp, World& world, std::uint16_t wall_material) {
+  const GeometrySection& geometry = sp.geometry;
+  if (!geometry.diameter) return; // no pipe: no inlet, no probes (scene rules)
   try {
     world.get<Walls>().pipe =
-        build_pipe(p.real("geometry.diameter"), p.vec3("geometry.inlet_point"),
-                   p.vec3("geometry.inlet_axis"), segment_specs(p), wall_material);
+        build_pipe(*geometry.diameter, geometry.inlet_point, geometry.inlet_axis,
+                   segment_specs(geometry), wall_material);
   } catch (const PipeSpecError& e) {
     if (e.turn_not_perpendicular) p.fail(e.key, bend_turn_message(e.turn, e.axis, e.cosine));
     p.fail(p.has(e.key) ? e.key : "geometry.diameter", e.detail);
   }
 }
 
-void build_inlet(const Params& p, World& world, std::uint16_t particle_material) {
+void build_inlet(const Params& p, const SceneParams& sp, World& world,
+                 std::uint16_t particle_material) {
   if (!world.get<Walls>().pipe) return;
   auto& inlet = world.get<Inlet>();
-  inlet.mass_flux = p.real("inlet.mass_flux");
+  inlet.mass_flux = sp.inlet.mass_flux;
   inlet.enabled = inlet.mass_flux > 0;
-  inlet.particle_radius = p.real("inlet.particle_radius");
-  inlet.velocity = p.real("inlet.velocity");
-  inlet.start_time = p.real("inlet.start");
-  inlet.end_time = p.has("inlet.end") ? p.real("inlet.end") : 1e300;
+  inlet.particle_radius = sp.inlet.particle_radius;
+  inlet.velocity = sp.inlet.velocity;
+  inlet.start_time = sp.inlet.start;
+  inlet.end_time = sp.inlet.end.value_or(1e300);
   inlet.material = particle_material;
   inlet.density = world.get<MaterialTable>().materials[particle_material].density;
-  inlet.rng.seed(std::uint64_t(p.integer("scene.seed")));
+  inlet.rng.seed(std::uint64_t(sp.scene.seed));
   const double fraction = inlet_solids_fraction(inlet.mass_flux, inlet.density, inlet.velocity);
   if (inlet.enabled && fraction > random_close_packing)
     p.fail("inlet.mass_flux",
@@ -119,7 +120,7 @@ void build_inlet(const Params& p, World& world, std::uint16_t particle_material)
                random_insertion_jamming * inlet.density * inlet.velocity));
 }
 
-void build_probes(const Params& p, World& world) {
+void build_probes(const Params& p, const SceneParams& sp, World& world) {
   const auto& pipe = world.get<Walls>().pipe;
   if (!pipe) return;
   auto& probes = world.get<ProbeSet>();
@@ -127,8 +128,8 @@ void build_probes(const Params& p, World& world) {
   std::vector<std::size_t> bends; // segment index of each bend, in pipe order
   for (std::size_t k = 0; k < pipe->segments.size(); ++k)
     if (pipe->segments[k].kind == PipeSegmentSpec::Kind::bend) bends.push_back(k);
-  for (std::size_t k = 0; k < p.count("probe"); ++k)
-    probes.probes.push_back(make_probe(p, k, *pipe, bends, probes.diameter));
+  for (std::size_t k = 0; k < sp.probe.size(); ++k)
+    probes.probes.push_back(make_probe(p, sp.probe[k], k, *pipe, bends, probes.diameter));
 }
 
 } // namespace elbow

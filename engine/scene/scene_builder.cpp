@@ -10,11 +10,12 @@ namespace elbow {
 namespace {
 
 // What the DEM and its check need to know about the scene, once its parts are built.
-void describe_contents(const Params& p, const World& world, SceneInfo& info) {
+void describe_contents(const Params& p, const SceneParams& sp, const World& world,
+                       SceneInfo& info) {
   const auto& state = world.get<ParticleState>();
   info.wall_contacts = world.get<Walls>().count() > 0;
   info.inlet = world.get<Inlet>().enabled;
-  info.pair_contacts = p.boolean("dem.pair_contacts") && (state.size() >= 2 || info.inlet);
+  info.pair_contacts = sp.dem.pair_contacts && (state.size() >= 2 || info.inlet);
   info.dem = state.size() > 0 || info.inlet;
   if (!info.dem && !info.gas) // an empty particle file (scene rules cover the rest)
     p.fail("particles.file", "nothing to simulate: the file holds no particles");
@@ -22,8 +23,9 @@ void describe_contents(const Params& p, const World& world, SceneInfo& info) {
 
 // dem.contact_model: the linear law's stiffness is set at the expected impact speed
 // (systems/linear_spring_dashpot.hpp).
-void build_contact_law(const Params& p, World& world, const SceneInfo& info) {
-  const ContactModel law = contact_model_named(p.text("dem.contact_model"));
+void build_contact_law(const Params& p, const SceneParams& sp, World& world,
+                       const SceneInfo& info) {
+  const ContactModel law = contact_model_named(sp.dem.contact_model);
   if (law == ContactModel::hertz_mindlin) return;
   if (!(info.impact_speed > 0))
     p.fail("dem.contact_model",
@@ -36,37 +38,38 @@ void build_contact_law(const Params& p, World& world, const SceneInfo& info) {
 
 // The order of the sections is that of their checks: the first problem found is reported.
 BuiltScene build_scene(const Params& p, World& world, WorkTeam& team) {
+  const SceneParams sp = typed_parameters(p);
   BuiltScene built;
   SceneInfo& info = built.info;
   info.file = p.file();
-  info.name = p.text("scene.name");
+  info.name = sp.scene.name;
   if (info.name.empty()) info.name = std::filesystem::path(p.file()).stem().string();
-  info.duration = p.real("scene.duration");
-  info.snapshot_interval = p.real("output.snapshot_interval");
-  info.monitor = p.boolean("output.monitor");
+  info.duration = sp.scene.duration;
+  info.snapshot_interval = sp.output.snapshot_interval;
+  info.monitor = sp.output.monitor;
 
   auto& settings = world.get<DemSettings>();
-  settings.dt = p.real("dem.dt");
-  settings.gravity = p.vec3("scene.gravity");
-  settings.overlap_warning = p.real("dem.overlap_warning");
-  const MaterialIds ids = build_materials(p, world);
-  build_planes(p, world, ids.wall);
-  build_pipe(p, world, ids.wall);
-  build_inlet(p, world, ids.particle);
-  build_probes(p, world);
-  const double initial_speed = build_particles(p, world, ids.particle);
-  build_gas(p, world, info, built.gas_cfl);
+  settings.dt = sp.dem.dt;
+  settings.gravity = sp.scene.gravity;
+  settings.overlap_warning = sp.dem.overlap_warning;
+  const MaterialIds ids = build_materials(sp, world);
+  build_planes(sp, world, ids.wall);
+  build_pipe(p, sp, world, ids.wall);
+  build_inlet(p, sp, world, ids.particle);
+  build_probes(p, sp, world);
+  const double initial_speed = build_particles(p, sp, world, ids.particle);
+  build_gas(p, sp, world, info, built.gas_cfl);
   auto& inlet = world.get<Inlet>();
   inlet.next_id = world.get<ParticleState>().size();
   for (std::uint64_t id : world.get<ParticleProperties>().id)
     inlet.next_id = std::max(inlet.next_id, id + 1);
-  set_impact_speed(p, world, info, initial_speed);
-  build_contact_law(p, world, info);
-  describe_contents(p, world, info);
-  build_coupling(p, world, info, team);
-  build_dem_settings(p, world, info);
-  build_impact_monitor(p, world);
-  if (info.dem) built.timestep = check_scene_timestep(p, world, info, ids);
+  set_impact_speed(sp, world, info, initial_speed);
+  build_contact_law(p, sp, world, info);
+  describe_contents(p, sp, world, info);
+  build_coupling(sp, world, info, team);
+  build_dem_settings(sp, world, info);
+  build_impact_monitor(p, sp, world);
+  if (info.dem) built.timestep = check_scene_timestep(p, sp, world, info, ids);
   fit_particle_rows(ParticleRows::from(world)); // every per-particle component, one row each
   return built;
 }
@@ -75,9 +78,10 @@ BuiltScene build_scene(const Params& p, World& world, WorkTeam& team) {
 // initial particle speeds, the inlet velocity and, with gas, the normal impact speed of the
 // gas-carried particles (gas_impact_fraction x the bulk inlet velocity,
 // engine/scene/timestep_check.hpp).
-void set_impact_speed(const Params& p, const World& world, SceneInfo& info, double initial_speed) {
-  if (p.real("check.impact_speed") > 0) {
-    info.impact_speed = p.real("check.impact_speed");
+void set_impact_speed(const SceneParams& sp, const World& world, SceneInfo& info,
+                      double initial_speed) {
+  if (sp.check.impact_speed > 0) {
+    info.impact_speed = sp.check.impact_speed;
     info.impact_source = "check.impact_speed";
     return;
   }
@@ -99,8 +103,8 @@ void set_impact_speed(const Params& p, const World& world, SceneInfo& info, doub
 
 // The DEM time step against the smallest particle's contact (`elbow check`); refused when
 // unstable unless dem.allow_unstable.
-TimestepReport check_scene_timestep(const Params& p, const World& world, const SceneInfo& info,
-                                    const MaterialIds& ids) {
+TimestepReport check_scene_timestep(const Params& p, const SceneParams& sp, const World& world,
+                                    const SceneInfo& info, const MaterialIds& ids) {
   const auto& props = world.get<ParticleProperties>();
   const auto& inlet = world.get<Inlet>();
   const auto& materials = world.get<MaterialTable>();
@@ -121,7 +125,7 @@ TimestepReport check_scene_timestep(const Params& p, const World& world, const S
   check.overlap_limit = settings.overlap_warning;
   check.model = materials.pairs.front().model;
   TimestepReport report = check_timestep(check);
-  if (report.verdict == "unstable" && !p.boolean("dem.allow_unstable"))
+  if (report.verdict == "unstable" && !sp.dem.allow_unstable)
     p.fail("dem.dt", fmt::format("{:g} s is unstable ({}); use dem.dt <= {:.3g} s, or set "
                                  "dem.allow_unstable = true to run anyway",
                                  settings.dt, report.reason, report.recommended_dt));

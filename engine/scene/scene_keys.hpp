@@ -29,13 +29,15 @@ struct KeySpec {
 
 std::span<const KeySpec> scene_keys();
 
-// A rule linking keys to one another (declared once, in engine/scene/scene_rules.cpp):
+// A rule linking keys to one another (declared once, in engine/scene/scene_rules.cpp), on the
+// typed parameters:
 // `check` throws the InputError (Params::fail at the key to change) when the rule is broken.
 class Params;
+struct SceneParams;
 struct SceneRule {
-  std::string_view name;        // short id, used by the tests
-  std::string_view description; // for the generated reference
-  void (*check)(const Params&);
+  std::string_view name;                            // short id, used by the tests
+  std::string_view description;                     // for the generated reference
+  void (*check)(const Params&, const SceneParams&); // typed: engine/scene/scene_params.hpp
 };
 std::span<const SceneRule> scene_rules();
 // Checks every rule in declared order (Params::load does, after the per-key checks).

@@ -3,126 +3,133 @@
 // the key to change, and checked in declared order after the per-key checks.
 #include "engine/scene/params.hpp"
 #include "engine/scene/scene_keys.hpp"
+#include "engine/scene/scene_params.hpp"
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
+#include <utility>
 
 namespace elbow {
 namespace {
 
-// ---- Rules between keys. Each is reported at the key to change.
-bool has_dem(const Params& p) { // particles move: explicit ones, a file, or an inlet
-  return p.count("particle") > 0 || p.has("particles.file") ||
-         (p.real("inlet.mass_flux") > 0 && p.has("geometry.diameter"));
+// ---- Rules between keys, on the typed parameters (engine/scene/scene_params.hpp). Each is
+// reported at the key to change (Params::fail).
+bool has_dem(const SceneParams& s) { // particles move: explicit ones, a file, or an inlet
+  return !s.particle.empty() || s.particles.file || (s.inlet.mass_flux > 0 && s.geometry.diameter);
 }
-bool has_gas(const Params& p) {
-  return p.text("gas.model") != "none";
+bool has_gas(const SceneParams& s) {
+  return s.gas.model != "none";
 }
-double quarter_diameter(const Params& p) {
-  return 0.25 * p.real("geometry.diameter");
+double quarter_diameter(const SceneParams& s) {
+  return 0.25 * *s.geometry.diameter;
 }
 
-void rule_dem_dt(const Params& p) {
-  if (p.real("dem.dt") > p.real("scene.duration"))
-    p.fail("dem.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", p.real("dem.dt"),
-                                 p.real("scene.duration")));
+void rule_dem_dt(const Params& p, const SceneParams& s) {
+  if (s.dem.dt > s.scene.duration)
+    p.fail("dem.dt",
+           fmt::format("{:g} s exceeds scene.duration = {:g} s", s.dem.dt, s.scene.duration));
 }
-void rule_gas_dt(const Params& p) {
-  if (has_gas(p) && p.real("gas.dt") > p.real("scene.duration"))
-    p.fail("gas.dt", fmt::format("{:g} s exceeds scene.duration = {:g} s", p.real("gas.dt"),
-                                 p.real("scene.duration")));
+void rule_gas_dt(const Params& p, const SceneParams& s) {
+  if (has_gas(s) && s.gas.dt > s.scene.duration)
+    p.fail("gas.dt",
+           fmt::format("{:g} s exceeds scene.duration = {:g} s", s.gas.dt, s.scene.duration));
 }
-void rule_gas_dt_multiple(const Params& p) {
-  if (!has_gas(p) || !has_dem(p)) return;
-  const double ratio = p.real("gas.dt") / p.real("dem.dt");
+void rule_gas_dt_multiple(const Params& p, const SceneParams& s) {
+  if (!has_gas(s) || !has_dem(s)) return;
+  const double ratio = s.gas.dt / s.dem.dt;
   const double n = std::round(ratio);
   if (n < 1 || std::abs(ratio - n) > 1e-6 * ratio)
-    p.fail("gas.dt", fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s",
-                                 p.real("gas.dt"), p.real("dem.dt")));
+    p.fail("gas.dt",
+           fmt::format("{:g} s must be a whole multiple of dem.dt = {:g} s", s.gas.dt, s.dem.dt));
 }
-void rule_refresh_divides(const Params& p) {
-  if (!has_gas(p) || !has_dem(p)) return;
-  const auto substeps = std::llround(p.real("gas.dt") / p.real("dem.dt"));
-  const auto k = p.integer("coupling.refresh_steps");
+void rule_refresh_divides(const Params& p, const SceneParams& s) {
+  if (!has_gas(s) || !has_dem(s)) return;
+  const auto substeps = std::llround(s.gas.dt / s.dem.dt);
+  const auto k = s.coupling.refresh_steps;
   if (substeps % k != 0)
     p.fail("coupling.refresh_steps",
            fmt::format("{} must divide the {} DEM sub-steps per gas step (gas.dt / dem.dt)", k,
                        substeps));
 }
-void rule_nothing(const Params& p) {
-  if (!has_dem(p) && !has_gas(p))
+void rule_nothing(const Params& p, const SceneParams& s) {
+  if (!has_dem(s) && !has_gas(s))
     p.fail("scene.duration",
            "nothing to simulate: no particles, no inlet and gas.model = \"none\"");
 }
-void rule_segments_need_diameter(const Params& p) {
-  if (p.count("geometry.segment") > 0 && !p.has("geometry.diameter"))
+void rule_segments_need_diameter(const Params& p, const SceneParams& s) {
+  if (!s.geometry.segment.empty() && !s.geometry.diameter)
     p.fail("geometry.diameter", "[[geometry.segment]] needs geometry.diameter");
 }
-void rule_pipe_needs_segment(const Params& p) {
-  if (p.has("geometry.diameter") && p.count("geometry.segment") == 0)
+void rule_pipe_needs_segment(const Params& p, const SceneParams& s) {
+  if (s.geometry.diameter && s.geometry.segment.empty())
     p.fail("geometry.diameter", "the pipe needs at least one [[geometry.segment]]");
 }
-void rule_segment_keys(const Params& p) {
-  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k) {
+void rule_segment_keys(const Params& p, const SceneParams& s) {
+  for (std::size_t k = 0; k < s.geometry.segment.size(); ++k) {
+    const SegmentEntry& e = s.geometry.segment[k];
     auto key = [&](const char* f) { return Params::element("geometry.segment", k, f); };
-    const bool bend = p.text(key("kind")) == "bend";
+    const bool bend = e.kind == "bend";
     const char* what = bend ? "bend" : "straight leg";
-    for (const char* f : {"length", "bend_radius", "angle", "turn"}) {
+    const std::pair<const char*, bool> given[] = {{"length", e.length.has_value()},
+                                                  {"bend_radius", e.bend_radius.has_value()},
+                                                  {"angle", e.angle.has_value()},
+                                                  {"turn", e.turn.has_value()}};
+    for (const auto& [f, has] : given) {
       const bool used = bend ? std::string_view(f) != "length" : std::string_view(f) == "length";
-      if (used && !p.has(key(f))) p.fail(key("kind"), fmt::format("a {} needs {}", what, key(f)));
-      if (!used && p.has(key(f))) p.fail(key(f), fmt::format("not used by a {}", what));
+      if (used && !has) p.fail(key("kind"), fmt::format("a {} needs {}", what, key(f)));
+      if (!used && has) p.fail(key(f), fmt::format("not used by a {}", what));
     }
   }
 }
-void rule_inlet_needs_pipe(const Params& p) {
-  if (p.real("inlet.mass_flux") > 0 && !p.has("geometry.diameter"))
+void rule_inlet_needs_pipe(const Params& p, const SceneParams& s) {
+  if (s.inlet.mass_flux > 0 && !s.geometry.diameter)
     p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
 }
-void rule_inlet_particle_fits(const Params& p) {
-  if (p.real("inlet.mass_flux") > 0 && p.has("geometry.diameter") &&
-      p.real("inlet.particle_radius") >= quarter_diameter(p))
+void rule_inlet_particle_fits(const Params& p, const SceneParams& s) {
+  if (s.inlet.mass_flux > 0 && s.geometry.diameter &&
+      s.inlet.particle_radius >= quarter_diameter(s))
     p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
 }
-void rule_probes_need_bend(const Params& p) {
-  if (p.count("probe") == 0) return;
-  if (!p.has("geometry.diameter")) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
-  for (std::size_t k = 0; k < p.count("geometry.segment"); ++k)
-    if (p.text(Params::element("geometry.segment", k, "kind")) == "bend") return;
+void rule_probes_need_bend(const Params& p, const SceneParams& s) {
+  if (s.probe.empty()) return;
+  if (!s.geometry.diameter) p.fail("probe[0].station", "probes need a pipe (geometry.*)");
+  for (const SegmentEntry& e : s.geometry.segment)
+    if (e.kind == "bend") return;
   p.fail("probe[0].station", "probes are placed downstream of a bend; the pipe has none");
 }
-void rule_monitor_needs_particle(const Params& p) {
-  if (p.boolean("output.monitor") && p.count("particle") == 0 && !p.has("particles.file"))
+void rule_monitor_needs_particle(const Params& p, const SceneParams& s) {
+  if (s.output.monitor && s.particle.empty() && !s.particles.file)
     p.fail("output.monitor", "needs at least one [[particle]] to follow");
 }
-void rule_monitor_plane(const Params& p) {
-  const bool point = p.has("output.monitor_plane_point");
-  if (point != p.has("output.monitor_plane_normal"))
+void rule_monitor_plane(const Params& p, const SceneParams& s) {
+  const bool point = s.output.monitor_plane_point.has_value();
+  if (point != s.output.monitor_plane_normal.has_value())
     p.fail(point ? "output.monitor_plane_point" : "output.monitor_plane_normal",
            "output.monitor_plane_point and output.monitor_plane_normal go together");
 }
-void rule_gas_needs_pipe(const Params& p) {
-  if (has_gas(p) && !p.has("geometry.diameter"))
+void rule_gas_needs_pipe(const Params& p, const SceneParams& s) {
+  if (has_gas(s) && !s.geometry.diameter)
     p.fail("gas.model", "a gas phase needs a pipe (geometry.*)");
 }
-void rule_gas_cell_fits(const Params& p) {
-  if (has_gas(p) && p.has("geometry.diameter") && p.real("gas.cell_size") > quarter_diameter(p))
+void rule_gas_cell_fits(const Params& p, const SceneParams& s) {
+  if (has_gas(s) && s.geometry.diameter && s.gas.cell_size > quarter_diameter(s))
     p.fail("gas.cell_size", fmt::format("{:g} m is too coarse: use at most D/4 = {:g} m",
-                                        p.real("gas.cell_size"), quarter_diameter(p)));
+                                        s.gas.cell_size, quarter_diameter(s)));
 }
 // The gas solver is incompressible: valid to Mach 0.3, here in air at 20 °C (c = 343 m/s).
 constexpr double kSpeedOfSound = 343.0;     // m/s
 constexpr double kIncompressibleMach = 0.3; // density changes below ~5 %
-void rule_gas_conveys(const Params& p) {
-  if (has_gas(p) && p.real("inlet.mass_flux") > 0 && !(p.real("gas.inlet_velocity") > 0))
+void rule_gas_conveys(const Params& p, const SceneParams& s) {
+  if (has_gas(s) && s.inlet.mass_flux > 0 && !(s.gas.inlet_velocity > 0))
     p.fail("gas.inlet_velocity",
            fmt::format("0 m/s with an inlet of particles (inlet.mass_flux = {:g} kg/(m^2 s)): no "
                        "gas conveys them; give the superficial gas velocity (the paper's bends: "
                        "11.9 and 16 m/s)",
-                       p.real("inlet.mass_flux")));
+                       s.inlet.mass_flux));
 }
-void rule_gas_incompressible(const Params& p) {
-  const double u = p.real("gas.inlet_velocity"), limit = kIncompressibleMach * kSpeedOfSound;
-  if (has_gas(p) && u > limit)
+void rule_gas_incompressible(const Params& p, const SceneParams& s) {
+  const double u = s.gas.inlet_velocity, limit = kIncompressibleMach * kSpeedOfSound;
+  if (has_gas(s) && u > limit)
     p.fail("gas.inlet_velocity",
            fmt::format("{:g} m/s is Mach {:.2g} in air at 20 °C: the gas solver is "
                        "incompressible, valid to Mach {:g} ({:.0f} m/s)",
@@ -177,8 +184,9 @@ std::span<const SceneRule> scene_rules() {
   return rules;
 }
 void check_scene_rules(const Params& params) {
+  const SceneParams typed = typed_parameters(params);
   for (const auto& r : rules)
-    r.check(params);
+    r.check(params, typed);
 }
 
 } // namespace elbow
