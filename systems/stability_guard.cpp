@@ -67,17 +67,14 @@ void track_energy(const ParticleState& state, const ParticleProperties& props,
   }
 }
 
-} // namespace
-
-void stability_guard(const ParticleState& state, const ParticleProperties& props,
-                     const WallContacts& wall_contacts, const NeighbourList& neighbours,
-                     const Walls& walls, const DemSettings& settings, const DemClock& clock,
-                     Diagnostics& diagnostics) {
-  const std::size_t n = state.size();
+// One pass over the particles (parallel, fixed-order join): non-finite states, runaway
+// speeds, skipped pipe queries, and the wall overlaps of the step.
+Scan scan_particles(const ParticleState& state, const ParticleProperties& props,
+                    const WallContacts& wall_contacts, const DemSettings& settings) {
   const double limit = settings.overlap_warning;
   const double runaway2 = settings.runaway_speed * settings.runaway_speed;
-  const Scan particles = reduce_range(
-      settings.parallel, n, Scan{},
+  return reduce_range(
+      settings.parallel, state.size(), Scan{},
       [&](std::size_t begin, std::size_t end, Scan acc) {
         for (std::size_t i = begin; i != end; ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.
@@ -105,15 +102,15 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
         a.join(b);
         return a;
       });
-  // Pairs: measured by the contact pass itself (each pair once).
-  const std::size_t rows = neighbours.offsets.size() == n + 1 ? n : 0;
-  Scan pairs;
-  pairs.max_ratio = neighbours.max_overlap_ratio;
-  pairs.over = neighbours.overlaps_over_limit;
-  diagnostics.max_overlap_ratio =
-      std::max({diagnostics.max_overlap_ratio, particles.max_ratio, pairs.max_ratio});
+}
 
-  // Rare events: find the culprits serially and record them.
+// Rare events: find the culprit of a non-finite state or a runaway speed serially, record
+// it and stop the run.
+void record_fatal(const ParticleState& state, const ParticleProperties& props,
+                  const DemSettings& settings, const DemClock& clock, const Scan& particles,
+                  Diagnostics& diagnostics) {
+  const std::size_t n = state.size();
+  const double runaway2 = settings.runaway_speed * settings.runaway_speed;
   if (particles.non_finite > 0) {
     diagnostics.nan_count += particles.non_finite;
     diagnostics.fatal = true;
@@ -140,32 +137,45 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
         break;
       }
   }
-  // The worst overlap so far, with where it happened (only when a new worst appears).
-  const double step_worst = std::max(particles.max_ratio, pairs.max_ratio);
-  if (step_worst > limit && step_worst > diagnostics.worst_overlap.value) {
-    if (particles.max_ratio >= pairs.max_ratio) {
-      for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i)
-        if (wall_contacts.max_overlap[i] / props.radius[i] == particles.max_ratio) {
-          const std::int16_t w = wall_contacts.wall[i * WallContacts::slots];
-          diagnostics.worst_overlap =
-              event("overlap", state, props, i, clock,
-                    w >= 0 ? wall_name(walls, std::size_t(w)) : "wall", particles.max_ratio);
-          break;
-        }
-    } else {
-      for (std::size_t p = 0; p < rows && diagnostics.worst_overlap.value < pairs.max_ratio; ++p)
-        for (auto k = neighbours.offsets[p]; k < neighbours.offsets[p + 1]; ++k) {
-          const std::uint32_t q = neighbours.partner[k];
-          const double ratio = neighbours.overlap[k] / std::min(props.radius[p], props.radius[q]);
-          if (ratio == pairs.max_ratio) {
-            diagnostics.worst_overlap = event("overlap", state, props, p, clock,
-                                              fmt::format("particle {}", props.id[q]), ratio);
-            break;
-          }
-        }
-    }
+}
+
+// The worst overlap so far, with where it happened (only when a new worst appears): on a
+// wall, or between the pair of the neighbour list (rows: the particles with rows).
+void record_worst_overlap(const ParticleState& state, const ParticleProperties& props,
+                          const WallContacts& wall_contacts, const NeighbourList& neighbours,
+                          std::size_t rows, const Walls& walls, const DemClock& clock,
+                          double wall_worst, double pair_worst, Diagnostics& diagnostics) {
+  const std::size_t n = state.size();
+  if (wall_worst >= pair_worst) {
+    for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i)
+      if (wall_contacts.max_overlap[i] / props.radius[i] == wall_worst) {
+        const std::int16_t w = wall_contacts.wall[i * WallContacts::slots];
+        diagnostics.worst_overlap =
+            event("overlap", state, props, i, clock,
+                  w >= 0 ? wall_name(walls, std::size_t(w)) : "wall", wall_worst);
+        break;
+      }
+    return;
   }
-  if (settings.closed_elastic) track_energy(state, props, settings, clock, diagnostics);
+  for (std::size_t p = 0; p < rows && diagnostics.worst_overlap.value < pair_worst; ++p)
+    for (auto k = neighbours.offsets[p]; k < neighbours.offsets[p + 1]; ++k) {
+      const std::uint32_t q = neighbours.partner[k];
+      const double ratio = neighbours.overlap[k] / std::min(props.radius[p], props.radius[q]);
+      if (ratio == pair_worst) {
+        diagnostics.worst_overlap = event("overlap", state, props, p, clock,
+                                          fmt::format("particle {}", props.id[q]), ratio);
+        break;
+      }
+    }
+}
+
+// The first overlap above the limit (wall, else pair) and every wall crossing, as events.
+void record_overlap_events(const ParticleState& state, const ParticleProperties& props,
+                           const WallContacts& wall_contacts, const NeighbourList& neighbours,
+                           std::size_t rows, const Walls& walls, const DemClock& clock,
+                           double limit, const Scan& particles, const Scan& pairs,
+                           Diagnostics& diagnostics) {
+  const std::size_t n = state.size();
   if (particles.over + particles.crossed > 0) {
     bool first_overlap = diagnostics.overlap_warnings == 0;
     for (std::size_t i = 0; i < n && i < wall_contacts.particles(); ++i) {
@@ -194,6 +204,32 @@ void stability_guard(const ParticleState& state, const ParticleProperties& props
       }
       if (found) break;
     }
+}
+
+} // namespace
+
+void stability_guard(const ParticleState& state, const ParticleProperties& props,
+                     const WallContacts& wall_contacts, const NeighbourList& neighbours,
+                     const Walls& walls, const DemSettings& settings, const DemClock& clock,
+                     Diagnostics& diagnostics) {
+  const std::size_t n = state.size();
+  const double limit = settings.overlap_warning;
+  const Scan particles = scan_particles(state, props, wall_contacts, settings);
+  // Pairs: measured by the contact pass itself (each pair once).
+  const std::size_t rows = neighbours.offsets.size() == n + 1 ? n : 0;
+  Scan pairs;
+  pairs.max_ratio = neighbours.max_overlap_ratio;
+  pairs.over = neighbours.overlaps_over_limit;
+  diagnostics.max_overlap_ratio =
+      std::max({diagnostics.max_overlap_ratio, particles.max_ratio, pairs.max_ratio});
+  record_fatal(state, props, settings, clock, particles, diagnostics);
+  const double step_worst = std::max(particles.max_ratio, pairs.max_ratio);
+  if (step_worst > limit && step_worst > diagnostics.worst_overlap.value)
+    record_worst_overlap(state, props, wall_contacts, neighbours, rows, walls, clock,
+                         particles.max_ratio, pairs.max_ratio, diagnostics);
+  if (settings.closed_elastic) track_energy(state, props, settings, clock, diagnostics);
+  record_overlap_events(state, props, wall_contacts, neighbours, rows, walls, clock, limit,
+                        particles, pairs, diagnostics);
   diagnostics.overlap_warnings += particles.over + pairs.over;
   diagnostics.escapes += particles.crossed;
   diagnostics.pipe_queries_skipped += particles.skipped;

@@ -84,313 +84,373 @@ double volume_fraction(const ExtendedPipe& ep, const Vec3& c, double h, double p
   return sum / (n * n * n);
 }
 
-} // namespace
+// Dense cell classes of phase 1.
+enum : std::uint8_t { no_cell = 0, fluid_cell = 1, inlet_ghost_cell = 2, outlet_ghost_cell = 3 };
 
-FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) {
-  using Kind = PipeSegmentSpec::Kind;
-  const double h = opt.cell_size;
-  if (!(h > 0)) throw std::invalid_argument("gas grid: cell_size must be > 0");
-  if (pipe.segments.empty()) throw std::invalid_argument("gas grid: empty pipe");
-  if (pipe.segments.front().kind != Kind::straight || pipe.segments.back().kind != Kind::straight)
-    throw std::invalid_argument("gas grid: the first and last pipe pieces must be straight");
-  const double R = pipe.radius;
+// The grid as it is built, phase by phase (docs/gas.md, "Grid"): dense cells are classified,
+// the candidates get their minus-face fractions, the kept ones are numbered (fluid first,
+// ghosts after), then faces, wall links and cell geometry follow.
+struct GridBuilder {
+  const PipeSystem& pipe;
+  const FluidGridOptions& opt;
+  double h;
   FluidGrid g;
-  g.h = h;
-  g.pipe_radius = R;
-  g.inlet_axis = grid_axis_of(pipe.inlet_axis, g.inlet_sign, "inlet");
-  g.outlet_axis = grid_axis_of(pipe.outlet_axis, g.outlet_sign, "outlet");
-  g.inlet_point = pipe.inlet_point;
-  g.outlet_point = pipe.outlet_point;
-  const double leg = pipe.segments.front().s_end - pipe.segments.front().s_begin;
-  if (opt.periodic) {
-    if (pipe.segments.size() != 1)
-      throw std::invalid_argument("gas grid: periodic needs a single straight leg");
-    g.periodic_axis = g.inlet_axis;
-  } else {
-    const double out_leg = pipe.segments.back().s_end - pipe.segments.back().s_begin;
-    if (leg < 4 * h || out_leg < 4 * h)
-      throw std::invalid_argument("gas grid: end legs must be at least 4 cells long");
-  }
-  ExtendedPipe ep{pipe, h, opt.periodic, leg};
+  ExtendedPipe extended;
+  int nx = 0, ny = 0, nz = 0;
+  std::size_t ndense = 0;
+  std::vector<std::uint8_t> cell_class; // per dense cell
+  std::vector<double> centre_phi;       // per dense cell: signed distance of the centre
+  std::vector<std::size_t> candidates;  // dense ids with a class
+  std::vector<std::int32_t> candidate_of;
+  std::array<std::vector<double>, 3> alpha; // per candidate: open fraction of its minus faces
+  std::vector<std::size_t> order;           // candidate index of each final cell
 
-  // Grid alignment: inlet and outlet planes on face planes; the inlet axis through faces
-  // or centres along the other axes (along the outlet axis wherever the outlet plane puts
-  // it). Outlet and inlet normal to the same axis: their distance must be a multiple of h.
-  Aabb box = pipe_bounds(pipe);
-  const int ia = g.inlet_axis, oa = g.outlet_axis;
-  if (!opt.periodic && oa == ia) {
-    const double n = (pipe.outlet_point[oa] - pipe.inlet_point[oa]) / h;
-    if (std::abs(n - std::round(n)) > 1e-6)
-      throw std::invalid_argument(
-          "gas grid: the inlet and outlet planes are " + std::to_string(std::abs(n * h)) +
-          " m apart, not a whole number of cells: choose gas.cell_size to divide it");
-  }
-  for (int d = 0; d < 3; ++d) {
-    const double lo = box.lo[d] - 2 * h, hi = box.hi[d] + 2 * h;
-    double ref = pipe.inlet_point[d];
-    if (!opt.periodic && d == oa && d != ia)
-      ref = pipe.outlet_point[d];
-    else if (d != ia && opt.axis_through_cell_centres)
-      ref -= 0.5 * h;
-    if (d == ia && opt.periodic) {
-      const double n = leg / h;
-      if (std::abs(n - std::round(n)) > 1e-6)
-        throw std::invalid_argument("gas grid: periodic leg length must be a multiple of h");
-      const int len = int(std::lround(n));
-      g.dims[d] = len;
-      g.origin[d] = g.inlet_sign > 0 ? ref : ref - len * h;
-      continue;
-    }
-    const int below = int(std::ceil((ref - lo) / h));
-    g.origin[d] = ref - below * h;
-    g.dims[d] = int(std::ceil((hi - g.origin[d]) / h));
-  }
-  const int nx = g.dims[0], ny = g.dims[1], nz = g.dims[2];
-  const std::size_t ndense = std::size_t(nx) * ny * nz;
-  auto centre = [&](int i, int j, int k) {
+  Vec3 centre(int i, int j, int k) const {
     return Vec3(g.origin[0] + (i + 0.5) * h, g.origin[1] + (j + 0.5) * h,
                 g.origin[2] + (k + 0.5) * h);
-  };
-
-  // 1. classify dense cells: 0 none, 1 fluid, 2 inlet ghost, 3 outlet ghost
-  std::vector<std::uint8_t> cls(ndense, 0);
-  std::vector<double> phic(ndense, 1e9);
-  gas::parallel_blocks(
-      std::size_t(nz),
-      [&](std::size_t k0, std::size_t k1) {
-        for (std::size_t k = k0; k < k1; ++k)
-          for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-              const std::size_t id = i + std::size_t(nx) * (j + std::size_t(ny) * k);
-              const Vec3 c = centre(i, j, int(k));
-              std::uint8_t kind = 1;
-              if (!opt.periodic) {
-                const double s_in = (c - pipe.inlet_point).dot(pipe.inlet_axis);
-                const double r_in = (c - pipe.inlet_point - s_in * pipe.inlet_axis).norm();
-                const double s_out = (c - pipe.outlet_point).dot(pipe.outlet_axis);
-                const double r_out = (c - pipe.outlet_point - s_out * pipe.outlet_axis).norm();
-                if (s_in < 0 && r_in < R + 3 * h) {
-                  if (s_in < -h) continue;
-                  kind = 2;
-                } else if (s_out > 0 && r_out < R + 3 * h) {
-                  if (s_out > h) continue;
-                  kind = 3;
-                }
-              }
-              const double ph = ep.phi(c);
-              phic[id] = ph;
-              if (ph < 0.87 * h) cls[id] = kind;
-            }
-      },
-      1);
-
-  // 2. candidate numbering and minus-face fractions
-  auto wrap = [&](int v, int d) {
+  }
+  Vec3 dense_centre(std::size_t id) const {
+    return centre(int(id % nx), int((id / nx) % ny), int(id / (std::size_t(nx) * ny)));
+  }
+  Vec3 face_centre(std::size_t q, int a) const {
+    Vec3 c = centre(g.ci[q], g.cj[q], g.ck[q]);
+    c[a] -= 0.5 * h;
+    return c;
+  }
+  int wrap(int v, int d) const {
     if (d == g.periodic_axis) return (v + g.dims[d]) % g.dims[d];
     return v;
-  };
-  auto dense_id = [&](int i, int j, int k) -> std::int64_t {
+  }
+  std::int64_t dense_id(int i, int j, int k) const {
     if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) return -1;
     return i + std::int64_t(nx) * (j + std::int64_t(ny) * k);
-  };
-  auto neighbour_dense = [&](std::size_t id, int dir) -> std::int64_t {
+  }
+  std::int64_t neighbour_dense(std::size_t id, int dir) const {
     int ijk[3] = {int(id % nx), int((id / nx) % ny), int(id / (std::size_t(nx) * ny))};
     const int a = dir / 2;
     ijk[a] = wrap(ijk[a] + ((dir & 1) ? 1 : -1), a);
     return dense_id(ijk[0], ijk[1], ijk[2]);
-  };
-  std::vector<std::size_t> cand;
-  for (std::size_t id = 0; id < ndense; ++id)
-    if (cls[id]) cand.push_back(id);
-  std::array<std::vector<double>, 3> alpha;
-  for (auto& v : alpha)
-    v.assign(ndense ? cand.size() : 0, 0.0);
-  std::vector<std::int32_t> cand_of(ndense, -1);
-  for (std::size_t c = 0; c < cand.size(); ++c)
-    cand_of[cand[c]] = std::int32_t(c);
-  gas::parallel_blocks(
-      cand.size(),
-      [&](std::size_t b, std::size_t e) {
-        for (std::size_t c = b; c < e; ++c) {
-          const std::size_t id = cand[c];
-          const Vec3 cc =
-              centre(int(id % nx), int((id / nx) % ny), int(id / (std::size_t(nx) * ny)));
-          for (int a = 0; a < 3; ++a) {
-            const std::int64_t m = neighbour_dense(id, dir_minus(a));
-            if (m < 0 || !cls[m]) continue;
-            if (cls[m] != 1 && cls[id] != 1 && cls[m] != cls[id]) continue;
-            Vec3 fc = cc;
-            fc[a] -= 0.5 * h;
-            alpha[a][c] = face_fraction(ep, fc, a, h, ep.phi(fc));
+  }
+
+  // The pipe the grid can take: straight end legs of at least 4 cells along coordinate axes.
+  void check_pipe() {
+    using Kind = PipeSegmentSpec::Kind;
+    if (!(h > 0)) throw std::invalid_argument("gas grid: cell_size must be > 0");
+    if (pipe.segments.empty()) throw std::invalid_argument("gas grid: empty pipe");
+    if (pipe.segments.front().kind != Kind::straight || pipe.segments.back().kind != Kind::straight)
+      throw std::invalid_argument("gas grid: the first and last pipe pieces must be straight");
+    g.h = h;
+    g.pipe_radius = pipe.radius;
+    g.inlet_axis = grid_axis_of(pipe.inlet_axis, g.inlet_sign, "inlet");
+    g.outlet_axis = grid_axis_of(pipe.outlet_axis, g.outlet_sign, "outlet");
+    g.inlet_point = pipe.inlet_point;
+    g.outlet_point = pipe.outlet_point;
+    if (opt.periodic) {
+      if (pipe.segments.size() != 1)
+        throw std::invalid_argument("gas grid: periodic needs a single straight leg");
+      g.periodic_axis = g.inlet_axis;
+    } else {
+      const double out_leg = pipe.segments.back().s_end - pipe.segments.back().s_begin;
+      if (extended.leg_length < 4 * h || out_leg < 4 * h)
+        throw std::invalid_argument("gas grid: end legs must be at least 4 cells long");
+    }
+  }
+
+  // Grid alignment: inlet and outlet planes on face planes; the inlet axis through faces
+  // or centres along the other axes (along the outlet axis wherever the outlet plane puts
+  // it). Outlet and inlet normal to the same axis: their distance must be a multiple of h.
+  void place() {
+    Aabb box = pipe_bounds(pipe);
+    const int ia = g.inlet_axis, oa = g.outlet_axis;
+    if (!opt.periodic && oa == ia) {
+      const double n = (pipe.outlet_point[oa] - pipe.inlet_point[oa]) / h;
+      if (std::abs(n - std::round(n)) > 1e-6)
+        throw std::invalid_argument(
+            "gas grid: the inlet and outlet planes are " + std::to_string(std::abs(n * h)) +
+            " m apart, not a whole number of cells: choose gas.cell_size to divide it");
+    }
+    for (int d = 0; d < 3; ++d) {
+      const double lo = box.lo[d] - 2 * h, hi = box.hi[d] + 2 * h;
+      double ref = pipe.inlet_point[d];
+      if (!opt.periodic && d == oa && d != ia)
+        ref = pipe.outlet_point[d];
+      else if (d != ia && opt.axis_through_cell_centres)
+        ref -= 0.5 * h;
+      if (d == ia && opt.periodic) {
+        const double n = extended.leg_length / h;
+        if (std::abs(n - std::round(n)) > 1e-6)
+          throw std::invalid_argument("gas grid: periodic leg length must be a multiple of h");
+        const int len = int(std::lround(n));
+        g.dims[d] = len;
+        g.origin[d] = g.inlet_sign > 0 ? ref : ref - len * h;
+        continue;
+      }
+      const int below = int(std::ceil((ref - lo) / h));
+      g.origin[d] = ref - below * h;
+      g.dims[d] = int(std::ceil((hi - g.origin[d]) / h));
+    }
+    nx = g.dims[0], ny = g.dims[1], nz = g.dims[2];
+    ndense = std::size_t(nx) * ny * nz;
+  }
+
+  // 1. Classify the dense cells: fluid, inlet ghost, outlet ghost, or none.
+  void classify_cells() {
+    const double R = pipe.radius;
+    cell_class.assign(ndense, no_cell);
+    centre_phi.assign(ndense, 1e9);
+    gas::parallel_blocks(
+        std::size_t(nz),
+        [&](std::size_t k0, std::size_t k1) {
+          for (std::size_t k = k0; k < k1; ++k)
+            for (int j = 0; j < ny; ++j)
+              for (int i = 0; i < nx; ++i) {
+                const std::size_t id = i + std::size_t(nx) * (j + std::size_t(ny) * k);
+                const Vec3 c = centre(i, j, int(k));
+                std::uint8_t kind = fluid_cell;
+                if (!opt.periodic) {
+                  const double s_in = (c - pipe.inlet_point).dot(pipe.inlet_axis);
+                  const double r_in = (c - pipe.inlet_point - s_in * pipe.inlet_axis).norm();
+                  const double s_out = (c - pipe.outlet_point).dot(pipe.outlet_axis);
+                  const double r_out = (c - pipe.outlet_point - s_out * pipe.outlet_axis).norm();
+                  if (s_in < 0 && r_in < R + 3 * h) {
+                    if (s_in < -h) continue;
+                    kind = inlet_ghost_cell;
+                  } else if (s_out > 0 && r_out < R + 3 * h) {
+                    if (s_out > h) continue;
+                    kind = outlet_ghost_cell;
+                  }
+                }
+                const double ph = extended.phi(c);
+                centre_phi[id] = ph;
+                if (ph < 0.87 * h) cell_class[id] = kind;
+              }
+        },
+        1);
+  }
+
+  // 2. Number the candidates and compute their minus-face fractions; a candidate is kept
+  // when any of its faces is open.
+  std::vector<std::uint8_t> face_fractions() {
+    for (std::size_t id = 0; id < ndense; ++id)
+      if (cell_class[id]) candidates.push_back(id);
+    for (auto& v : alpha)
+      v.assign(ndense ? candidates.size() : 0, 0.0);
+    candidate_of.assign(ndense, -1);
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+      candidate_of[candidates[c]] = std::int32_t(c);
+    gas::parallel_blocks(
+        candidates.size(),
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t c = b; c < e; ++c) {
+            const std::size_t id = candidates[c];
+            const Vec3 cc = dense_centre(id);
+            for (int a = 0; a < 3; ++a) {
+              const std::int64_t m = neighbour_dense(id, dir_minus(a));
+              if (m < 0 || !cell_class[m]) continue;
+              if (cell_class[m] != fluid_cell && cell_class[id] != fluid_cell &&
+                  cell_class[m] != cell_class[id])
+                continue;
+              Vec3 fc = cc;
+              fc[a] -= 0.5 * h;
+              alpha[a][c] = face_fraction(extended, fc, a, h, extended.phi(fc));
+            }
           }
-        }
-      },
-      256);
-  std::vector<std::uint8_t> keep(cand.size(), 0);
-  for (std::size_t c = 0; c < cand.size(); ++c) {
-    const std::size_t id = cand[c];
-    bool open = false;
-    for (int a = 0; a < 3; ++a) {
-      if (alpha[a][c] > 0) open = true;
-      const std::int64_t p = neighbour_dense(id, dir_plus(a));
-      if (p >= 0 && cand_of[p] >= 0 && alpha[a][cand_of[p]] > 0) open = true;
+        },
+        256);
+    std::vector<std::uint8_t> keep(candidates.size(), 0);
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      const std::size_t id = candidates[c];
+      bool open = false;
+      for (int a = 0; a < 3; ++a) {
+        if (alpha[a][c] > 0) open = true;
+        const std::int64_t p = neighbour_dense(id, dir_plus(a));
+        if (p >= 0 && candidate_of[p] >= 0 && alpha[a][candidate_of[p]] > 0) open = true;
+      }
+      keep[c] = open;
     }
-    keep[c] = open;
+    return keep;
   }
 
-  // 3. final numbering: fluid cells first, then ghosts (dense order within each)
-  g.dense.assign(ndense, -1);
-  std::vector<std::size_t> order; // candidate ids in final order
-  for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t c = 0; c < cand.size(); ++c)
-      if (keep[c] && ((cls[cand[c]] == 1) == (pass == 0))) order.push_back(c);
-  const std::size_t n = order.size();
-  g.n_cells = n;
-  g.n_fluid = 0;
-  for (std::size_t c : order)
-    if (cls[cand[c]] == 1) ++g.n_fluid;
-  g.ci.resize(n);
-  g.cj.resize(n);
-  g.ck.resize(n);
-  g.kind.resize(n);
-  for (std::size_t q = 0; q < n; ++q) {
-    const std::size_t id = cand[order[q]];
-    g.dense[id] = std::int32_t(q);
-    g.ci[q] = int(id % nx);
-    g.cj[q] = int((id / nx) % ny);
-    g.ck[q] = int(id / (std::size_t(nx) * ny));
-    g.kind[q] = std::uint8_t(cls[id] - 1);
-  }
-  for (int dir = 0; dir < 6; ++dir) {
-    g.nb[dir].assign(n, -1);
+  // 3. The final numbering: fluid cells first, then ghosts (dense order within each), and
+  // the six neighbours of each.
+  void number_cells(const std::vector<std::uint8_t>& keep) {
+    g.dense.assign(ndense, -1);
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t c = 0; c < candidates.size(); ++c)
+        if (keep[c] && ((cell_class[candidates[c]] == fluid_cell) == (pass == 0)))
+          order.push_back(c);
+    const std::size_t n = order.size();
+    g.n_cells = n;
+    g.n_fluid = 0;
+    for (std::size_t c : order)
+      if (cell_class[candidates[c]] == fluid_cell) ++g.n_fluid;
+    g.ci.resize(n);
+    g.cj.resize(n);
+    g.ck.resize(n);
+    g.kind.resize(n);
     for (std::size_t q = 0; q < n; ++q) {
-      const std::int64_t m = neighbour_dense(cand[order[q]], dir);
-      if (m >= 0) g.nb[dir][q] = g.dense[m];
+      const std::size_t id = candidates[order[q]];
+      g.dense[id] = std::int32_t(q);
+      g.ci[q] = int(id % nx);
+      g.cj[q] = int((id / nx) % ny);
+      g.ck[q] = int(id / (std::size_t(nx) * ny));
+      g.kind[q] = std::uint8_t(cell_class[id] - 1);
     }
-  }
-
-  // 4. faces
-  auto face_centre = [&](std::size_t q, int a) {
-    Vec3 c = centre(g.ci[q], g.cj[q], g.ck[q]);
-    c[a] -= 0.5 * h;
-    return c;
-  };
-  for (int a = 0; a < 3; ++a) {
-    g.open[a].assign(n, 0.0);
-    g.face[a].assign(n, std::uint8_t(FaceKind::closed));
-    g.face_phi[a].assign(n, 1.0);
-    g.active[a].assign(n, 0);
-    g.usable[a].assign(n, 0);
-    g.wall_link[a].assign(n, -1);
-  }
-  for (std::size_t q = 0; q < n; ++q) {
-    for (int a = 0; a < 3; ++a) {
-      g.face_phi[a][q] = ep.phi(face_centre(q, a));
-      const std::int32_t m = g.nb[dir_minus(a)][q];
-      const double al = alpha[a][order[q]];
-      if (m < 0 || !(al > 0)) continue;
-      g.open[a][q] = al;
-      const auto kc = FluidCellKind(g.kind[q]), km = FluidCellKind(g.kind[m]);
-      FaceKind fk = FaceKind::ghost;
-      if (kc == FluidCellKind::fluid && km == FluidCellKind::fluid)
-        fk = FaceKind::interior;
-      else if (kc == FluidCellKind::inlet_ghost || km == FluidCellKind::inlet_ghost)
-        fk = (kc == FluidCellKind::fluid || km == FluidCellKind::fluid) ? FaceKind::inlet
-                                                                        : FaceKind::ghost;
-      else if (kc == FluidCellKind::outlet_ghost || km == FluidCellKind::outlet_ghost)
-        fk = (kc == FluidCellKind::fluid || km == FluidCellKind::fluid) ? FaceKind::outlet
-                                                                        : FaceKind::ghost;
-      g.face[a][q] = std::uint8_t(fk);
-      if ((fk == FaceKind::interior || fk == FaceKind::outlet) && g.face_phi[a][q] < 0)
-        g.active[a][q] = 1;
-      if (g.face_phi[a][q] < 0) g.usable[a][q] = 1;
-      if (fk == FaceKind::inlet) {
-        g.inlet_cell.push_back(std::int32_t(q));
-        g.inlet_axis_of.push_back(std::uint8_t(a));
-        g.inlet_area += al * h * h;
-      } else if (fk == FaceKind::outlet) {
-        g.outlet_cell.push_back(std::int32_t(q));
-        g.outlet_axis_of.push_back(std::uint8_t(a));
-        g.outlet_area += al * h * h;
+    for (int dir = 0; dir < 6; ++dir) {
+      g.nb[dir].assign(n, -1);
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::int64_t m = neighbour_dense(candidates[order[q]], dir);
+        if (m >= 0) g.nb[dir][q] = g.dense[m];
       }
     }
   }
 
-  // 5. wall links of the momentum unknowns
-  auto usable = [&](std::int32_t c, int a) {
-    if (c < 0) return false;
-    const auto fk = FaceKind(g.face[a][c]);
-    return fk != FaceKind::closed && g.face_phi[a][c] < 0;
-  };
-  for (std::size_t q = 0; q < n; ++q)
+  // What a face between cells of these kinds is.
+  static FaceKind face_kind(FluidCellKind here, FluidCellKind minus) {
+    const bool fluid_side = here == FluidCellKind::fluid || minus == FluidCellKind::fluid;
+    if (here == FluidCellKind::fluid && minus == FluidCellKind::fluid) return FaceKind::interior;
+    if (here == FluidCellKind::inlet_ghost || minus == FluidCellKind::inlet_ghost)
+      return fluid_side ? FaceKind::inlet : FaceKind::ghost;
+    if (here == FluidCellKind::outlet_ghost || minus == FluidCellKind::outlet_ghost)
+      return fluid_side ? FaceKind::outlet : FaceKind::ghost;
+    return FaceKind::ghost;
+  }
+
+  // 4. The faces: open fraction, kind, signed distance of the centre, and the inlet and
+  // outlet faces.
+  void build_faces() {
+    const std::size_t n = g.n_cells;
     for (int a = 0; a < 3; ++a) {
-      if (!g.active[a][q]) continue;
-      const Vec3 xp = face_centre(q, a);
-      const double php = g.face_phi[a][q];
-      float th[6] = {0, 0, 0, 0, 0, 0};
-      bool any = false;
-      for (int dir = 0; dir < 6; ++dir) {
-        const std::int32_t m = g.nb[dir][q];
-        if (usable(m, a)) continue;
-        Vec3 xn = xp;
-        xn[dir / 2] += (dir & 1) ? h : -h;
-        const double phn = m >= 0 ? g.face_phi[a][m] : ep.phi(xn);
-        any = true;
-        if (phn < 0) {
+      g.open[a].assign(n, 0.0);
+      g.face[a].assign(n, std::uint8_t(FaceKind::closed));
+      g.face_phi[a].assign(n, 1.0);
+      g.active[a].assign(n, 0);
+      g.usable[a].assign(n, 0);
+      g.wall_link[a].assign(n, -1);
+    }
+    for (std::size_t q = 0; q < n; ++q)
+      for (int a = 0; a < 3; ++a) {
+        g.face_phi[a][q] = extended.phi(face_centre(q, a));
+        const std::int32_t m = g.nb[dir_minus(a)][q];
+        const double open = alpha[a][order[q]];
+        if (m < 0 || !(open > 0)) continue;
+        g.open[a][q] = open;
+        const FaceKind fk = face_kind(FluidCellKind(g.kind[q]), FluidCellKind(g.kind[m]));
+        g.face[a][q] = std::uint8_t(fk);
+        if ((fk == FaceKind::interior || fk == FaceKind::outlet) && g.face_phi[a][q] < 0)
+          g.active[a][q] = 1;
+        if (g.face_phi[a][q] < 0) g.usable[a][q] = 1;
+        if (fk == FaceKind::inlet) {
+          g.inlet_cell.push_back(std::int32_t(q));
+          g.inlet_axis_of.push_back(std::uint8_t(a));
+          g.inlet_area += open * h * h;
+        } else if (fk == FaceKind::outlet) {
+          g.outlet_cell.push_back(std::int32_t(q));
+          g.outlet_axis_of.push_back(std::uint8_t(a));
+          g.outlet_area += open * h * h;
+        }
+      }
+  }
+
+  // The wall's distance from face centre xp towards direction dir, in cells (bisection on
+  // the signed distance, at least 1e-3).
+  float wall_crossing(const Vec3& xp, double php, int dir) const {
+    double lo = 0, hi = 1, flo = php;
+    for (int it = 0; it < 30; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      Vec3 xm = xp;
+      xm[dir / 2] += ((dir & 1) ? h : -h) * mid;
+      const double fm = extended.phi(xm);
+      if ((fm < 0) == (flo < 0))
+        lo = mid;
+      else
+        hi = mid;
+    }
+    return float(std::max(0.5 * (lo + hi), 1e-3));
+  }
+
+  // 5. Wall links of the momentum unknowns: for each active face, the distance to the wall
+  // towards each neighbour without a usable unknown.
+  void wall_links() {
+    auto usable = [&](std::int32_t c, int a) {
+      if (c < 0) return false;
+      const auto fk = FaceKind(g.face[a][c]);
+      return fk != FaceKind::closed && g.face_phi[a][c] < 0;
+    };
+    for (std::size_t q = 0; q < g.n_cells; ++q)
+      for (int a = 0; a < 3; ++a) {
+        if (!g.active[a][q]) continue;
+        const Vec3 xp = face_centre(q, a);
+        const double php = g.face_phi[a][q];
+        float theta[6] = {0, 0, 0, 0, 0, 0};
+        bool any = false;
+        for (int dir = 0; dir < 6; ++dir) {
+          const std::int32_t m = g.nb[dir][q];
+          if (usable(m, a)) continue;
+          Vec3 xn = xp;
+          xn[dir / 2] += (dir & 1) ? h : -h;
+          const double phn = m >= 0 ? g.face_phi[a][m] : extended.phi(xn);
+          any = true;
           // fluid there but no unknown: beyond the ghost layers -> zero gradient; a stored
           // but unusable neighbour sits on the wall -> wall at one cell
-          th[dir] = m < 0 ? -1.0f : 1.0f;
-          continue;
+          theta[dir] = phn < 0 ? (m < 0 ? -1.0f : 1.0f) : wall_crossing(xp, php, dir);
         }
-        double lo = 0, hi = 1, flo = php; // bisection for the wall crossing
-        for (int it = 0; it < 30; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          Vec3 xm = xp;
-          xm[dir / 2] += ((dir & 1) ? h : -h) * mid;
-          const double fm = ep.phi(xm);
-          if ((fm < 0) == (flo < 0))
-            lo = mid;
-          else
-            hi = mid;
-        }
-        th[dir] = float(std::max(0.5 * (lo + hi), 1e-3));
+        if (!any) continue;
+        g.wall_link[a][q] = std::int32_t(g.walls.size());
+        g.walls.cell.push_back(std::int32_t(q));
+        g.walls.axis.push_back(std::uint8_t(a));
+        for (int dir = 0; dir < 6; ++dir)
+          g.walls.theta[dir].push_back(theta[dir]);
+        const PipeWallPoint wq = extended.query(xp);
+        g.walls.normal_distance.push_back(std::max(std::abs(wq.signed_distance), 1e-3 * h));
+        g.walls.normal.push_back(wq.normal);
       }
-      if (!any) continue;
-      g.wall_link[a][q] = std::int32_t(g.walls.size());
-      g.walls.cell.push_back(std::int32_t(q));
-      g.walls.axis.push_back(std::uint8_t(a));
-      for (int dir = 0; dir < 6; ++dir)
-        g.walls.theta[dir].push_back(th[dir]);
-      const PipeWallPoint wq = ep.query(xp);
-      g.walls.normal_distance.push_back(std::max(std::abs(wq.signed_distance), 1e-3 * h));
-      g.walls.normal.push_back(wq.normal);
-    }
+  }
 
-  // 6. cells: wall distance, volume fraction, wall cells (centre within one cell of the
-  // wall, whatever the face fractions), ghost sources
-  g.wall_distance.resize(n);
-  g.volume_fraction.resize(n);
-  g.near_wall.assign(n, 0);
-  for (std::size_t q = 0; q < n; ++q) {
-    const Vec3 c = centre(g.ci[q], g.cj[q], g.ck[q]);
-    const double ph = phic[cand[order[q]]];
-    g.wall_distance[q] = std::max(-ph, 0.0);
-    g.volume_fraction[q] = volume_fraction(ep, c, h, ph);
-    if (ph > -h) g.near_wall[q] = 1;
-    if (q < g.n_fluid) g.fluid_volume += g.volume_fraction[q] * h * h * h;
+  // 6. Cells: wall distance, volume fraction, wall cells (centre within one cell of the wall,
+  // whatever the face fractions), and the fluid cell each ghost copies.
+  void cell_geometry() {
+    const std::size_t n = g.n_cells;
+    g.wall_distance.resize(n);
+    g.volume_fraction.resize(n);
+    g.near_wall.assign(n, 0);
+    for (std::size_t q = 0; q < n; ++q) {
+      const Vec3 c = centre(g.ci[q], g.cj[q], g.ck[q]);
+      const double ph = centre_phi[candidates[order[q]]];
+      g.wall_distance[q] = std::max(-ph, 0.0);
+      g.volume_fraction[q] = volume_fraction(extended, c, h, ph);
+      if (ph > -h) g.near_wall[q] = 1;
+      if (q < g.n_fluid) g.fluid_volume += g.volume_fraction[q] * h * h * h;
+    }
+    g.ghost_source.assign(n - g.n_fluid, -1);
+    for (std::size_t q = g.n_fluid; q < n; ++q) {
+      int dir;
+      if (FluidCellKind(g.kind[q]) == FluidCellKind::inlet_ghost)
+        dir = g.inlet_sign > 0 ? dir_plus(g.inlet_axis) : dir_minus(g.inlet_axis);
+      else
+        dir = g.outlet_sign > 0 ? dir_minus(g.outlet_axis) : dir_plus(g.outlet_axis);
+      const std::int32_t s = g.nb[dir][q];
+      if (s >= 0 && std::size_t(s) < g.n_fluid) g.ghost_source[q - g.n_fluid] = s;
+    }
   }
-  g.ghost_source.assign(n - g.n_fluid, -1);
-  for (std::size_t q = g.n_fluid; q < n; ++q) {
-    int dir;
-    if (FluidCellKind(g.kind[q]) == FluidCellKind::inlet_ghost)
-      dir = g.inlet_sign > 0 ? dir_plus(g.inlet_axis) : dir_minus(g.inlet_axis);
-    else
-      dir = g.outlet_sign > 0 ? dir_minus(g.outlet_axis) : dir_plus(g.outlet_axis);
-    const std::int32_t s = g.nb[dir][q];
-    if (s >= 0 && std::size_t(s) < g.n_fluid) g.ghost_source[q - g.n_fluid] = s;
-  }
-  build_face_source_map(g);
-  return g;
+};
+
+} // namespace
+
+FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) {
+  const double leg =
+      pipe.segments.empty() ? 0.0 : pipe.segments.front().s_end - pipe.segments.front().s_begin;
+  GridBuilder b{pipe, opt, opt.cell_size, FluidGrid{},
+                ExtendedPipe{pipe, opt.cell_size, opt.periodic, leg}};
+  b.check_pipe();
+  b.place();
+  b.classify_cells();
+  b.number_cells(b.face_fractions());
+  b.build_faces();
+  b.wall_links();
+  b.cell_geometry();
+  build_face_source_map(b.g);
+  return std::move(b.g);
 }
 
 } // namespace elbow
