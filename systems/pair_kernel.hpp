@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Hertz-Mindlin particle-particle contacts for a block of neighbour-list entries at once
-// (Du et al. 2015, Table 1), written branch-free over plain arrays so the compiler
-// vectorises it. Entry k is the contact of particle i (the row's owner) with j; it gives
-// the force and torque on i. The same law as contact_force + rolling_resistance /
+// Particle-particle contacts for a block of neighbour-list entries at once, for either contact
+// law (Hertz-Mindlin, Du et al. 2015, Table 1, or the linear spring-dashpot of
+// systems/linear_spring_dashpot.hpp; contact_block_of<Model>), written branch-free over plain
+// arrays so the compiler vectorises it. Entry k is the contact of particle i (the row's owner) with
+// j; it gives the force and torque on i. The same law as contact_force + rolling_resistance /
 // rolling_torque (a test keeps the two in agreement), with fewer square roots and
 // divisions. Swapping i and j negates every intermediate exactly (the sums are grouped
 // symmetrically), so the two entries of a pair are bitwise mirror images: F_ji = -F_ij.

@@ -8,7 +8,7 @@
 
 namespace elbow {
 
-// Hertz-Mindlin particle-wall contacts against every plane and the pipe (walls are
+// Particle-wall contacts (the law of dem.contact_model) against every plane and the pipe (walls are
 // two-sided: a centre that crossed a wall is pushed on through, as in EDEM).
 void wall_contact(const ParticleState& state, const ParticleProperties& props, const Walls& walls,
                   const MaterialTable& materials, const DemSettings& settings,

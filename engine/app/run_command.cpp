@@ -31,7 +31,7 @@ void refuse_finished_restart(const std::string& restart, double restart_time, do
 bool continue_restart(const RunCommand& c, const Params& params, double restart_time,
                       Simulation& sim, std::string& out_dir, RunOptions& options) {
   read_checkpoint(sim, params, c.restart);
-  refuse_finished_restart(c.restart, restart_time, params.real("scene.duration"));
+  refuse_finished_restart(c.restart, restart_time, sim.info().duration);
   const std::filesystem::path from = std::filesystem::path(c.restart).parent_path();
   const std::string from_dir = from.empty() ? "." : from.string();
   if (out_dir.empty()) out_dir = from_dir;
@@ -47,7 +47,7 @@ int report(const Simulation& sim, const RunResult& result, int threads) {
   // --quiet hides the progress lines only: the results, notes, warnings and errors still show.
   fmt::print("{}: {}, {:.6g} s simulated in {:.3f} s wall on {} thread(s)\n", sim.info().name,
              steps_text(result.summary), result.simulated_time, result.wall_seconds, threads);
-  fmt::print("{}", run_report(result.summary));
+  fmt::print("{}", run_report(result.summary, sim.info()));
   fmt::print("time per system:\n{}", sim.profiler().table(result.wall_seconds));
   std::fflush(stdout);
   for (const auto& w : result.summary["stability"]["notes"])

@@ -38,10 +38,10 @@ std::string steps_text(const nlohmann::json& s) {
   return fmt::format("{} steps", s.at("ticks").get<std::uint64_t>());
 }
 
-std::string run_report(const nlohmann::json& s) {
+std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
   std::string out;
   const auto& p = s.at("particles");
-  if (s.contains("time_steps") && s["time_steps"].contains("dem")) {
+  if (info.dem) {
     const char* where = p.contains("mass_flux_requested") ? "in the pipe" : "in the scene";
     out += fmt::format(
         "particles: {} inserted, {} removed ({} at the outlet, {} back out of the "
