@@ -148,3 +148,11 @@ add_test(NAME bench_growth_quick
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/growth.py --quick
                  --bench-dem $<TARGET_FILE:bench_dem> --bench-gas $<TARGET_FILE:bench_gas>
                  --out ${CMAKE_BINARY_DIR}/growth_quick)
+# The layer check can fail: on a small tree whose io layer includes the run layer it must name
+# the file, the line and both layers (cmake/check_layers.cmake).
+add_test(NAME layer_check_refuses_back_include
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}/tests/layer_violation
+                 -DSTAMP=${CMAKE_BINARY_DIR}/layer_violation.stamp
+                 -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layer_check_refuses_back_include PROPERTIES PASS_REGULAR_EXPRESSION
+  "engine/io/back_include.cpp:2: includes engine/run/simulation.hpp: engine/io[ \n]+may not[ \n]+include engine/run")
