@@ -56,6 +56,15 @@ double distance_to_nearest_wall(const Params& p) {
   return d - sp.particle[0].radius;
 }
 
+// Runs a study case to its end: one thread (the cases run side by side), no progress, no
+// files.
+void run_case(Simulation& sim) {
+  RunOptions quiet;
+  quiet.threads = 1;
+  quiet.progress = false;
+  run(sim, quiet);
+}
+
 std::string g_str(double v) {
   return fmt::format("{:.6g}", v);
 }
@@ -98,12 +107,7 @@ std::vector<OverlapCase> run_overlap_study(const OverlapStudyOptions& o) {
     set.push_back("dem.dt=" + g_str(dt));
     set.push_back("scene.duration=" + g_str(duration));
     Simulation sim(Params::load(o.scene, set));
-    {
-      RunOptions quiet;
-      quiet.threads = 1;
-      quiet.progress = false;
-      run(sim, quiet);
-    }
+    run_case(sim);
     const auto m = scene_metrics(sim.world());
     c.passed_through = sim.world().get<Diagnostics>().escapes > 0;
     c.max_overlap_percent = m.value("max_overlap_percent_of_diameter", 0.0);
@@ -170,12 +174,7 @@ TimestepStudyResult run_timestep_study(const TimestepStudyOptions& o) {
     set.push_back(fmt::format("dem.dt={:.17g}", c.dt));
     set.push_back("scene.duration=" + g_str(duration));
     Simulation sim(Params::load(o.scene, set));
-    {
-      RunOptions quiet;
-      quiet.threads = 1;
-      quiet.progress = false;
-      run(sim, quiet);
-    }
+    run_case(sim);
     const auto& monitor = sim.world().get<ImpactMonitor>();
     c.collisions = monitor.collisions.size();
     c.escaped = sim.world().get<Diagnostics>().escapes > 0;

@@ -91,6 +91,8 @@ enum : std::uint8_t { no_cell = 0, fluid_cell = 1, inlet_ghost_cell = 2, outlet_
 // the candidates get their minus-face fractions, the kept ones are numbered (fluid first,
 // ghosts after), then faces, wall links and cell geometry follow.
 struct GridBuilder {
+  GridBuilder(const PipeSystem& p, const FluidGridOptions& o, double leg)
+      : pipe(p), opt(o), h(o.cell_size), extended{p, o.cell_size, o.periodic, leg} {}
   const PipeSystem& pipe;
   const FluidGridOptions& opt;
   double h;
@@ -440,8 +442,7 @@ struct GridBuilder {
 FluidGrid build_fluid_grid(const PipeSystem& pipe, const FluidGridOptions& opt) {
   const double leg =
       pipe.segments.empty() ? 0.0 : pipe.segments.front().s_end - pipe.segments.front().s_begin;
-  GridBuilder b{pipe, opt, opt.cell_size, FluidGrid{},
-                ExtendedPipe{pipe, opt.cell_size, opt.periodic, leg}};
+  GridBuilder b(pipe, opt, leg);
   b.check_pipe();
   b.place();
   b.classify_cells();
