@@ -21,6 +21,7 @@
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 namespace elbow {
 
@@ -83,18 +84,21 @@ void for_each_field(T& c, F&& f) {
              std::remove_cvref_t<T>::fields());
 }
 
-// f(member, width, fresh) for every declared column of `c`, in declared order.
+// f(member, width, fresh) for every declared column of `c`, in declared order. The width
+// comes as a std::integral_constant, so the row loops it drives are compiled for it.
 template <DeclaresFields T, class F>
 void for_each_column(T& c, F&& f) {
-  std::apply(
-      [&](const auto&... d) {
-        auto one = [&](const auto& x) {
-          if constexpr (is_column<std::remove_cvref_t<decltype(x)>>::value)
-            f(c.*(x.member), x.width, x.fresh);
-        };
-        (one(d), ...);
-      },
-      std::remove_cvref_t<T>::fields());
+  using U = std::remove_cvref_t<T>;
+  static constexpr auto declared = U::fields();
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    auto one = [&]<std::size_t K>(std::integral_constant<std::size_t, K>) {
+      constexpr const auto& x = std::get<K>(declared);
+      if constexpr (is_column<std::remove_cvref_t<decltype(x)>>::value)
+        f(c.*(x.member), std::integral_constant<std::size_t, x.width>{}, x.fresh);
+    };
+    (one(std::integral_constant<std::size_t, I>{}), ...);
+  }
+  (std::make_index_sequence<std::tuple_size_v<std::remove_cvref_t<decltype(declared)>>>{});
 }
 
 // f(name, member) for every column of `c` declared in_snapshots, in declared order.
