@@ -24,7 +24,7 @@ def read_csv(path):
 def write_profiles(pdir, outfile):
     t = latest(pdir)
     lines = ["station_D,line,coordinate_m,r_over_D,u_axial_m_s"]
-    for st in (1, 3, 5):
+    for st in (1, 3, 5, 10):
         for line in ('bend_plane', 'side'):
             f = glob.glob(os.path.join(pdir, t, '%s_%dD_U*.csv' % (line, st)))
             if not f:
@@ -41,6 +41,21 @@ def write_profiles(pdir, outfile):
     with open(outfile, 'w') as fh:
         fh.write("\n".join(lines) + "\n")
 
+def write_secondary(pdir, outfile):
+    """mean in-plane speed |(U_x, U_y)| over each cross-section past the bend, / U0"""
+    t = latest(pdir)
+    lines = ["station_D,points,mean_inplane_speed_m_s,mean_inplane_over_U"]
+    for f in sorted(glob.glob(os.path.join(pdir, t, 'section_*D_U*.csv'))):
+        st = os.path.basename(f).split('_')[1][:-1].replace('p', '.')
+        rows = read_csv(f)
+        speeds = [math.hypot(r.get('U_0', r.get('Ux')), r.get('U_1', r.get('Uy'))) for r in rows]
+        m = sum(speeds) / len(speeds)
+        lines.append("%s,%d,%.5f,%.5f" % (st, len(speeds), m, m / U0))
+    lines[1:] = sorted(lines[1:], key=lambda l: float(l.split(',')[0]))
+    with open(outfile, 'w') as fh:
+        fh.write("\n".join(lines) + "\n")
+    print("".join(l + "\n" for l in lines), end="")
+
 def main():
     case, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
@@ -48,6 +63,9 @@ def main():
         pdir = os.path.join(case, 'postProcessing', fo)
         if os.path.isdir(pdir):
             write_profiles(pdir, os.path.join(out, fname))
+    sdir = os.path.join(case, 'postProcessing', 'sections')
+    if os.path.isdir(sdir):
+        write_secondary(sdir, os.path.join(out, 'secondary.csv'))
     residuals(case, os.path.join(out, 'residuals.csv'))
     # pressures
     res = []

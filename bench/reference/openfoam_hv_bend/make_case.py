@@ -303,10 +303,31 @@ P_STATIONS = [("px_m0p90", (-0.90, 0, 0), (1, 0, 0)), ("px_m0p70", (-0.70, 0, 0)
               ("pz_0p90", (0.55, 0, 0.90), (0, 0, 1)), ("pz_1p00", (0.55, 0, 1.00), (0, 0, 1))]
 
 NPTS = 41
+PROFILE_STATIONS = (1, 3, 5, 10)            # diameters past the bend exit
+SECONDARY_STATIONS = (0.5, 1, 2, 4, 8)      # cross-sections for the secondary (in-plane) flow
+SECONDARY_SPACING = 0.001                   # m: a uniform square lattice, so the point mean is
+                                            # the area mean
+SECONDARY_RMAX = 0.98                       # of the radius: off the first-cell wall values
+
+def secondary_points(z):
+    n = int(RP / SECONDARY_SPACING)
+    pts = []
+    for i in range(-n, n + 1):
+        for j in range(-n, n + 1):
+            x, y = (i + 0.5) * SECONDARY_SPACING, (j + 0.5) * SECONDARY_SPACING
+            if x * x + y * y <= (SECONDARY_RMAX * RP) ** 2:
+                pts.append("(%.6g %.6g %.6g)" % (XB + RB + x, y, z))
+    return " ".join(pts)
+
+def secondary_sets():
+    return "\n".join("            section_%sD { type cloud; axis xyz; points (%s); }"
+                     % (("%g" % st).replace(".", "p"), secondary_points(RB + st * D))
+                     for st in SECONDARY_STATIONS)
+
 def sample_sets():
     sets = []
     eps = 1e-5   # keep the end points inside the domain
-    for st in (1, 3, 5):
+    for st in PROFILE_STATIONS:
         z = RB + st * D
         sets.append("            bend_plane_%dD { type uniform; axis xyz; start (%.6g 0 %.6g); end (%.6g 0 %.6g); nPoints %d; }"
                     % (st, XB + RB - RP + eps, z, XB + RB + RP - eps, z, NPTS))
@@ -373,8 +394,22 @@ functions
 %s
         );
     }
+    sections
+    {
+        type            sets;
+        libs            ("libsampling.so");
+        writeControl    writeTime;
+        interpolationScheme cell;
+        setFormat       csv;
+        fields          (U);
+        sets
+        (
+%s
+        );
+    }
 %s}
-""" % (end_time, write_interval, sample_sets(), sample_sets(), "".join(plane(*s) for s in P_STATIONS))
+""" % (end_time, write_interval, sample_sets(), sample_sets(), secondary_sets(),
+       "".join(plane(*s) for s in P_STATIONS))
     return out
 
 DECOMP = header("dictionary", "decomposeParDict", "system") + \
