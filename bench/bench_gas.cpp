@@ -6,7 +6,7 @@
 // are timed at 1 and at 2 threads from the same state, the two runs checked bitwise
 // identical, and the per-system cost printed from the stage's profiler.
 //
-//   bench_gas [steps = 100] [warmup_steps = 300]
+//   bench_gas [--turbulence mixing_length|k_epsilon] [steps = 100] [warmup_steps = 300]
 // (bench_gas 100 2000 also shows the 1 s stability run at the paper's CFL on the full grid)
 //
 // Size mode (bench/growth.py): the cell size scaled by F^(-1/3), so the fluid cells grow
@@ -117,9 +117,11 @@ nlohmann::json to_json(const Totals& t, int steps, std::size_t cells) {
 }
 
 // --cells-factor F: one JSON line (fields above), 1 and 2 threads.
-int run_factor(double factor, bool constant_cfl, int steps, int warmup) {
+int run_factor(double factor, bool constant_cfl, TurbulenceModel turbulence, int steps,
+               int warmup) {
   const PipeSystem pipe = build_single_bend_pipe(0.05, 0.5, 0.05, 1.0);
   GasSolverSettings s;
+  s.turbulence = turbulence;
   s.inlet_velocity = 16.0;
   s.dt = 5e-4;
   s.cell_size = 0.005 / std::cbrt(factor);
@@ -154,6 +156,7 @@ int run_factor(double factor, bool constant_cfl, int steps, int warmup) {
       {"mode", "gas"},
       {"cells_factor", factor},
       {"constant_cfl", constant_cfl},
+      {"turbulence", to_string(s.turbulence)},
       {"cell_size_m", s.cell_size},
       {"dt_s", s.dt},
       {"fluid_cells", cells},
@@ -182,6 +185,7 @@ int main(int argc, char** argv) {
   // --cells-factor F [--constant-cfl] anywhere; the rest positional as before
   double factor = 0;
   bool constant_cfl = false;
+  TurbulenceModel turbulence = TurbulenceModel::mixing_length;
   std::vector<const char*> positional;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -189,19 +193,26 @@ int main(int argc, char** argv) {
       factor = std::atof(argv[++a]);
     else if (arg == "--constant-cfl")
       constant_cfl = true;
+    else if (arg == "--turbulence" && a + 1 < argc && turbulence_model_from_string(argv[a + 1]))
+      turbulence = *turbulence_model_from_string(argv[++a]);
     else if (arg.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "usage: bench_gas [steps] [warmup_steps]\n"
-                           "       bench_gas --cells-factor F [--constant-cfl] [steps] "
-                           "[warmup_steps]\n");
+      std::fprintf(stderr,
+                   "bench_gas: unknown or incomplete option %s\n"
+                   "usage: bench_gas [--turbulence mixing_length|k_epsilon|laminar] "
+                   "[steps] [warmup_steps]\n"
+                   "       bench_gas --cells-factor F [--constant-cfl] [--turbulence M] "
+                   "[steps] [warmup_steps]\n",
+                   arg.c_str());
       return 2;
     } else
       positional.push_back(argv[a]);
   }
   const int steps = positional.size() > 0 ? std::atoi(positional[0]) : 100;
   const int warmup = positional.size() > 1 ? std::atoi(positional[1]) : 300;
-  if (factor > 0) return run_factor(factor, constant_cfl, std::max(steps, 1), warmup);
+  if (factor > 0) return run_factor(factor, constant_cfl, turbulence, std::max(steps, 1), warmup);
   const PipeSystem pipe = build_single_bend_pipe(0.05, 0.5, 0.05, 1.0);
   GasSolverSettings s;
+  s.turbulence = turbulence;
   s.inlet_velocity = 16.0;
   s.dt = 5e-4;
   s.cell_size = 0.005;

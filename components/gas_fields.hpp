@@ -66,6 +66,33 @@ struct GasTurbulence {
   }
 };
 
+// k-epsilon model (docs/gas.md, "k-epsilon"): turbulent kinetic energy per unit mass,
+// m^2/s^2, cell-centred. Empty under the other closures.
+struct GasTurbulentEnergy {
+  std::vector<double> k;
+  static constexpr std::string_view component_name = "GasTurbulentEnergy";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() { return std::tuple{field("k", &GasTurbulentEnergy::k)}; }
+};
+
+// k-epsilon model: its dissipation rate, m^2/s^3, cell-centred. Empty under the others.
+struct GasDissipationRate {
+  std::vector<double> epsilon;
+  static constexpr std::string_view component_name = "GasDissipationRate";
+  static constexpr Persistence persistence = Persistence::state;
+  static constexpr auto fields() {
+    return std::tuple{field("epsilon", &GasDissipationRate::epsilon)};
+  }
+};
+
+// k-epsilon model: the mean strain squared |S|^2 = 2 S_ij S_ij of each fluid cell, 1/s^2
+// (production P_k = nu_t |S|^2), shared by the k and epsilon equations.
+struct GasStrainRate {
+  std::vector<double> s2;
+  static constexpr std::string_view component_name = "GasStrainRate";
+  static constexpr Persistence persistence = Persistence::derived;
+};
+
 // Gas volume fraction (traditional model), written by the coupling before a gas step;
 // eps_g_prev is the value at the previous gas step (for d eps/dt in continuity).
 struct GasVolumeFraction {

@@ -15,22 +15,39 @@ struct GasLimiterCounts {
   std::uint64_t nu_t_cap = 0;            // nu_t clipped at 0.1 U_ref R (cells)
   std::uint64_t wall_distance_floor = 0; // wall-cell distance raised to 0.05 h (cells)
   std::uint64_t log_law_floor = 0;       // E y+ raised to 1.01 in the log law (faces, cells)
+  std::uint64_t k_floor = 0;             // k-epsilon: k raised to its floor (cells)
+  std::uint64_t epsilon_floor = 0;       // k-epsilon: epsilon raised to its floor (cells)
   GasLimiterCounts& operator+=(const GasLimiterCounts& o) {
     nu_t_cap += o.nu_t_cap;
     wall_distance_floor += o.wall_distance_floor;
     log_law_floor += o.log_law_floor;
+    k_floor += o.k_floor;
+    epsilon_floor += o.epsilon_floor;
     return *this;
   }
   static constexpr auto fields() {
     return std::tuple{field("nu_t_cap", &GasLimiterCounts::nu_t_cap),
                       field("wall_distance_floor", &GasLimiterCounts::wall_distance_floor),
-                      field("log_law_floor", &GasLimiterCounts::log_law_floor)};
+                      field("log_law_floor", &GasLimiterCounts::log_law_floor),
+                      field("k_floor", &GasLimiterCounts::k_floor),
+                      field("epsilon_floor", &GasLimiterCounts::epsilon_floor)};
   }
 };
 
 struct GasTurbulenceReport {
   GasLimiterCounts limiters;
   static constexpr std::string_view component_name = "GasTurbulenceReport";
+  static constexpr Persistence persistence = Persistence::derived;
+};
+
+// k-epsilon transport (docs/gas.md, "k-epsilon"): each equation's implicit solve, and the
+// floors the two equations applied.
+struct GasTransportReport {
+  int sweeps = 0;            // Jacobi sweeps of each equation this step
+  double k_change = 0;       // last sweep's max |change| / max k
+  double epsilon_change = 0; // last sweep's max |change| / max epsilon
+  GasLimiterCounts limiters;
+  static constexpr std::string_view component_name = "GasTransportReport";
   static constexpr Persistence persistence = Persistence::derived;
 };
 

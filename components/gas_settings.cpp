@@ -7,7 +7,15 @@ std::string to_string(GasModel m) {
   return m == GasModel::simplified ? "simplified" : "traditional";
 }
 std::string to_string(TurbulenceModel m) {
-  return m == TurbulenceModel::laminar ? "laminar" : "mixing_length";
+  switch (m) {
+  case TurbulenceModel::laminar:
+    return "laminar";
+  case TurbulenceModel::mixing_length:
+    return "mixing_length";
+  case TurbulenceModel::k_epsilon:
+    return "k_epsilon";
+  }
+  return "mixing_length";
 }
 std::string to_string(InletProfile m) {
   return m == InletProfile::uniform ? "uniform" : "developed";
@@ -20,6 +28,7 @@ std::optional<GasModel> gas_model_from_string(std::string_view s) {
 std::optional<TurbulenceModel> turbulence_model_from_string(std::string_view s) {
   if (s == "mixing_length") return TurbulenceModel::mixing_length;
   if (s == "laminar") return TurbulenceModel::laminar;
+  if (s == "k_epsilon") return TurbulenceModel::k_epsilon;
   return std::nullopt;
 }
 std::optional<InletProfile> inlet_profile_from_string(std::string_view s) {

@@ -10,9 +10,10 @@
 
 namespace elbow {
 
-enum class GasModel { simplified, traditional };       // docs/gas.md, "Coupling models"
-enum class TurbulenceModel { laminar, mixing_length }; // laminar: molecular viscosity only
-enum class InletProfile { uniform, developed };        // developed: 1/7 power law
+enum class GasModel { simplified, traditional }; // docs/gas.md, "Coupling models"
+// laminar: molecular viscosity only; k_epsilon: standard k-epsilon with wall functions
+enum class TurbulenceModel { laminar, mixing_length, k_epsilon };
+enum class InletProfile { uniform, developed }; // developed: 1/7 power law
 
 struct GasSolverSettings {
   GasModel model = GasModel::simplified;
@@ -23,12 +24,17 @@ struct GasSolverSettings {
   double cell_size = 0.005;     // m
   TurbulenceModel turbulence = TurbulenceModel::mixing_length;
   InletProfile inlet_profile = InletProfile::uniform;
-  double tolerance = 1e-4;      // Poisson: max |div u| h / U_ref per cell
-  int max_iterations = 200;     // Poisson PCG iterations
-  int min_iterations = 1;       // at least this many, so p follows the flow every step
-  double max_substep_cfl = 0.9; // convective sub-step CFL limit of each 1D sweep
-  Vec3 gravity{0, 0, 0};        // m/s^2 (the scene passes its gravity)
+  // k-epsilon inlet: k = 1.5 (I U)^2, epsilon = C_mu^3/4 k^3/2 / l (docs/gas.md, "k-epsilon")
+  double inlet_turbulence_intensity = 0.05; // I, -
+  double inlet_length_scale = 0.0035;       // l, m (0.07 D of the 50 mm pipe)
+  double tolerance = 1e-4;                  // Poisson: max |div u| h / U_ref per cell
+  int max_iterations = 200;                 // Poisson PCG iterations
+  int min_iterations = 1;                   // at least this many, so p follows the flow every step
+  double max_substep_cfl = 0.9;             // convective sub-step CFL limit of each 1D sweep
+  Vec3 gravity{0, 0, 0};                    // m/s^2 (the scene passes its gravity)
   double reference_velocity() const { return inlet_velocity > 0 ? inlet_velocity : 1.0; }
+  // Both turbulence closures put the law-of-the-wall shear on the cut-cell walls.
+  bool wall_functions() const { return turbulence != TurbulenceModel::laminar; }
   static constexpr std::string_view component_name = "GasSolverSettings";
   static constexpr Persistence persistence = Persistence::scene;
 };
@@ -36,7 +42,7 @@ struct GasSolverSettings {
 std::string to_string(GasModel m);
 std::string to_string(TurbulenceModel m);
 std::string to_string(InletProfile m);
-// Scene-key values ("simplified" | "traditional", "mixing_length" | "laminar",
+// Scene-key values ("simplified" | "traditional", "mixing_length" | "k_epsilon" | "laminar",
 // "uniform" | "developed"); nullopt for anything else (the scene loader reports it).
 std::optional<GasModel> gas_model_from_string(std::string_view s);
 std::optional<TurbulenceModel> turbulence_model_from_string(std::string_view s);

@@ -308,7 +308,8 @@ TEST_CASE("gas: traditional model mass balance with eps_g varying in space and t
 TEST_CASE("gas settings: scene-key values round-trip") {
   for (GasModel m : {GasModel::simplified, GasModel::traditional})
     CHECK(gas_model_from_string(to_string(m)) == m);
-  for (TurbulenceModel m : {TurbulenceModel::laminar, TurbulenceModel::mixing_length})
+  for (TurbulenceModel m :
+       {TurbulenceModel::laminar, TurbulenceModel::mixing_length, TurbulenceModel::k_epsilon})
     CHECK(turbulence_model_from_string(to_string(m)) == m);
   for (InletProfile m : {InletProfile::uniform, InletProfile::developed})
     CHECK(inlet_profile_from_string(to_string(m)) == m);

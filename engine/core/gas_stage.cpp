@@ -10,6 +10,11 @@ void add_gas_systems(Stage& stage, const GasSolverSettings& settings) {
   const bool traditional = settings.model == GasModel::traditional;
   if (traditional)
     stage.add(system_node<&gas_volume_fraction_ghosts>("gas_volume_fraction_ghosts"));
+  if (settings.turbulence == TurbulenceModel::k_epsilon) {
+    stage.add(system_node<&gas_strain_rate>("gas_strain_rate"));
+    stage.add(system_node<&gas_k_transport>("gas_k_transport"));
+    stage.add(system_node<&gas_epsilon_transport>("gas_epsilon_transport"));
+  }
   stage.add(system_node<&gas_turbulence>("gas_turbulence"));
   stage.add(system_node<&gas_face_forcing>("gas_face_forcing"));
   stage.add(system_node<&gas_advecting_velocity>("gas_advecting_velocity"));
@@ -37,6 +42,8 @@ void init_gas_world(World& w, const PipeSystem& pipe, const GasSolverSettings& s
                   w.get<GasTurbulence>(), w.get<GasVolumeFraction>(), w.get<GasMomentumSource>(),
                   w.get<GasFaceViscosity>(), w.get<GasFaceForcing>(), w.get<GasAdvectingVelocity>(),
                   w.get<GasPredictedVelocity>());
+  init_k_epsilon(grid, settings, w.get<GasTurbulentEnergy>(), w.get<GasDissipationRate>(),
+                 w.get<GasStrainRate>());
   init_pressure_solver(grid, w.get<PressureSolverState>());
   w.get<GasMonitor>() = GasMonitor{};
   // the stage applies the boundary conditions at the end of each step; the first step

@@ -54,6 +54,8 @@ public:
   GasVolumeFraction& volume_fraction() { return world_->get<GasVolumeFraction>(); }
   GasMomentumSource& source() { return world_->get<GasMomentumSource>(); }
   const GasTurbulence& turbulence() const { return world_->get<GasTurbulence>(); }
+  const GasTurbulentEnergy& energy() const { return world_->get<GasTurbulentEnergy>(); }
+  const GasDissipationRate& dissipation() const { return world_->get<GasDissipationRate>(); }
   const GasMonitor& monitor() const { return world_->get<GasMonitor>(); }
   const Stage& stage() const { return stage_; }
   const Profiler& profiler() const { return profiler_; }

@@ -29,6 +29,7 @@ using ComponentTypes =
                WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, DemClock, GasClock,
                Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, FluidGrid,
                GasSolverSettings, GasVelocity, GasCellVelocity, GasPressure, GasTurbulence,
+               GasTurbulentEnergy, GasDissipationRate, GasStrainRate, GasTransportReport,
                GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasFaceForcing,
                GasAdvectingVelocity, GasPredictedVelocity, PressureSolverState, GasTurbulenceReport,
                GasConvectionReport, GasDiffusionReport, GasPressureReport, GasFluxReport,

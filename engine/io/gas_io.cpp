@@ -116,13 +116,18 @@ void write_field_file(const GasOutputFields& c, std::size_t n, double time,
   write(f, "u_tau", c.turbulence.u_tau.data(), n, 1);
   write(f, "eps_g", c.volume_fraction.eps_g.data(), n, 1);
   write(f, "S", S.data(), n, 3);
+  if (!c.energy.k.empty()) {
+    write(f, "k", c.energy.k.data(), n, 1);
+    write(f, "epsilon", c.dissipation.epsilon.data(), n, 1);
+  }
   write(f, "time", &time, 1, 1);
   f.finish();
 }
 
 // The series' XDMF index, written to a temporary name and renamed, so a reader never sees
 // half a file.
-void write_series_index(const FluidOutputSeries& s, std::size_t n, const std::string& grid_name) {
+void write_series_index(const FluidOutputSeries& s, std::size_t n, const std::string& grid_name,
+                        bool k_epsilon) {
   const std::string xdmf = s.dir + "/" + s.stem + ".xdmf";
   {
     std::ofstream x(xdmf + ".tmp");
@@ -142,8 +147,11 @@ void write_series_index(const FluidOutputSeries& s, std::size_t n, const std::st
         << attribute("nu_t", "Scalar", s.files[k], n, 1)
         << attribute("u_tau", "Scalar", s.files[k], n, 1)
         << attribute("eps_g", "Scalar", s.files[k], n, 1)
-        << attribute("S", "Vector", s.files[k], n, 3)
-        << attribute("volume_fraction", "Scalar", grid_name, n, 1)
+        << attribute("S", "Vector", s.files[k], n, 3);
+      if (k_epsilon)
+        x << attribute("k", "Scalar", s.files[k], n, 1)
+          << attribute("epsilon", "Scalar", s.files[k], n, 1);
+      x << attribute("volume_fraction", "Scalar", grid_name, n, 1)
         << attribute("wall_distance", "Scalar", grid_name, n, 1);
       x << "    </Grid>\n";
     }
@@ -170,7 +178,7 @@ void write_fluid_output(const FluidGrid& g, const GasOutputFields& c, double tim
   write_field_file(c, g.n_fluid, time, s.dir + "/" + file);
   s.times.push_back(time);
   s.files.push_back(file);
-  write_series_index(s, g.n_fluid, grid_name);
+  write_series_index(s, g.n_fluid, grid_name, !c.energy.k.empty());
 }
 
 namespace {

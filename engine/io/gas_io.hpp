@@ -36,15 +36,19 @@ struct GasOutputFields {
   const GasTurbulence& turbulence;
   const GasVolumeFraction& volume_fraction;
   const GasMomentumSource& source;
+  const GasTurbulentEnergy& energy;      // empty unless k-epsilon
+  const GasDissipationRate& dissipation; // empty unless k-epsilon
 };
 inline GasOutputFields gas_output_fields(const World& w) {
-  return {w.get<GasCellVelocity>(), w.get<GasPressure>(), w.get<GasTurbulence>(),
-          w.get<GasVolumeFraction>(), w.get<GasMomentumSource>()};
+  return {w.get<GasCellVelocity>(),   w.get<GasPressure>(),       w.get<GasTurbulence>(),
+          w.get<GasVolumeFraction>(), w.get<GasMomentumSource>(), w.get<GasTurbulentEnergy>(),
+          w.get<GasDissipationRate>()};
 }
 
 // Cell fields written per fluid cell (ghosts excluded):
 //   velocity (cell-centre average of the face velocities, m/s, N x 3), pressure (Pa),
-//   nu_t (m^2/s), u_tau (m/s), eps_g, S (N/m^3, N x 3); once, in the grid file: nodes,
+//   nu_t (m^2/s), u_tau (m/s), eps_g, S (N/m^3, N x 3), and under k-epsilon k (m^2/s^2)
+//   and epsilon (m^2/s^3); once, in the grid file: nodes,
 //   topology (N x 8, VTK hexahedron order), ijk (dense index), volume_fraction,
 //   wall_distance (m).
 // Throws GasOutputError when a file cannot be written (each file is written as FILE.part

@@ -190,7 +190,7 @@ GasLossBreakdown gas_loss_breakdown(const FluidGrid& grid, const GasSolverSettin
   }
   add_cell_terms(t, s.gravity, out);
   add_face_terms(t, out);
-  if (s.turbulence == TurbulenceModel::mixing_length) add_wall_shear(t, turbulence, nu, out);
+  if (s.wall_functions()) add_wall_shear(t, turbulence, nu, out);
   close_sections(t, pipe, s.gravity, out);
   out.total_drop = out.sections.front().p_in - out.sections.back().p_out;
   // stations one diameter inside each end, as the run's pressure-drop monitor

@@ -232,7 +232,9 @@ nlohmann::json gas_json(const World& w, const SceneInfo& info) {
       {"limiters",
        {{"nu_t_cap", m.limiters.nu_t_cap},
         {"wall_distance_floor", m.limiters.wall_distance_floor},
-        {"log_law_floor", m.limiters.log_law_floor}}}};
+        {"log_law_floor", m.limiters.log_law_floor},
+        {"k_floor", m.limiters.k_floor},
+        {"epsilon_floor", m.limiters.epsilon_floor}}}};
   if (w.get<Walls>().pipe && grid.periodic_axis < 0) {
     gas["loss_breakdown"] =
         loss_breakdown_json(gas_loss_breakdown(grid, gs, *w.get<Walls>().pipe, w.get<GasVelocity>(),

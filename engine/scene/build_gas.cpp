@@ -21,8 +21,9 @@ void build_gas(const Params& p, const SceneParams& sp, World& world, SceneInfo& 
   s.inlet_velocity = gas.inlet_velocity;
   s.dt = gas.dt;
   s.cell_size = gas.cell_size;
-  s.turbulence =
-      gas.turbulence == "laminar" ? TurbulenceModel::laminar : TurbulenceModel::mixing_length;
+  s.turbulence = *turbulence_model_from_string(gas.turbulence); // a checked choice key
+  s.inlet_turbulence_intensity = gas.inlet_turbulence_intensity;
+  s.inlet_length_scale = gas.inlet_length_scale;
   s.inlet_profile =
       gas.inlet_profile == "developed" ? InletProfile::developed : InletProfile::uniform;
   s.tolerance = gas.tolerance;

@@ -171,10 +171,17 @@ const std::array keys{
     positive("gas.dt", "s", "5e-4",
              "Gas time step (a whole multiple of dem.dt when particles move)."),
     positive("gas.cell_size", "m", "0.005", "Edge of the cubic gas cells."),
-    choice("gas.turbulence", "\"mixing_length\"", "mixing_length|laminar",
-           "Turbulence model: algebraic mixing length with wall functions, or none."),
+    choice("gas.turbulence", "\"mixing_length\"", "mixing_length|k_epsilon|laminar",
+           "Turbulence model: algebraic mixing length (the fast option), standard k-epsilon "
+           "(resolves the bend's secondary flow; docs/gas.md), both with wall functions, or "
+           "none."),
     choice("gas.inlet_profile", "\"uniform\"", "uniform|developed",
            "Inlet velocity profile: uniform, or fully developed turbulent (1/7 power law)."),
+    real("gas.inlet_turbulence_intensity", "-", "0.05", 0.0, 1.0, true, false,
+         "k-epsilon: inlet turbulence intensity I, k = 1.5 (I U)^2."),
+    positive("gas.inlet_length_scale", "m", "0.0035",
+             "k-epsilon: inlet turbulence length scale l, epsilon = C_mu^0.75 k^1.5 / l "
+             "(0.07 D of the 50 mm pipe)."),
     positive("gas.tolerance", "-", "1e-4",
              "Pressure solve tolerance: max |div u| h / U_inlet per cell."),
     integer("gas.max_iterations", "200", 1, 100000, "Most conjugate-gradient iterations per step."),

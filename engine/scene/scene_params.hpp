@@ -143,6 +143,7 @@ struct GasSection {
   std::string model;
   double density = 0, viscosity = 0, inlet_velocity = 0, dt = 0, cell_size = 0;
   std::string turbulence, inlet_profile;
+  double inlet_turbulence_intensity = 0, inlet_length_scale = 0;
   double tolerance = 0;
   std::int64_t max_iterations = 0;
   static constexpr auto keys() {
@@ -154,6 +155,8 @@ struct GasSection {
                       key("cell_size", &GasSection::cell_size),
                       key("turbulence", &GasSection::turbulence),
                       key("inlet_profile", &GasSection::inlet_profile),
+                      key("inlet_turbulence_intensity", &GasSection::inlet_turbulence_intensity),
+                      key("inlet_length_scale", &GasSection::inlet_length_scale),
                       key("tolerance", &GasSection::tolerance),
                       key("max_iterations", &GasSection::max_iterations)};
   }

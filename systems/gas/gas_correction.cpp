@@ -76,7 +76,7 @@ void gas_volume_fraction_advance(GasVolumeFraction& vf) {
 
 void gas_monitor_update(const FluidGrid& grid, const GasClock& clock,
                         const GasSolverSettings& settings, const GasPressure& pressure,
-                        const GasTurbulenceReport& turbulence,
+                        const GasTurbulenceReport& turbulence, const GasTransportReport& transport,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
                         const GasPressureReport& solve, const GasFluxReport& f,
                         const GasFaceForcing& forcing, GasMonitor& monitor) {
@@ -97,6 +97,7 @@ void gas_monitor_update(const FluidGrid& grid, const GasClock& clock,
   r.max_divergence = f.max_divergence;
   r.limiters = turbulence.limiters;
   r.limiters += diffusion.limiters;
+  r.limiters += transport.limiters; // k-epsilon only: zero under the other closures
   ++monitor.steps;
   monitor.limiters += r.limiters;
   monitor.poisson_iterations += std::uint64_t(r.poisson_iterations);

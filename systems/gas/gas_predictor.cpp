@@ -181,7 +181,7 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
   const double h = grid.h, dt = s.dt;
   const double nu_mol = s.viscosity / s.density;
   const bool trad = s.model == GasModel::traditional;
-  const bool wall_fn = s.turbulence == TurbulenceModel::mixing_length;
+  const bool wall_fn = s.wall_functions();
   const Vec3Array& nu_face = face_viscosity.nu_face;
   report = GasDiffusionReport{};
   const double nu_max = gas::deterministic_max(n, [&](std::size_t b, std::size_t e) {

@@ -32,11 +32,42 @@ void init_pressure_solver(const FluidGrid& grid, PressureSolverState& state);
 // cell they copy or face.
 void gas_volume_fraction_ghosts(const FluidGrid& grid, GasVolumeFraction& volume_fraction);
 
-// Mixing-length turbulent viscosity (Nikuradse's l_m, van Driest damping) and the wall
-// cells' friction velocity from the law of the wall; laminar model: nu_t = 0.
+// Turbulent viscosity: mixing length (Nikuradse's l_m) or k-epsilon (C_mu k^2 / epsilon) in
+// the interior, the law of the wall with van Driest damping in the wall cells, whose friction
+// velocity it writes; laminar model: nu_t = 0. k and epsilon are empty under the mixing length.
 void gas_turbulence(const FluidGrid& grid, const GasSolverSettings& settings,
                     const GasVelocity& velocity, const GasCellVelocity& centre,
+                    const GasTurbulentEnergy& energy, const GasDissipationRate& dissipation,
                     GasTurbulence& turbulence, GasTurbulenceReport& report);
+
+// --- k-epsilon (docs/gas.md, "k-epsilon"); scheduled before gas_turbulence ----------------
+
+// Sizes k and epsilon for the grid and starts them at the inlet values everywhere.
+void init_k_epsilon(const FluidGrid& grid, const GasSolverSettings& settings,
+                    GasTurbulentEnergy& energy, GasDissipationRate& dissipation,
+                    GasStrainRate& strain);
+
+// 2 S_ij S_ij of each fluid cell from u^n (the production nu_t |S|^2 of both equations).
+void gas_strain_rate(const FluidGrid& grid, const GasVelocity& velocity,
+                     const GasCellVelocity& centre, GasStrainRate& strain);
+
+// k over the step: implicit (backward Euler) first-order upwind convection through the face
+// velocities, diffusion with nu + nu_t / sigma_k, production nu_t |S|^2 explicit and the
+// dissipation epsilon/k k point-implicit, solved by Jacobi sweeps (positive for any dt).
+// Wall cells take the log-layer value u_tau^2 / sqrt(C_mu); inlet ghosts the inlet k, outlet
+// ghosts zero gradient. Resets the transport report.
+void gas_k_transport(const FluidGrid& grid, const GasSolverSettings& settings,
+                     const GasVelocity& velocity, const GasTurbulence& turbulence,
+                     const GasStrainRate& strain, const GasDissipationRate& dissipation,
+                     GasTurbulentEnergy& energy, GasTransportReport& report);
+
+// epsilon over the step, the same scheme: diffusion nu + nu_t / sigma_epsilon, production
+// C1 C_mu k |S|^2 explicit, destruction C2 epsilon/k epsilon point-implicit (with this step's
+// k). Wall cells u_tau^3 / (kappa y).
+void gas_epsilon_transport(const FluidGrid& grid, const GasSolverSettings& settings,
+                           const GasVelocity& velocity, const GasTurbulence& turbulence,
+                           const GasStrainRate& strain, const GasTurbulentEnergy& energy,
+                           GasDissipationRate& dissipation, GasTransportReport& report);
 
 // The explicit acceleration of each face over the step: -(grad p^n)/rho + g - S/(eps rho).
 void gas_face_forcing(const FluidGrid& grid, const GasSolverSettings& settings,
@@ -103,7 +134,7 @@ void gas_volume_fraction_advance(GasVolumeFraction& volume_fraction);
 // Collects the step's reports into the run-long monitor (and the pressure-drop history).
 void gas_monitor_update(const FluidGrid& grid, const GasClock& clock,
                         const GasSolverSettings& settings, const GasPressure& pressure,
-                        const GasTurbulenceReport& turbulence,
+                        const GasTurbulenceReport& turbulence, const GasTransportReport& transport,
                         const GasConvectionReport& convection, const GasDiffusionReport& diffusion,
                         const GasPressureReport& solve, const GasFluxReport& fluxes,
                         const GasFaceForcing& forcing, GasMonitor& monitor);
