@@ -432,3 +432,30 @@ TEST_CASE(
     CHECK(read_dataset(dir + "/part" + name, "time") == std::vector<double>{times[k]});
   }
 }
+
+TEST_CASE("restart: a k-epsilon gas run continued is bitwise identical") {
+  // k and epsilon are state (components/gas_fields.hpp): the restart file must carry them.
+  // The H-V gas bend under k-epsilon, 0.1 s straight through against 0.05 s + a restart to
+  // 0.1 s: the last gas snapshot (velocity, pressure, nu_t, k, epsilon) must match exactly.
+  const std::string dir = test::temp_dir("restart_k_epsilon");
+  const std::string scene = test::source_path("scenes/hv_bend_gas.toml");
+  const std::string set =
+      "--set 'gas.turbulence=\"k_epsilon\"' --set output.snapshot_interval=0.05 --quiet";
+  auto r = test::run_elbow(
+      fmt::format("run '{}' {} --out '{}/full' --set scene.duration=0.1", scene, set, dir));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  r = test::run_elbow(
+      fmt::format("run '{}' {} --out '{}/part' --set scene.duration=0.05 --checkpoint-every 0.05",
+                  scene, set, dir));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  r = test::run_elbow(
+      fmt::format("run --restart '{}/part/checkpoint.h5' --quiet --set scene.duration=0.1", dir));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  REQUIRE(fs::exists(dir + "/part/gas_00002.h5"));
+  for (const char* field : {"velocity", "pressure", "nu_t", "k", "epsilon"}) {
+    CAPTURE(field);
+    const std::vector<double> a = read_dataset(dir + "/full/gas_00002.h5", field);
+    CHECK(!a.empty());
+    CHECK(a == read_dataset(dir + "/part/gas_00002.h5", field));
+  }
+}
