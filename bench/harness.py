@@ -12,7 +12,10 @@ One command runs a configuration matrix through the `elbow` binary:
     shortened coupled H-V bend (scenes/hv_bend.toml, 0.6 s, probes from 0.3 s) in both gas
     models (traditional, simplified); the full 3 s bend cases with --full;
   threads: 1 and 2; seeds: the coupled case's G = 1e7 traditional run again with other
-    seeds (--seeds), whose spread tells an error from noise.
+    seeds (--seeds), whose spread tells an error from noise;
+  gas turbulence closure (--closures mixing_length,k_epsilon): each closure beyond the first
+    runs the coupled case's paper configuration in both models and every seed (and the --full
+    cases), so its error against the reference sits beside its own seed spread.
 For each configuration: wall time, DEM and gas steps, per-system cost, the case's figures
 (max overlap, energy error; coupled: residence time, mean particle speed at each probe,
 cross-section distributions) and their errors against the reference run (G = 1e9 at the
@@ -24,6 +27,7 @@ progress line and an ETA. DEM-only runs are repeated --rounds times (default 3) 
 fastest counts; coupled runs take tens of seconds and run once.
 
   /usr/bin/python3 bench/harness.py [--quick] [--full] [--out DIR] [--rounds N] [--seeds N]
+                                    [--closures mixing_length,k_epsilon]
                                     [--elbow build/elbow] [--keep-runs [--resume]]
 
 --quick (CI, ctest `bench_harness_quick`): G = 1e9 and 1e7, 50 collisions, a 5 ms dry bend
@@ -51,6 +55,10 @@ from harness_cases import (COUPLED, DEM_CASES, FULL_CASES, coupled_time_step, l1
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_DT = {1e9: 6.65e-7, 1e7: 5e-6}  # Du et al. 2015, Section 3
+
+
+BASE_CLOSURE = "mixing_length"  # the scenes' closure: the matrix and the references use it
+CLOSURES = ("mixing_length", "k_epsilon", "laminar")
 
 
 def elbow(binary, args):
@@ -113,10 +121,10 @@ def build_runs(a, moduli, allowed, reference_c):
         configs += [(f"paper G={g:g}", g, None, f"paper: {dt:g} s") for g, dt in PAPER_DT.items()]
     runs = []
 
-    def add(case, label, g, dt, sqrt_mk, why, extra, model=None, threads=1, seed=1):
+    def add(case, label, g, dt, sqrt_mk, why, extra, model=None, threads=1, seed=1, closure=BASE_CLOSURE):
         runs.append(dict(case=case.name, config=label, G=g, dt=dt, C=dt / sqrt_mk, why=why, model=model,
                          threads=threads, seed=seed, scene=os.path.join(ROOT, case.scene), extra=extra,
-                         coupled=case.coupled))
+                         coupled=case.coupled, closure=closure))
 
     for case in DEM_CASES:
         extra = sets(("scene.duration", a.bend_duration)) if case.name == "hv_bend_dry" else []
@@ -150,12 +158,18 @@ def build_runs(a, moduli, allowed, reference_c):
                     and r["model"] == "traditional" and r["threads"] == 2)
     for seed in range(2, a.seeds + 1):
         runs.append(dict(seed_run, seed=seed))
+    # Other closures: the same configuration, both models, every seed.
+    for closure in a.closures[1:]:
+        for model in ("traditional", "simplified"):
+            for seed in range(1, a.seeds + 1):
+                runs.append(dict(seed_run, model=model, seed=seed, closure=closure))
     if a.full:  # the full 3 s cases as the scenes stand, both models, 2 threads
         for case in FULL_CASES:
             sqrt_mk = stiffest_sqrt_m_over_k(a.elbow, os.path.join(ROOT, case.scene), 1e7, ())
-            for model in ("traditional", "simplified"):
-                add(case, "paper G=1e+07", 1e7, 5e-6, sqrt_mk, "the scene as it stands", [], model=model,
-                    threads=2)
+            for closure in a.closures:
+                for model in ("traditional", "simplified"):
+                    add(case, "paper G=1e+07", 1e7, 5e-6, sqrt_mk, "the scene as it stands", [], model=model,
+                        threads=2, closure=closure)
     return runs
 
 
@@ -168,6 +182,8 @@ def run_args(r, out_dir):
         args += ["--set", f"gas.model={r['model']}"]
     if r["seed"] != 1:
         args += ["--set", f"scene.seed={r['seed']}"]
+    if r.get("closure", BASE_CLOSURE) != BASE_CLOSURE:
+        args += ["--set", f"gas.turbulence=\"{r['closure']}\""]
     return args
 
 
@@ -184,9 +200,12 @@ def execute(a, runs, runs_dir, rounds):
         eta = f", ETA {remaining:.0f} s" if rate else ""
         model = f" {r['model']}" if r["model"] else ""
         seed = f" seed {r['seed']}" if r["seed"] != 1 else ""
-        print(f"[{k + 1}/{len(runs)}] {r['case']} {r['config']}{model}{seed} dt = {r['dt']:.4g} s "
+        closure = f" {r['closure']}" if r.get("closure", BASE_CLOSURE) != BASE_CLOSURE else ""
+        print(f"[{k + 1}/{len(runs)}] {r['case']} {r['config']}{model}{closure}{seed} dt = {r['dt']:.4g} s "
               f"(C = {r['C']:.3g}), {r['threads']} thread(s){eta}", flush=True)
         tag = f"{r['case']}_{r['config'].replace(' ', '_')}_{r['model'] or 'dem'}_t{r['threads']}_s{r['seed']}"
+        if closure:
+            tag += f"_{r['closure']}"
         run_dir = os.path.join(runs_dir, tag)
         t0 = time.time()
         best, rc, text, probes = {}, 0, "", {}
@@ -235,7 +254,8 @@ def make_row(r, rc, s, probes, load):
         for station, p in sorted(probes.items()):
             figures[f"speed_yD{station:g}_m_s"] = p["speed"] if completed and not escapes else math.nan
     dem_steps = round(s.get("simulated_time", 0.0) / r["dt"]) if s else 0
-    return dict(case=r["case"], config=r["config"], model=r["model"] or "", G_Pa=r["G"], C=r["C"],
+    return dict(case=r["case"], config=r["config"], model=r["model"] or "",
+                closure=r.get("closure", BASE_CLOSURE), G_Pa=r["G"], C=r["C"],
                 dt_s=r["dt"], dt_from=r["why"], threads=r["threads"], seed=r["seed"], load_before=load, exit_code=rc,
                 status=s.get("status", "missing"), wall_s=s.get("wall_time", math.nan),
                 dem_steps=dem_steps, gas_steps=s.get("gas", {}).get("steps", 0) if case.coupled else 0,
@@ -246,7 +266,8 @@ def make_row(r, rc, s, probes, load):
 
 
 def is_reference(row):
-    return row["config"] == "reference" and row["threads"] == 1 and row["seed"] == 1
+    return row["config"] == "reference" and row["threads"] == 1 and row["seed"] == 1 and \
+        row["closure"] == BASE_CLOSURE
 
 
 def add_errors(rows):
@@ -255,7 +276,8 @@ def add_errors(rows):
     for row in rows:
         ref = next((x for x in rows if x["case"] == row["case"] and is_reference(x)), None)
         if ref is None:  # --full cases: against the traditional model of the same case
-            ref = next(x for x in rows if x["case"] == row["case"] and x["model"] == "traditional")
+            ref = next(x for x in rows if x["case"] == row["case"] and x["model"] == "traditional"
+                       and x["closure"] == BASE_CLOSURE)
         row["reference"] = f"{ref['config']} {ref['model']}".strip()
         row["errors"] = {k: v - ref["figures"].get(k, math.nan) for k, v in row["figures"].items()}
         for st, p in row["distributions"].items():
@@ -263,13 +285,17 @@ def add_errors(rows):
             row["errors"][f"L1_yD{st}"] = l1(p, q) if q else math.nan
         row["speedup_vs_reference"] = ref["wall_s"] / row["wall_s"] if row["wall_s"] > 0 else math.nan
         row["ideal_speedup"] = row["dt_s"] / ref["dt_s"]
-    spread = {}
-    for case in {r["case"] for r in rows}:
-        seeds = [r for r in rows if r["case"] == case and r["seed"] != 1]
-        if not seeds:
-            continue
+    spread = {}  # per case (and closure, and model where a closure runs both), over its seeds
+    groups = {}
+    for r in rows:
+        if r["seed"] != 1:
+            key = r["case"] if r["closure"] == BASE_CLOSURE else f"{r['case']} {r['closure']} {r['model']}"
+            groups.setdefault(key, []).append(r)
+    for key, seeds in sorted(groups.items()):
+        case = seeds[0]["case"]
         first = next(r for r in rows if r["case"] == case and r["seed"] == 1 and r["config"] == seeds[0]["config"]
-                     and r["model"] == seeds[0]["model"] and r["threads"] == seeds[0]["threads"])
+                     and r["model"] == seeds[0]["model"] and r["threads"] == seeds[0]["threads"]
+                     and r["closure"] == seeds[0]["closure"])
         group = [first] + seeds
         pairs = [(x, y) for i, x in enumerate(group) for y in group[i + 1:]]
         out = {k: sum(abs(x["figures"][k] - y["figures"][k]) for x, y in pairs) / len(pairs)
@@ -277,8 +303,9 @@ def add_errors(rows):
         for st in first["distributions"]:
             out[f"L1_yD{st}"] = sum(l1(x["distributions"][st], y["distributions"].get(st, []))
                                     for x, y in pairs) / len(pairs)
-        out["runs"] = f"{first['config']} {first['model']}, {first['threads']} threads, seeds 1-{len(group)}"
-        spread[case] = out
+        closure = f" {first['closure']}" if first["closure"] != BASE_CLOSURE else ""
+        out["runs"] = f"{first['config']} {first['model']}{closure}, {first['threads']} threads, seeds 1-{len(group)}"
+        spread[key] = out
     return spread
 
 
@@ -291,6 +318,9 @@ def main():
     ap.add_argument("--bend-duration", type=float, default=None, help="simulated time of the dry bend, s")
     ap.add_argument("--coupled-duration", type=float, default=0.6, help="simulated time of the coupled bend, s")
     ap.add_argument("--seeds", type=int, default=3, help="seeds of the coupled spread runs (default 3)")
+    ap.add_argument("--closures", default=BASE_CLOSURE,
+                    help="gas turbulence closures, comma-separated, the scenes' first "
+                         f"(default {BASE_CLOSURE}; e.g. mixing_length,k_epsilon)")
     ap.add_argument("--keep-runs", action="store_true", help="keep each run's output folder under OUT/runs")
     ap.add_argument("--resume", action="store_true",
                     help="with --keep-runs: take the runs an interrupted harness finished from OUT/runs")
@@ -299,6 +329,11 @@ def main():
     a = ap.parse_args()
     if a.resume and not a.keep_runs:
         ap.error("--resume needs --keep-runs (the runs are kept under OUT/runs)")
+    a.closures = [c.strip() for c in a.closures.split(",") if c.strip()]
+    bad = [c for c in a.closures if c not in CLOSURES]
+    if bad or not a.closures or a.closures[0] != BASE_CLOSURE:
+        ap.error(f"--closures: a comma-separated list of {', '.join(CLOSURES)} starting with {BASE_CLOSURE} "
+                 f"(the scenes' closure, which the references use); got {','.join(a.closures) or 'nothing'}")
     out = a.out or os.path.join(ROOT, "bench", "results", "harness_quick" if a.quick else "harness")
     os.makedirs(out, exist_ok=True)
     moduli = [1e9, 1e7] if a.quick else [1e9, 1e8, 1e7, 1e6, 1e5]
@@ -329,7 +364,7 @@ def main():
         w.writerows(flat)
     commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
                             text=True).stdout.strip()
-    meta = dict(quick=a.quick, commit=commit, cores=os.cpu_count(), rounds=rounds, moduli=moduli,
+    meta = dict(quick=a.quick, commit=commit, closures=a.closures, cores=os.cpu_count(), rounds=rounds, moduli=moduli,
                 allowed_C={f"{g:g}": allowed[g] for g in moduli}, coupled_duration=a.coupled_duration,
                 seconds=time.time() - t_start)
     json.dump(dict(meta, rows=rows, seed_spread=spread), open(os.path.join(out, "results.json"), "w"),
@@ -342,7 +377,8 @@ def main():
                     f"{r['exit_code']}" for r in rows if r["status"] != "completed" or r["exit_code"] != 0]
         problems += [f"{r['case']} {r['config']} {r['model']}: non-finite {k}" for r in rows
                      for k, v in list(r["figures"].items()) + list(r["errors"].items()) +
-                     [("wall_s", r["wall_s"]), ("speedup", r["speedup_vs_reference"])] if not math.isfinite(v)]
+                     [("wall_s", r["wall_s"]), ("speedup", r["speedup_vs_reference"])] if not math.isfinite(v)
+                     and r["closure"] == BASE_CLOSURE]  # other closures: a short run may see no particle leave
         problems += [f"coupled {r['config']} {r['model']}: no distribution at y/D = {st:g}" for r in rows
                      if r["case"] == COUPLED.name for st in COUPLED.stations
                      if f"{st:g}" not in r["distributions"]]

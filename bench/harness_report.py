@@ -48,9 +48,10 @@ def flatten(row):
     return out
 
 
-def find(rows, case, config, model="", threads=2):
+def find(rows, case, config, model="", threads=2, closure="mixing_length"):
     return next((r for r in rows if r["case"] == case and r["config"] == config and r["model"] == model
-                 and r["threads"] == threads and r["seed"] == 1), None)
+                 and r["threads"] == threads and r["seed"] == 1 and r.get("closure", "mixing_length") == closure),
+                None)
 
 
 def shortcut_pairs(rows):
@@ -73,6 +74,13 @@ def shortcut_pairs(rows):
                 rows, full, "paper G=1e+07", "simplified", threads)
             if a and b:
                 out.append(("model: traditional → simplified (3 s)", full, a, b, 1.0))
+        for closure in sorted({r.get("closure", "mixing_length") for r in rows} - {"mixing_length"}):
+            for c in ["hv_bend_coupled", "hv_bend_full", "vh_bend_full", "hh_bend_full"]:
+                for model in ("traditional", "simplified"):
+                    a = find(rows, c, "paper G=1e+07", model, threads)
+                    b = find(rows, c, "paper G=1e+07", model, threads, closure)
+                    if a and b:
+                        out.append((f"closure: mixing_length → {closure} ({model})", c, a, b, 1.0))
         for a_cfg, b_cfg, what in (("paper G=1e+09", "paper G=1e+07", "combined, paper's Δt"),
                                    ("G=1e+09", "G=1e+07", "combined, allowed Δt")):
             a, b = find(rows, case, a_cfg, "traditional", threads), find(rows, case, b_cfg, "simplified", threads)
@@ -151,11 +159,11 @@ def write(out, rows, spread, meta):
     for case in dict.fromkeys(r["case"] for r in rows):
         ek = error_keys(rows, case)
         md += [f"### {case}", "",
-               "| config | model | G [Pa] | C | Δt [s] | threads | seed | load before | wall [s] | DEM steps | "
-               "gas steps | escapes | max overlap/R | " + " | ".join(ek) + " | speedup | ideal |",
-               "|" + "---|" * (15 + len(ek))]
+               "| config | model | closure | G [Pa] | C | Δt [s] | threads | seed | load before | wall [s] | "
+               "DEM steps | gas steps | escapes | max overlap/R | " + " | ".join(ek) + " | speedup | ideal |",
+               "|" + "---|" * (16 + len(ek))]
         for r in (x for x in rows if x["case"] == case):
-            md.append(f"| {r['config']} | {r['model']} | {r['G_Pa']:g} | {fmt(r['C'])} | {fmt(r['dt_s'])} | "
+            md.append(f"| {r['config']} | {r['model']} | {r.get('closure', 'mixing_length')} | {r['G_Pa']:g} | {fmt(r['C'])} | {fmt(r['dt_s'])} | "
                       f"{r['threads']} | {r['seed']} | {fmt(r.get('load_before', math.nan), 2)} | {fmt(r['wall_s'])} | "
                       f"{r['dem_steps']} | {r['gas_steps']} | "
                       f"{r['escapes']} | {fmt(r['max_overlap_ratio'])} | "
@@ -202,8 +210,10 @@ def plot_error_vs_time(out, rows, spread):
                 ax.scatter([r["wall_s"] for r in sel], [abs(r["errors"].get(key, math.nan)) for r in sel],
                            marker=marker, label=model or None)
         for r in pts:
-            ax.annotate(r["config"].replace("+0", ""), (r["wall_s"], abs(r["errors"].get(key, math.nan))),
-                        fontsize=6)
+            label = r["config"].replace("+0", "")
+            if r.get("closure", "mixing_length") != "mixing_length":
+                label += " " + r["closure"]
+            ax.annotate(label, (r["wall_s"], abs(r["errors"].get(key, math.nan))), fontsize=6)
         # Pareto front: the configurations no other beats in both run time and error.
         front = sorted((r["wall_s"], abs(r["errors"].get(key, math.nan))) for r in pts
                        if math.isfinite(r["errors"].get(key, math.nan)) and math.isfinite(r["wall_s"]))
