@@ -125,6 +125,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--reference")
     ap.add_argument("--reference-label", default="OpenFOAM k-epsilon, body-fitted")
+    ap.add_argument("--label", default="Elbow (5 mm cut cells)")
     ap.add_argument("--csv")
     ap.add_argument("--secondary", nargs="?", const="",
                     help="also the secondary flow; optionally beside a reference secondary.csv")
@@ -156,7 +157,7 @@ def main():
                                              ("side", "side wall -> side wall (r/D)"))):
             ax = axes[row][col]
             e = [(r, u) for ss, ll, r, u in rows if ss == s and ll == line]
-            ax.plot([r for r, _ in e], [u for _, u in e], "o-", ms=3, label="Elbow (5 mm cut cells)")
+            ax.plot([r for r, _ in e], [u for _, u in e], "o-", ms=3, label=a.label)
             q = [(r, u) for ss, ll, r, u in ref if ss == s and ll == line]
             if q:
                 ax.plot([r for r, _ in q], [u for _, u in q], "k--", label=a.reference_label)
