@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "tests/support.hpp"
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
@@ -13,6 +15,15 @@
 #include <unistd.h>
 
 namespace elbow::test {
+
+void set_power_law_profile(const FluidGrid& g, Vec3Array& u, double U, double R) {
+  for (std::size_t c = 0; c < g.n_cells; ++c) {
+    if (!g.active[0][c]) continue;
+    const double y = g.origin[1] + (g.cj[c] + 0.5) * g.h;
+    const double z = g.origin[2] + (g.ck[c] + 0.5) * g.h;
+    u.x[c] = 1.2245 * U * std::pow(std::max(0.0, 1 - std::hypot(y, z) / R), 1 / 7.0); // 60/49 U
+  }
+}
 
 std::string temp_dir(const std::string& tag) {
   static std::atomic<int> counter{0};

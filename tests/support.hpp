@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Helpers shared by the tests: scene paths, temporary directories, running the CLI.
 #pragma once
+#include "components/fluid_grid.hpp"
 #include "components/pipe_geometry.hpp"
 #include "engine/scene/params.hpp"
 #include <string>
@@ -19,6 +20,10 @@ inline PipeSystem straight_pipe(double diameter, double length) {
   s.length = length;
   return build_pipe(diameter, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
 }
+
+// The 1/7 power law of a developed pipe flow of bulk velocity U in a pipe of radius R along x
+// through the origin, on the x-faces of the grid: the start of the developed-pipe tests.
+void set_power_law_profile(const FluidGrid& grid, Vec3Array& u, double U, double R);
 
 inline Params scene(const std::string& relative, const std::vector<std::string>& overrides = {}) {
   return Params::load(source_path(relative), overrides);

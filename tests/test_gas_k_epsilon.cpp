@@ -48,14 +48,7 @@ struct DevelopedKEpsilonPipe {
     o.periodic = true;
     rig = std::make_unique<GasRig>(test::straight_pipe(kD, 8 * h), s, o);
     std::fill(rig->source().S.x.begin(), rig->source().S.x.end(), -G);
-    const FluidGrid& g = rig->grid();
-    for (std::size_t c = 0; c < g.n_cells; ++c) {
-      if (!g.active[0][c]) continue;
-      const double y = g.origin[1] + (g.cj[c] + 0.5) * g.h;
-      const double z = g.origin[2] + (g.ck[c] + 0.5) * g.h;
-      rig->velocity().u.x[c] =
-          1.2245 * 11.9 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
-    }
+    test::set_power_law_profile(rig->grid(), rig->velocity().u, 11.9, kR);
     rig->steps(3800);
     Ub_before = bulk();
     rig->steps(200);

@@ -48,13 +48,7 @@ double bulk_velocity(const GasRig& P) {
 
 // Runs the periodic turbulent pipe driven by G from the 1/7 power law at U0; returns U_b.
 double run_turbulent(GasRig& P, double U0, int steps) {
-  const FluidGrid& g = P.grid();
-  for (std::size_t c = 0; c < g.n_cells; ++c) {
-    if (!g.active[0][c]) continue;
-    const double y = g.origin[1] + (g.cj[c] + 0.5) * g.h;
-    const double z = g.origin[2] + (g.ck[c] + 0.5) * g.h;
-    P.velocity().u.x[c] = 1.2245 * U0 * std::pow(std::max(0.0, 1 - std::hypot(y, z) / kR), 1 / 7.0);
-  }
+  test::set_power_law_profile(P.grid(), P.velocity().u, U0, kR);
   P.steps(steps);
   return bulk_velocity(P);
 }
