@@ -213,7 +213,9 @@ def plot_error_vs_time(out, rows, spread):
             label = r["config"].replace("+0", "")
             if r.get("closure", "mixing_length") != "mixing_length":
                 label += " " + r["closure"]
-            ax.annotate(label, (r["wall_s"], abs(r["errors"].get(key, math.nan))), fontsize=6)
+            at = (r["wall_s"], abs(r["errors"].get(key, math.nan)))
+            if all(math.isfinite(v) for v in at):
+                ax.annotate(label, at, fontsize=6)
         # Pareto front: the configurations no other beats in both run time and error.
         front = sorted((r["wall_s"], abs(r["errors"].get(key, math.nan))) for r in pts
                        if math.isfinite(r["errors"].get(key, math.nan)) and math.isfinite(r["wall_s"]))
@@ -226,7 +228,10 @@ def plot_error_vs_time(out, rows, spread):
             ax.step([t for t, _ in line], [e for _, e in line], where="post", color="C3", label="Pareto front")
         if case in spread and math.isfinite(spread[case].get(key, math.nan)):
             ax.axhline(spread[case][key], color="grey", ls="--", label="seed spread")
-        ax.set_xscale("log")
+        if line:
+            ax.set_xscale("log")
+        else:  # no run has a finite error (e.g. no particle reached the probe in a short run)
+            ax.text(0.5, 0.5, f"no finite {key}", ha="center", va="center", transform=ax.transAxes)
         ax.set_xlabel(f"wall time [s], {threads} thread(s)")
         ax.set_ylabel("|error against the reference|")
         ax.set_title(title, fontsize=9)
