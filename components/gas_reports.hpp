@@ -40,12 +40,8 @@ struct GasTurbulenceReport {
   static constexpr Persistence persistence = Persistence::derived;
 };
 
-// k-epsilon transport (docs/gas.md, "k-epsilon"): each equation's implicit solve, and the
-// floors the two equations applied.
+// k-epsilon transport (docs/gas.md, "k-epsilon"): the floors the two equations applied.
 struct GasTransportReport {
-  int sweeps = 0;            // Jacobi sweeps of each equation this step
-  double k_change = 0;       // last sweep's max |change| / max k
-  double epsilon_change = 0; // last sweep's max |change| / max epsilon
   GasLimiterCounts limiters;
   static constexpr std::string_view component_name = "GasTransportReport";
   static constexpr Persistence persistence = Persistence::derived;

@@ -10,6 +10,7 @@
 #include "systems/gas/gas_parallel.hpp"
 #include "systems/gas/gas_systems.hpp"
 #include "systems/gas/k_epsilon.hpp"
+#include "systems/gas/mixing_length.hpp"
 #include "systems/gas/strain_rate.hpp"
 #include <algorithm>
 #include <cmath>
@@ -47,8 +48,7 @@ InletValues inlet_values(const FluidGrid& g, const GasSolverSettings& s, std::si
   const Vec3 d = x - g.inlet_point;
   const double R = g.pipe_radius;
   const double y = std::clamp(R - (d - d.dot(a) * a).norm(), 0.02 * R, R);
-  const double eta = 1.0 - y / R;
-  const double lm = R * (0.14 - 0.08 * eta * eta - 0.06 * eta * eta * eta * eta);
+  const double lm = gas::nikuradse_mixing_length(y, R);
   // 1/7 law u = 1.2245 U (y/R)^(1/7): dU/dy = u / (7 y)
   const double S = 1.2245 * U * std::pow(y / R, 1.0 / 7.0) / (7.0 * y);
   const double k = std::max(k_in, lm * lm * S * S / std::sqrt(k_epsilon::C_mu));
@@ -57,11 +57,11 @@ InletValues inlet_values(const FluidGrid& g, const GasSolverSettings& s, std::si
 
 // One equation: phi over the step. `source(c)` (per unit volume, >= 0), `rate(c)` (the
 // point-implicit destruction rate, >= 0, 1/s), `wall(c)` the wall-cell value, sigma the
-// turbulent Prandtl number. Returns the last sweep's max |change|.
+// turbulent Prandtl number.
 template <class Source, class Rate, class Wall, class Inlet>
-double transport(const FluidGrid& g, const GasSolverSettings& s, const Vec3Array& u,
-                 const std::vector<double>& nu_t, double sigma, Source&& source, Rate&& rate,
-                 Wall&& wall, Inlet&& inlet, std::vector<double>& phi) {
+void transport(const FluidGrid& g, const GasSolverSettings& s, const Vec3Array& u,
+               const std::vector<double>& nu_t, double sigma, Source&& source, Rate&& rate,
+               Wall&& wall, Inlet&& inlet, std::vector<double>& phi) {
   const std::size_t nf = g.n_fluid, n = g.n_cells;
   const double h = g.h, h2 = h * h, V = h * h * h, dt = s.dt;
   const double nu = s.viscosity / s.density;
@@ -72,13 +72,11 @@ double transport(const FluidGrid& g, const GasSolverSettings& s, const Vec3Array
       phi[q] = inlet(q);
   const std::vector<double> old = phi;
   std::vector<double> next = phi;
-  double change = 0;
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     for (std::size_t q = nf; q < n; ++q) // outlet ghosts: zero gradient
       if (FluidCellKind(g.kind[q]) == FluidCellKind::outlet_ghost && g.ghost_source[q - nf] >= 0)
         phi[q] = phi[std::size_t(g.ghost_source[q - nf])];
-    change = gas::deterministic_max(nf, [&](std::size_t b, std::size_t e) {
-      double worst = 0;
+    gas::parallel_blocks(nf, [&](std::size_t b, std::size_t e) {
       for (std::size_t c = b; c < e; ++c) {
         if (g.near_wall[c]) continue;
         double a_nb = 0, sum = 0;
@@ -98,11 +96,8 @@ double transport(const FluidGrid& g, const GasSolverSettings& s, const Vec3Array
             sum += coef * phi[p];
           }
         }
-        const double v = (V / dt * old[c] + V * source(c) + sum) / (V / dt + a_nb + V * rate(c));
-        worst = std::max(worst, std::abs(v - phi[c]));
-        next[c] = v;
+        next[c] = (V / dt * old[c] + V * source(c) + sum) / (V / dt + a_nb + V * rate(c));
       }
-      return worst;
     });
     gas::parallel_blocks(nf, [&](std::size_t b, std::size_t e) {
       for (std::size_t c = b; c < e; ++c)
@@ -112,7 +107,6 @@ double transport(const FluidGrid& g, const GasSolverSettings& s, const Vec3Array
   for (std::size_t q = nf; q < n; ++q)
     if (FluidCellKind(g.kind[q]) == FluidCellKind::outlet_ghost && g.ghost_source[q - nf] >= 0)
       phi[q] = phi[std::size_t(g.ghost_source[q - nf])];
-  return change;
 }
 
 // Raises phi to floor where it is below; returns how many interior cells (the unknowns) it
@@ -126,13 +120,6 @@ std::uint64_t apply_floor(const FluidGrid& g, std::vector<double>& phi, double f
       if (c < g.n_fluid && !g.near_wall[c]) ++n;
     }
   return n;
-}
-
-double largest(const std::vector<double>& v) {
-  double m = 0;
-  for (const double x : v)
-    m = std::max(m, x);
-  return m;
 }
 
 } // namespace
@@ -166,19 +153,16 @@ void gas_k_transport(const FluidGrid& grid, const GasSolverSettings& s, const Ga
                      const GasDissipationRate& dissipation, GasTurbulentEnergy& energy,
                      GasTransportReport& report) {
   report = GasTransportReport{};
-  report.sweeps = kSweeps;
   const std::vector<double>& nu_t = turbulence.nu_t;
   const std::vector<double>& eps = dissipation.epsilon;
   const std::vector<double> k_old = energy.k; // the destruction rate epsilon^n / k^n
-  const double change = transport(
+  transport(
       grid, s, velocity.u, nu_t, k_epsilon::sigma_k,
       [&](std::size_t c) { return nu_t[c] * strain.s2[c]; },
       [&](std::size_t c) { return eps[c] / k_old[c]; },
       [&](std::size_t c) { return k_epsilon::wall_k(turbulence.u_tau[c]); },
       [&](std::size_t q) { return inlet_values(grid, s, q).k; }, energy.k);
   report.limiters.k_floor = apply_floor(grid, energy.k, k_epsilon::k_floor(s.reference_velocity()));
-  const double top = largest(energy.k);
-  report.k_change = top > 0 ? change / top : 0.0;
 }
 
 void gas_epsilon_transport(const FluidGrid& grid, const GasSolverSettings& s,
@@ -188,7 +172,7 @@ void gas_epsilon_transport(const FluidGrid& grid, const GasSolverSettings& s,
   const std::vector<double>& k = energy.k;
   const std::vector<double> eps_old = dissipation.epsilon;
   const double y_floor = kWallEpsilonDistance * grid.h;
-  const double change = transport(
+  transport(
       grid, s, velocity.u, turbulence.nu_t, k_epsilon::sigma_epsilon,
       [&](std::size_t c) { return k_epsilon::C1 * k_epsilon::C_mu * k[c] * strain.s2[c]; },
       [&](std::size_t c) { return k_epsilon::C2 * eps_old[c] / k[c]; },
@@ -200,8 +184,6 @@ void gas_epsilon_transport(const FluidGrid& grid, const GasSolverSettings& s,
   report.limiters.epsilon_floor =
       apply_floor(grid, dissipation.epsilon,
                   k_epsilon::epsilon_floor(s.reference_velocity(), grid.pipe_radius));
-  const double top = largest(dissipation.epsilon);
-  report.epsilon_change = top > 0 ? change / top : 0.0;
 }
 
 } // namespace elbow

@@ -6,6 +6,7 @@
 #include "systems/gas/gas_parallel.hpp"
 #include "systems/gas/gas_systems.hpp"
 #include "systems/gas/k_epsilon.hpp"
+#include "systems/gas/mixing_length.hpp"
 #include "systems/gas/strain_rate.hpp"
 #include "systems/gas/wall_function.hpp"
 #include <algorithm>
@@ -18,13 +19,6 @@ constexpr double kAplus = 26.0;             // van Driest damping constant
 constexpr double kNuTCapFactor = 0.1;       // limiter: nu_t <= 0.1 U_ref R (far above the pipe's
                                             // peak 0.07 u_tau R; binds only in a transient)
 constexpr double kWallDistanceFloor = 0.05; // limiter: wall-cell y >= 0.05 h
-
-// Nikuradse's mixing length of a pipe of radius R at wall distance y (capped at R).
-double nikuradse_mixing_length(double y, double R) {
-  const double eta = std::clamp(1.0 - y / R, 0.0, 1.0);
-  const double e2 = eta * eta;
-  return R * (0.14 - 0.08 * e2 - 0.06 * e2 * e2);
-}
 
 } // namespace
 
@@ -71,7 +65,7 @@ void gas_turbulence(const FluidGrid& grid, const GasSolverSettings& s, const Gas
             nt = k_epsilon::eddy_viscosity(k[c], eps[c]);
           } else {
             u_tau[c] = 0;
-            const double lm = nikuradse_mixing_length(y, R);
+            const double lm = gas::nikuradse_mixing_length(y, R);
             nt = lm * lm * std::sqrt(gas::strain_rate_squared(grid, velocity.u, uc, c));
           }
           if (nt > nu_t_max) {
