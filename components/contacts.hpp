@@ -32,6 +32,7 @@ struct WallContacts {
   static constexpr std::uint8_t crossed_wall = 1; // centre changed side of a wall this step
   static constexpr std::uint8_t outside_pipe = 2; // outside the pipe by more than the radius
   static constexpr std::uint8_t pipe_query_skipped = 4; // inside its clearance: no query
+  static constexpr std::uint8_t pipe_impact = 8;        // a contact with the pipe began this step
 
   // Rows are added, removed and reordered with the particles (components/particle_rows.hpp,
   // which also holds the value of a new row).

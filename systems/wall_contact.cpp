@@ -55,11 +55,14 @@ void resolve_particle(const WallContext& c, std::size_t i, bool pipe_skipped) {
     if (overlap <= 0.0) return;
     const std::int8_t side = d >= 0.0 ? 1 : -1;
     Vec3 delta_t = Vec3::Zero();
+    bool continued = false;
     for (std::size_t k = 0; k < slots; ++k)
       if (old_wall[k] == w) {
         delta_t = old_t[k];
+        continued = true;
         if (old_side[k] != side) flags |= WallContacts::crossed_wall;
       }
+    if (!continued && std::size_t(w) == c.walls.planes.size()) flags |= WallContacts::pipe_impact;
     const Vec3 normal = double(side) * wall_normal; // from the wall towards the centre
     const Vec3 lever = -(radius - overlap) * normal;
     const PairConstants& pc = c.materials.pair(props.material[i], material);

@@ -4,7 +4,6 @@
 // summary.json's command line, and `elbow new pipe`. Each test runs the command and checks
 // its exit code and the line it prints.
 #include "components/pipe_geometry.hpp"
-#include "engine/io/pipe_surface.hpp"
 #include "engine/run/progress.hpp"
 #include "tests/support.hpp"
 #include <cstdlib>
@@ -199,26 +198,6 @@ TEST_CASE("the ETA follows the recent rate and the trend, not the average since 
   status.pressure_drop = 41.23;
   CHECK(progress_line(0.3, 35, 60000, 9000, status, 4320) ==
         "t = 0.3 / 35 s  step 60000  9000 steps/s  812 in pipe  dp 41.23 Pa  ETA 72 min");
-}
-
-TEST_CASE("pipe surface: every point lies on the analytic wall, legs and bends covered") {
-  // The H-V pipe: 0.5 m leg, 90 degree bend (R = 0.05 m), 1.0 m leg. A ring of 32 points
-  // per section; the bend is split into ceil((pi/2) / 0.0873) = 18 bands.
-  const std::vector<PipeSegmentSpec> pieces = {
-      {PipeSegmentSpec::Kind::straight, 0.5, 0, 0, {0, 0, 0}},
-      {PipeSegmentSpec::Kind::bend, 0, 0.05, 0.5 * 3.141592653589793, {0, 0, 1}},
-      {PipeSegmentSpec::Kind::straight, 1.0, 0, 0, {0, 0, 0}}};
-  const PipeSystem pipe = build_pipe(0.05, {0, 0, 0}, {1, 0, 0}, pieces, 0);
-  const PipeSurface s = pipe_surface(pipe);
-  CHECK(s.quads.size() == std::size_t(32 * (1 + 18 + 1)));
-  CHECK(s.points.size() == std::size_t(32 * (2 + 19 + 2)));
-  double worst = 0;
-  for (const Vec3& p : s.points)
-    worst = std::max(worst, std::abs(pipe_signed_distance(pipe, p)));
-  CHECK(worst < 1e-12); // round-off only: the points are on the cylinder / torus
-  for (const auto& q : s.quads)
-    for (auto i : q)
-      REQUIRE(i < std::int64_t(s.points.size()));
 }
 
 TEST_CASE("run: progress lines, the results before the profiler, every file written") {

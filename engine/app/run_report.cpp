@@ -99,6 +99,26 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
     if (l["froude"].is_number()) out += fmt::format(", Froude {:.3g}", l["froude"].get<double>());
     out += "\n";
   }
+  if (s.contains("wear") && s["wear"].is_object()) {
+    const auto& w = s["wear"];
+    out += fmt::format("wear: {} wall impacts from t = {:g} s", w["impacts"].get<std::uint64_t>(),
+                       w["window_s"][0].get<double>());
+    for (const char* model : {"finnie", "oka"}) {
+      const auto& h = w[model]["hotspot"];
+      if (!h.is_object()) continue;
+      const bool bend = h["piece"] == "bend";
+      out +=
+          fmt::format("; {} hotspot {} {} at {:.3g} {} along",
+                      model == std::string("finnie") ? "Finnie" : "Oka",
+                      h["piece"].get<std::string>(), h["piece_number"].get<int>(),
+                      h[bend ? "along_bend_deg" : "along_leg_m"].get<double>(), bend ? "deg" : "m");
+      if (h["around_from_outer_wall_deg"].is_number())
+        out += fmt::format(", {:.0f} deg from the outer wall",
+                           h["around_from_outer_wall_deg"].get<double>());
+      out += fmt::format(", {:.3g} mm/year", h["depth_rate_mm_per_year"].get<double>());
+    }
+    out += "\n";
+  }
   if (s.contains("metrics") && !s["metrics"].empty()) {
     out += "monitored particle:\n";
     flatten(s["metrics"], "", out);

@@ -13,10 +13,12 @@
 #include "components/gas_settings.hpp"
 #include "components/materials.hpp"
 #include "components/particles.hpp"
+#include "components/pipe_wall_cells.hpp"
 #include "components/population.hpp"
 #include "components/pressure_solver.hpp"
 #include "components/probes.hpp"
 #include "components/settings.hpp"
+#include "components/wall_wear.hpp"
 #include "components/walls.hpp"
 #include <array>
 #include <string_view>
@@ -27,14 +29,14 @@ namespace elbow {
 using ComponentTypes =
     std::tuple<ParticleState, ParticleProperties, WallForces, ContactForces, FluidForces,
                WallContacts, NeighbourList, Walls, MaterialTable, DemSettings, DemClock, GasClock,
-               Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, FluidGrid,
-               GasSolverSettings, GasVelocity, GasCellVelocity, GasPressure, GasTurbulence,
-               GasTurbulentEnergy, GasDissipationRate, GasStrainRate, GasTransportReport,
-               GasVolumeFraction, GasMomentumSource, GasFaceViscosity, GasFaceForcing,
-               GasAdvectingVelocity, GasPredictedVelocity, PressureSolverState, GasTurbulenceReport,
-               GasConvectionReport, GasDiffusionReport, GasPressureReport, GasFluxReport,
-               GasMonitor, GasDragCoefficient, CouplingSettings, ParticleGasState, CellStencils,
-               CouplingAccumulator, FrozenGasField, CouplingReport>;
+               Diagnostics, ImpactMonitor, Inlet, ParticleCounts, ProbeSet, PipeWallCells,
+               WearSettings, WallWear, FluidGrid, GasSolverSettings, GasVelocity, GasCellVelocity,
+               GasPressure, GasTurbulence, GasTurbulentEnergy, GasDissipationRate, GasStrainRate,
+               GasTransportReport, GasVolumeFraction, GasMomentumSource, GasFaceViscosity,
+               GasFaceForcing, GasAdvectingVelocity, GasPredictedVelocity, PressureSolverState,
+               GasTurbulenceReport, GasConvectionReport, GasDiffusionReport, GasPressureReport,
+               GasFluxReport, GasMonitor, GasDragCoefficient, CouplingSettings, ParticleGasState,
+               CellStencils, CouplingAccumulator, FrozenGasField, CouplingReport>;
 
 // Every component says what a restart does with it and declares its name beside its struct
 // (components/fields.hpp): a new component that does not, does not compile.

@@ -12,62 +12,17 @@
 
 namespace elbow {
 
-namespace {
-
-// A unit vector perpendicular to t, continuing `previous` (parallel transport along the
-// centreline), so the rings of neighbouring pieces line up without a twist.
-Vec3 transported(const Vec3& previous, const Vec3& t) {
-  Vec3 u = previous - previous.dot(t) * t;
-  if (u.norm() < 1e-6) { // first ring, or a degenerate guess: any perpendicular
-    int least = 0;
-    for (int c = 1; c < 3; ++c)
-      if (std::abs(t[c]) < std::abs(t[least])) least = c;
-    u = Vec3::Zero();
-    u[least] = 1.0;
-    u -= t[least] * t;
-  }
-  return u.normalized();
-}
-
-} // namespace
-
-PipeSurface pipe_surface(const PipeSystem& pipe, int around, double bend_step) {
+PipeSurface pipe_surface(const PipeSystem& pipe, const PipeWallCells& cells) {
   PipeSurface out;
-  Vec3 u = Vec3::Zero();
-  auto ring = [&](const Vec3& centre, const Vec3& tangent) {
-    u = transported(u, tangent);
-    const Vec3 v = tangent.cross(u);
-    const std::int64_t first = std::int64_t(out.points.size());
-    for (int k = 0; k < around; ++k) {
-      const double phi = 2.0 * std::numbers::pi * k / around;
-      out.points.push_back(centre + pipe.radius * (std::cos(phi) * u + std::sin(phi) * v));
-    }
-    return first;
-  };
-  auto band = [&](std::int64_t a, std::int64_t b) {
-    for (int k = 0; k < around; ++k) {
-      const std::int64_t k1 = (k + 1) % around;
-      out.quads.push_back({a + k, a + k1, b + k1, b + k});
-    }
-  };
-  for (const PipeSegment& g : pipe.segments) {
-    if (g.kind == PipeSegmentSpec::Kind::straight) {
-      const std::int64_t a = ring(g.start, g.axis_in);
-      band(a, ring(g.end, g.axis_out));
-      continue;
-    }
-    // A bend: the centreline point at angle phi is centre + R (cos phi radial_in + sin phi
-    // axis_in), its tangent -sin phi radial_in + cos phi axis_in (exactly on the torus).
-    const int n = std::max(1, int(std::ceil(g.angle / bend_step)));
-    std::int64_t a = -1;
-    for (int j = 0; j <= n; ++j) {
-      const double phi = g.angle * j / n;
-      const Vec3 c =
-          g.bend_centre + g.bend_radius * (std::cos(phi) * g.radial_in + std::sin(phi) * g.axis_in);
-      const Vec3 t = (-std::sin(phi) * g.radial_in + std::cos(phi) * g.axis_in).normalized();
-      const std::int64_t b = ring(c, t);
-      if (a >= 0) band(a, b);
-      a = b;
+  const int around = cells.around;
+  for (double s : cells.ring_s)
+    for (int j = 0; j < around; ++j)
+      out.points.push_back(wall_point_at(pipe, cells, s, 2.0 * std::numbers::pi * j / around));
+  for (std::size_t band = 0; band < cells.bands(); ++band) {
+    const std::int64_t a = std::int64_t(band) * around, b = a + around;
+    for (int j = 0; j < around; ++j) {
+      const std::int64_t j1 = (j + 1) % around;
+      out.quads.push_back({a + j, a + j1, b + j1, b + j});
     }
   }
   return out;
@@ -76,7 +31,9 @@ PipeSurface pipe_surface(const PipeSystem& pipe, int around, double bend_step) {
 namespace {
 
 // Written as `part`; messages name `shown` (the file the user will look for).
-void write_h5(const PipeSurface& s, const std::string& part, const std::string& shown) {
+void write_h5(const PipeSurface& s, const std::vector<SurfaceCellField>& cell_data,
+              const SurfaceAttributes& attributes, const std::string& part,
+              const std::string& shown) {
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_obj_track_times(fcpl, false);
   const hid_t file = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
@@ -102,6 +59,27 @@ void write_h5(const PipeSurface& s, const std::string& part, const std::string& 
   };
   dataset("points", H5T_NATIVE_DOUBLE, xyz.data(), s.points.size(), 3);
   dataset("quads", H5T_NATIVE_INT64, idx.data(), s.quads.size(), 4);
+  if (!cell_data.empty()) {
+    const hid_t group = H5Gcreate2(file, "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ok = ok && group >= 0;
+    for (const auto& [name, values] : attributes) {
+      if (group < 0) break;
+      const hsize_t dims[1] = {values.size()};
+      const hid_t space = H5Screate_simple(1, dims, nullptr);
+      const hid_t attr =
+          H5Acreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+      ok = ok && attr >= 0 && H5Awrite(attr, H5T_NATIVE_DOUBLE, values.data()) >= 0;
+      if (attr >= 0) H5Aclose(attr);
+      H5Sclose(space);
+    }
+    if (group >= 0) H5Gclose(group);
+    for (const SurfaceCellField& c : cell_data) {
+      if (c.values.size() != s.quads.size() * c.width)
+        throw std::logic_error("write_pipe_surface: " + c.name + " does not fit the quads");
+      dataset(("cells/" + c.name).c_str(), H5T_NATIVE_DOUBLE, c.values.data(), s.quads.size(),
+              c.width);
+    }
+  }
   if (!ok) {
     abandon_hdf5_file(file, part);
     throw InputError(shown + ": cannot write (disk full?)");
@@ -114,9 +92,11 @@ void write_h5(const PipeSurface& s, const std::string& part, const std::string& 
 
 } // namespace
 
-void write_pipe_surface(const PipeSurface& s, const std::string& dir) {
+void write_pipe_surface(const PipeSurface& s, const std::string& dir,
+                        const std::vector<SurfaceCellField>& cell_data,
+                        const SurfaceAttributes& cell_attributes) {
   const std::string h5 = dir + "/pipe.h5", xdmf = dir + "/pipe.xdmf";
-  write_h5(s, h5 + ".part", h5);
+  write_h5(s, cell_data, cell_attributes, h5 + ".part", h5);
   {
     std::ofstream f(xdmf + ".part");
     f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
@@ -130,7 +110,15 @@ void write_pipe_surface(const PipeSurface& s, const std::string& dir) {
       << fmt::format("    <DataItem Dimensions=\"{} 3\" NumberType=\"Float\" Precision=\"8\" "
                      "Format=\"HDF\">pipe.h5:/points</DataItem>\n",
                      s.points.size())
-      << "   </Geometry>\n  </Grid>\n </Domain>\n</Xdmf>\n";
+      << "   </Geometry>\n";
+    for (const SurfaceCellField& c : cell_data)
+      if (c.width == 1)
+        f << fmt::format("   <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+                         "    <DataItem Dimensions=\"{1} 1\" NumberType=\"Float\" "
+                         "Precision=\"8\" Format=\"HDF\">pipe.h5:/cells/{0}</DataItem>\n"
+                         "   </Attribute>\n",
+                         c.name, s.quads.size());
+    f << "  </Grid>\n </Domain>\n</Xdmf>\n";
     f.flush();
     if (!f.good()) {
       std::remove((h5 + ".part").c_str());

@@ -127,15 +127,16 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
   return digest;
 }
 
-bool plot_probes(const std::string& dir, const std::string& title) {
-  const auto script = data_file_or_note("scripts/plot_probes.py", "probe plots");
-  if (!script) return false;
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", *script, dir, title);
+bool run_plot_script(const char* script, const char* what, const std::string& dir,
+                     const std::string& title) {
+  const auto path = data_file_or_note(script, what);
+  if (!path) return false;
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", *path, dir, title);
   // The script's own messages go into the one note line (a full disk would otherwise print
   // one line per plot before the run's error).
   std::FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
   if (pipe == nullptr) {
-    fmt::print(stderr, "note: probe plots not written (cannot start {})\n", cmd);
+    fmt::print(stderr, "note: {} not written (cannot start {})\n", what, cmd);
     return false;
   }
   std::string said;
@@ -145,11 +146,15 @@ bool plot_probes(const std::string& dir, const std::string& title) {
   if (::pclose(pipe) != 0) {
     std::string first = said.substr(0, said.find('\n'));
     if (first.empty()) first = cmd + " failed";
-    fmt::print(stderr, "note: probe plots not written ({})\n", first);
+    fmt::print(stderr, "note: {} not written ({})\n", what, first);
     return false;
   }
   if (!said.empty()) fmt::print(stderr, "{}", said); // a warning of a successful run
   return true;
+}
+
+bool plot_probes(const std::string& dir, const std::string& title) {
+  return run_plot_script("scripts/plot_probes.py", "probe plots", dir, title);
 }
 
 } // namespace elbow

@@ -20,6 +20,10 @@ std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double en
 nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& dir,
                                    const std::string& title, bool plot, double end_time,
                                    std::vector<std::string>& files);
+// Runs the Python plot script (a data file, e.g. "scripts/plot_probes.py") as `script DIR
+// TITLE`; false, with a note on stderr naming `what`, if it fails.
+bool run_plot_script(const char* script, const char* what, const std::string& dir,
+                     const std::string& title);
 // Runs scripts/plot_probes.py on DIR; false (with a note on stderr) if it fails.
 bool plot_probes(const std::string& dir, const std::string& title);
 

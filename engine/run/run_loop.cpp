@@ -4,6 +4,7 @@
 #include "engine/io/pipe_surface.hpp"
 #include "engine/io/probe_output.hpp"
 #include "engine/io/snapshot_writer.hpp"
+#include "engine/io/wear_output.hpp"
 #include "engine/run/interrupt.hpp"
 #include "engine/run/progress.hpp"
 #include "engine/run/restart.hpp"
@@ -70,7 +71,7 @@ public:
       if (due) write_gas();
     }
     if (const auto& pipe = world_.get<Walls>().pipe)
-      write_pipe_surface(pipe_surface(*pipe), options_.out_dir);
+      write_pipe_surface(pipe_surface(*pipe, world_.get<PipeWallCells>()), options_.out_dir);
   }
 
   // After tick k of `steps`: the snapshots and restart files due.
@@ -104,7 +105,23 @@ public:
       for (const auto& f : gas_series_.files)
         wrote(f);
     }
-    if (world_.get<Walls>().pipe) wrote("pipe.xdmf"), wrote("pipe.h5");
+    if (const auto& pipe = world_.get<Walls>().pipe) {
+      wrote("pipe.xdmf"), wrote("pipe.h5");
+      if (world_.get<WearSettings>().enabled) { // the wall's impact and wear data on the quads
+        const PipeWallCells& cells = world_.get<PipeWallCells>();
+        const double window =
+            std::max(0.0, result.simulated_time - world_.get<WearSettings>().start);
+        const double start = world_.get<WearSettings>().start;
+        write_pipe_surface(pipe_surface(*pipe, cells), options_.out_dir,
+                           wear_cell_fields(*pipe, cells, world_.get<WallWear>(), window),
+                           wear_cell_attributes(*pipe, cells, start, result.simulated_time));
+        const std::string png = options_.out_dir + "/wear_map.png";
+        std::filesystem::remove(png); // never an earlier run's map
+        if (options_.plots && window > 0 && world_.get<WallWear>().total_impacts > 0)
+          plot_wear(options_.out_dir, sim_.info().name);
+        if (std::filesystem::exists(png)) files.push_back(png);
+      }
+    }
     if (!result.checkpoint.empty()) files.push_back(result.checkpoint);
     result.summary["probes"] =
         probes_unused

@@ -14,6 +14,7 @@
 #include "systems/reorder.hpp"
 #include "systems/stability_guard.hpp"
 #include "systems/wall_contact.hpp"
+#include "systems/wall_wear.hpp"
 #include <atomic>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -76,6 +77,7 @@ void Simulation::build_stages() {
   // Probes see the drift velocity (before the second kick), so crossings are exact.
   if (!world_.get<ProbeSet>().probes.empty()) step_.add(system_node<&probe_sample>("probe_sample"));
   if (info_.wall_contacts) step_.add(system_node<&wall_contact>("wall_contact"));
+  if (world_.get<WearSettings>().enabled) step_.add(system_node<&wall_wear>("wall_wear"));
   if (info_.pair_contacts) {
     step_.add(system_node<&broadphase>("broadphase"));
     step_.add(system_node<&pair_contact>("pair_contact"));

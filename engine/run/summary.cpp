@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/run/summary.hpp"
 #include "engine/io/gas_loss.hpp"
+#include "engine/io/wear_output.hpp"
 #include "engine/run/coupling_summary.hpp"
 #include "engine/run/run_loop.hpp"
 #include "engine/run/run_warnings.hpp"
@@ -325,29 +326,34 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                             ? coupling_json(w, result.simulated_time, said.warnings)
                             : json();
   const auto& parallel = w.get<DemSettings>().parallel;
-  return json{{"scene", info.name},
-              {"scene_file", info.file},
-              {"command", options.command_line},
-              {"overrides", options.overrides},
-              {"model", std::string(model_name(info))},
-              {"status", status_name(result)},
-              {"failure", result.failure.empty() ? json() : json(result.failure)},
-              {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
-              {"parallel_loops", parallel.parallel_loops.load()},
-              {"parallel_chunks_on_helper_threads", parallel.helper_chunks.load()},
-              {"threads", options.threads},
-              {"ticks", result.steps},
-              {"time_steps", time_steps(sim, result)},
-              {"simulated_time", result.simulated_time},
-              {"wall_time", result.wall_seconds},
-              {"profile", profile_json(sim.profiler())},
-              {"particles", particle_counts(sim)},
-              {"stability", stability_json(w, said)},
-              {"metrics", scene_metrics(w)},
-              {"gas", gas},
-              {"line", line_figures(sim)},
-              {"coupling", coupling},
-              {"timestep", timestep_json(sim.timestep_report())}};
+  return json{
+      {"scene", info.name},
+      {"scene_file", info.file},
+      {"command", options.command_line},
+      {"overrides", options.overrides},
+      {"model", std::string(model_name(info))},
+      {"status", status_name(result)},
+      {"failure", result.failure.empty() ? json() : json(result.failure)},
+      {"checkpoint", result.checkpoint.empty() ? json() : json(result.checkpoint)},
+      {"parallel_loops", parallel.parallel_loops.load()},
+      {"parallel_chunks_on_helper_threads", parallel.helper_chunks.load()},
+      {"threads", options.threads},
+      {"ticks", result.steps},
+      {"time_steps", time_steps(sim, result)},
+      {"simulated_time", result.simulated_time},
+      {"wall_time", result.wall_seconds},
+      {"profile", profile_json(sim.profiler())},
+      {"particles", particle_counts(sim)},
+      {"stability", stability_json(w, said)},
+      {"metrics", scene_metrics(w)},
+      {"gas", gas},
+      {"line", line_figures(sim)},
+      {"wear", w.get<WearSettings>().enabled
+                   ? wear_json(*w.get<Walls>().pipe, w.get<PipeWallCells>(), w.get<WallWear>(),
+                               w.get<WearSettings>(), result.simulated_time)
+                   : json()},
+      {"coupling", coupling},
+      {"timestep", timestep_json(sim.timestep_report())}};
 }
 
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {

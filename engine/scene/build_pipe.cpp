@@ -132,4 +132,21 @@ void build_probes(const Params& p, const SceneParams& sp, World& world) {
     probes.probes.push_back(make_probe(p, sp.probe[k], k, *pipe, bends, probes.diameter));
 }
 
+// The wall cells and the wear models' constants (docs/outputs.md, "Wall wear"): with a pipe
+// and particles.
+void build_wear(const SceneParams& sp, World& world, bool dem) {
+  const auto& pipe = world.get<Walls>().pipe;
+  if (!pipe) return;
+  auto& cells = world.get<PipeWallCells>();
+  cells = pipe_wall_cells(*pipe); // also the surface mesh of a gas-only run
+  auto& settings = world.get<WearSettings>();
+  settings.enabled = dem;
+  if (!settings.enabled) return;
+  settings.start = sp.wear.start;
+  settings.flow_stress = sp.wear.flow_stress;
+  settings.vickers_hardness = sp.wear.vickers_hardness;
+  settings.oka_wear_constant = sp.wear.oka_wear_constant;
+  world.get<WallWear>().resize(cells.cells());
+}
+
 } // namespace elbow

@@ -69,6 +69,7 @@ BuiltScene build_scene(const Params& p, World& world, WorkTeam& team) {
   build_coupling(sp, world, info, team);
   build_dem_settings(sp, world, info);
   build_impact_monitor(p, sp, world);
+  build_wear(sp, world, info.dem);
   if (info.dem) built.timestep = check_scene_timestep(p, sp, world, info, ids);
   fit_particle_rows(ParticleRows::from(world)); // every per-particle component, one row each
   return built;

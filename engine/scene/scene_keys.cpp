@@ -207,6 +207,18 @@ const std::array keys{
     typed("wall[].point", KeyType::vec3, "m", "", "A point on the plane."),
     nonzero(typed("wall[].normal", KeyType::vec3, "-", "", "Plane normal (any length).")),
     typed("wall[].name", KeyType::text, "-", "\"\"", "Label used in diagnostics."),
+    non_negative(
+        "wear.start", "s", "0",
+        "Wall impacts from this time on are counted for the wear outputs (docs/outputs.md, "
+        "\"Wall wear\"); set it past the start-up, as a probe's window."),
+    positive("wear.flow_stress", "Pa", "2.4e9",
+             "Finnie's erosion model: the wall's plastic flow stress p (Finnie 1960 found 350,000-"
+             "400,000 psi for steel)."),
+    positive("wear.vickers_hardness", "GPa", "1.0",
+             "Oka's erosion model: the wall's Vickers hardness Hv (carbon steel 0.54-1.18)."),
+    positive("wear.oka_wear_constant", "-", "3",
+             "Oka's erosion model: the lumped hardness constant W (carbon steel 3, stainless "
+             "steel 10)."),
     restart_safe(non_negative("output.snapshot_interval", "s", "0",
                               "Time between HDF5 particle snapshots; 0 writes the first and last "
                               "only.")),

@@ -186,6 +186,16 @@ struct WallEntry {
   }
 };
 
+struct WearSection {
+  double start = 0, flow_stress = 0, vickers_hardness = 0, oka_wear_constant = 0;
+  static constexpr auto keys() {
+    return std::tuple{key("start", &WearSection::start),
+                      key("flow_stress", &WearSection::flow_stress),
+                      key("vickers_hardness", &WearSection::vickers_hardness),
+                      key("oka_wear_constant", &WearSection::oka_wear_constant)};
+  }
+};
+
 struct OutputSection {
   double snapshot_interval = 0;
   bool monitor = false;
@@ -217,6 +227,7 @@ struct SceneParams {
   GasSection gas;
   CouplingSection coupling;
   std::vector<WallEntry> wall;
+  WearSection wear;
   OutputSection output;
   CheckSection check;
   static constexpr auto keys() {
@@ -232,6 +243,7 @@ struct SceneParams {
                       key("gas", &SceneParams::gas),
                       key("coupling", &SceneParams::coupling),
                       key("wall", &SceneParams::wall),
+                      key("wear", &SceneParams::wear),
                       key("output", &SceneParams::output),
                       key("check", &SceneParams::check)};
   }

@@ -24,6 +24,7 @@ void build_planes(const SceneParams& sp, World& world, std::uint16_t wall_materi
 double build_particles(const Params& p, const SceneParams& sp, World& world,
                        std::uint16_t particle_material);
 void build_impact_monitor(const Params& p, const SceneParams& sp, World& world);
+void build_wear(const SceneParams& sp, World& world, bool dem);
 // Neighbour-list skin, reordering, loop grain, the runaway-speed guard, the elastic check.
 void build_dem_settings(const SceneParams& sp, World& world, const SceneInfo& info);
 
