@@ -47,7 +47,7 @@ const CLI::Validator& positive_finite() {
 
 std::optional<int> check_command_names(const CLI::App& app, int argc, char** argv) {
   const std::vector<std::string> commands = {"run",   "check", "graph", "keys",
-                                             "study", "new",   "help"};
+                                             "study", "sweep", "new",   "help"};
   auto command_list = [&] {
     std::string text =
         "usage: elbow COMMAND [options]   (elbow COMMAND --help for its options)\ncommands:\n";

@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
-// The `elbow` command line: run, check, graph, keys, study, new (one file per command in
-// engine/app/, docs/design.md, "Layers"). Here: the parse, the thread limit, the dispatch and the exit codes.
+// The `elbow` command line: run, check, graph, keys, study, sweep, new (one file per command in
+// engine/app/, docs/design.md, "Layers"). Here: the parse, the thread limit, the dispatch and the
+// exit codes.
 #include "engine/app/cli_support.hpp"
 #include "engine/app/exit_codes.hpp"
 #include "engine/app/keys_command.hpp"
 #include "engine/app/new_pipe_command.hpp"
 #include "engine/app/scene_commands.hpp"
 #include "engine/app/study_command.hpp"
+#include "engine/app/sweep_command.hpp"
 #include "engine/core/input_error.hpp"
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -31,6 +33,7 @@ struct Commands {
   GraphCommand graph;
   KeysCommand keys;
   StudyCommand study;
+  SweepCommand sweep;
   NewPipeCommand new_pipe;
 };
 
@@ -43,6 +46,7 @@ void add_commands(CLI::App& app, Commands& c) {
   add_graph_command(app, c.graph);
   add_keys_command(app, c.keys);
   add_study_command(app, c.study, c.threads);
+  add_sweep_command(app, c.sweep);
   auto* new_cmd = app.add_subcommand("new", "Write a new scene file");
   new_cmd->require_subcommand(1);
   add_new_pipe_command(*new_cmd, c.new_pipe);
@@ -52,6 +56,7 @@ int dispatch(Commands& c, const std::string& command_line, int threads) {
   if (*c.keys.app) return run_keys_command(c.keys);
   if (*c.new_pipe.app) return run_new_pipe_command(c.new_pipe, command_line);
   if (*c.study.app) return run_study_command(c.study);
+  if (*c.sweep.app) return run_sweep_command(c.sweep);
   if (*c.check.app) return run_check_command(c.check);
   if (*c.graph.app) return run_graph_command(c.graph);
   return run_run_command(c.run, threads, command_line);
