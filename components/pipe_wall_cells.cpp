@@ -44,9 +44,19 @@ PipeWallCells pipe_wall_cells(const PipeSystem& pipe, int around, double leg_ste
   PipeWallCells cells;
   cells.around = around;
   if (pipe.segments.empty()) return cells;
-  Vec3 u = seed_perpendicular(pipe.segments.front().axis_in);
-  cells.ring_s.push_back(0.0);
   const double r = pipe.radius, dtheta = kTwoPi / around;
+  Vec3 u = seed_perpendicular(pipe.segments.front().axis_in);
+  // Turned about the inlet axis so that the first bend's outer wall is the centre of cell 0
+  // (the legs before it carry u unchanged): the cells then lie symmetric about the bend plane.
+  for (const PipeSegment& g : pipe.segments)
+    if (g.kind == PipeSegmentSpec::Kind::bend) {
+      const BendSplit split = split_on_bend(g, u);
+      const double turn = std::atan2(split.a, split.b) - 0.5 * dtheta;
+      const Vec3 v = pipe.segments.front().axis_in.cross(u);
+      u = (std::cos(turn) * u + std::sin(turn) * v).normalized();
+      break;
+    }
+  cells.ring_s.push_back(0.0);
   for (std::size_t i = 0; i < pipe.segments.size(); ++i) {
     const PipeSegment& g = pipe.segments[i];
     cells.segment_u.push_back(u);

@@ -26,7 +26,8 @@ struct PipeWallCells {
 };
 
 // Rings at every piece's ends, legs cut into bands of at most `leg_step` m, bends into bands
-// of at most `bend_step` rad; `around` cells round the pipe.
+// of at most `bend_step` rad; `around` cells round the pipe, the first bend's outer wall at
+// the centre of a cell.
 PipeWallCells pipe_wall_cells(const PipeSystem& pipe, int around = 32, double leg_step = 0.025,
                               double bend_step = 0.0873);
 

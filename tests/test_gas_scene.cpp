@@ -61,6 +61,20 @@ TEST_CASE("gas scene: the H-V bend's loss coefficient and the pipe's pressure dr
   CHECK(double(bend["wall_pressure_force_N"][2]) > 0);
   CHECK(double(bend["wall_pressure_force_N"][0]) < 0);
   CHECK(norm(bend["residual_N"]) < 0.1 * norm(bend["wall_pressure_force_N"]));
+  // The bend's own share (its section and the recovery in the leg after it) against the same
+  // correlations: K in 0.2-0.45 again, and its equivalent length K D / f of straight pipe.
+  // Crane (TP-410) puts a 90 degree bend of R/D = 1 at K = 20 f_T, 20 D of fully rough pipe;
+  // against this smooth pipe's Blasius f = 0.0223 the window is 9-20 D.
+  REQUIRE(b["bends"].size() == 1);
+  const auto& own = b["bends"][0];
+  CHECK(own["name"] == "bend 1");
+  CHECK(double(own["loss_coefficient"]) > 0.2);
+  CHECK(double(own["loss_coefficient"]) < 0.45);
+  CHECK(double(own["equivalent_length_D"]) ==
+        doctest::Approx(double(own["loss_coefficient"]) / (0.316 * std::pow(40493.0, -0.25)))
+            .epsilon(1e-3));
+  MESSAGE("bend 1: K = " << double(own["loss_coefficient"]) << ", "
+                         << double(own["equivalent_length_D"]) << " D");
 }
 
 TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share one clock") {

@@ -78,14 +78,20 @@ TEST_CASE("elbow sweep: one run per case, pressure drops in their rows, minimum,
   CHECK(s["minima"][0]["at_range_end"] == true);
   const std::string csv = test::read_file(out + "/sweep.csv");
   CHECK(has(csv, "case,gas.inlet_velocity,status,exit_code,pressure_drop_Pa,"));
-  CHECK(has(csv, "\ncase_002,12,completed,0,"));
-  // Resume: nothing reruns; a case without its summary reruns alone.
+  CHECK(has(csv, "\ngas.inlet_velocity=12,12,completed,0,"));
+  // Resume: nothing reruns; a case without its summary reruns alone; a widened range runs
+  // only its new values (the folders are named after the values).
   const auto again = test::run_elbow(cmd);
   CHECK(has(again.output, "sweep: 3 cases, 3 completed earlier; running 0"));
-  std::filesystem::remove(out + "/case_001/summary.json");
+  std::filesystem::remove(out + "/gas.inlet_velocity=10/summary.json");
   const auto third = test::run_elbow(cmd);
   CHECK(has(third.output, "sweep: 3 cases, 2 completed earlier; running 1"));
   CHECK(has(third.output, "[3/3] gas.inlet_velocity=10: completed"));
+  std::string wider = cmd;
+  wider.replace(wider.find("8:12:2"), 6, "6:12:2");
+  const auto fourth = test::run_elbow(wider);
+  CHECK(has(fourth.output, "sweep: 4 cases, 3 completed earlier; running 1"));
+  CHECK(has(fourth.output, "[4/4] gas.inlet_velocity=6: completed"));
 }
 
 TEST_CASE("elbow sweep: a misspelt key is refused before anything runs or is written") {

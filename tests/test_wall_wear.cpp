@@ -103,8 +103,9 @@ TEST_CASE("wall cells: the areas add up to the pipe's surface, every cell's cent
     const WallCellPlace p = wall_cell_place(pipe, cells, std::size_t(c));
     CHECK(p.bend);
     CHECK(p.along == doctest::Approx(45.0).epsilon(0.06)); // the band's centre, +-2.5 degrees
-    const double expected = side > 0 ? 0.0 : 180.0;        // within half a cell (5.6 degrees)
-    CHECK(std::abs(std::remainder(p.around_deg - expected, 360.0)) <= 0.5 * 360.0 / 32 + 1e-9);
+    // the cells are centred on the first bend's outer wall, so on its inner wall too
+    const double expected = side > 0 ? 0.0 : 180.0;
+    CHECK(std::abs(std::remainder(p.around_deg - expected, 360.0)) < 1e-9);
   }
   // the surface mesh: one quad per cell, every point on the analytic wall
   const PipeSurface mesh = pipe_surface(pipe, cells);

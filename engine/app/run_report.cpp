@@ -88,6 +88,17 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
                     s["gas"]["pressure_drop_Pa"].get<double>(),
                     s["gas"]["pressure_drop_stations_m"].get<double>(),
                     s["gas"]["pressure_drop_spread_Pa"].get<double>());
+  if (s.contains("gas") && s["gas"].is_object() && s["gas"].contains("loss_breakdown")) {
+    const auto& b = s["gas"]["loss_breakdown"];
+    const bool solids = b.value("includes_solids", false);
+    for (const auto& bend : b.value("bends", nlohmann::json::array()))
+      out += fmt::format("gas: {} K = {:.3g} beyond straight-pipe friction{}, equivalent length "
+                         "{:.3g} D ({:.3g} m)\n",
+                         bend["name"].get<std::string>(), bend["loss_coefficient"].get<double>(),
+                         solids ? " (gas and solids together)" : "",
+                         bend["equivalent_length_D"].get<double>(),
+                         bend["equivalent_length_m"].get<double>());
+  }
   if (s.contains("line") && s["line"].is_object()) {
     const auto& l = s["line"];
     out += fmt::format("line: gas {:.4g} m/s, {:.4g} m^3/h ({:.4g} kg/h)",

@@ -4,6 +4,7 @@
 #include "engine/io/probe_output.hpp"
 #include "engine/run/summary.hpp"
 #include "engine/scene/params.hpp"
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -44,6 +45,23 @@ struct Case {
   double seconds = 0;
   json summary;
 };
+
+// A case's folder is named after its values ("gas.inlet_velocity=12,scene.seed=2", quotes
+// dropped, any other character outside [A-Za-z0-9._=+-] as '_'), so that a sweep widened
+// later finds the cases it already has.
+std::string case_folder_name(const std::vector<std::string>& set) {
+  std::string name;
+  for (const auto& s : set) {
+    if (!name.empty()) name += ',';
+    for (char ch : s) {
+      if (ch == '"' || ch == '\'') continue;
+      const bool ok = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' ||
+                      ch == '=' || ch == '+' || ch == '-';
+      name += ok ? ch : '_';
+    }
+  }
+  return name;
+}
 
 std::vector<std::string> all_overrides(const SweepOptions& o, const Case& c) {
   std::vector<std::string> v = o.common;
@@ -185,9 +203,9 @@ json run_sweep(const SweepOptions& o) {
   std::vector<Case> cases;
   for (std::size_t k = 0; k < combos.size(); ++k) {
     Case c;
-    c.name = fmt::format("case_{:03d}", k);
-    c.dir = o.out_dir + "/" + c.name;
     c.set = combos[k];
+    c.name = case_folder_name(c.set);
+    c.dir = o.out_dir + "/" + c.name;
     try { // a bad key or value fails before any run
       Params::load(o.scene, all_overrides(o, c));
     } catch (const InputError& e) {

@@ -30,8 +30,8 @@ struct SweepOptions {
   bool plot = true;
 };
 
-// Runs the cases not completed earlier (a case folder whose summary.json says completed with
-// the same overrides is kept), prints a line per case as it ends, writes DIR/sweep.csv,
+// Runs the cases not completed earlier (a case folder, named after the case's values, whose
+// summary.json says completed with the same overrides is kept), prints a line per case as it ends, writes DIR/sweep.csv,
 // DIR/sweep.json and DIR/sweep.png; returns the summary (sweep.json).
 nlohmann::json run_sweep(const SweepOptions& options);
 

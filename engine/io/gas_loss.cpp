@@ -156,6 +156,7 @@ GasLossBreakdown gas_loss_breakdown(const FluidGrid& grid, const GasSolverSettin
   const int ns = int(pipe.segments.size());
   if (ns == 0 || grid.n_fluid == 0) return out;
   const double rho = s.density, nu = s.viscosity / s.density, D = 2.0 * pipe.radius;
+  out.pipe_radius = pipe.radius;
   out.bulk_velocity = s.inlet_velocity;
   out.dynamic_pressure = 0.5 * rho * out.bulk_velocity * out.bulk_velocity;
   out.reynolds = rho * out.bulk_velocity * D / s.viscosity;
@@ -203,6 +204,16 @@ GasLossBreakdown gas_loss_breakdown(const FluidGrid& grid, const GasSolverSettin
   out.station_friction = out.blasius_gradient * out.station_length;
   out.bend_loss_coefficient =
       (out.station_drop - out.station_friction - out.station_hydrostatic) / out.dynamic_pressure;
+  const double f = f_blasius;
+  for (int k = 0; k < ns; ++k) {
+    if (pipe.segments[k].kind != PipeSegmentSpec::Kind::bend) continue;
+    BendLoss bend{out.sections[k].name, out.sections[k].excess_loss, 0, 0};
+    if (k + 1 < ns && pipe.segments[k + 1].kind == PipeSegmentSpec::Kind::straight)
+      bend.excess_loss += out.sections[k + 1].excess_loss;
+    bend.loss_coefficient = bend.excess_loss / out.dynamic_pressure;
+    bend.equivalent_length = bend.loss_coefficient * D / f;
+    out.bends.push_back(bend);
+  }
   return out;
 }
 

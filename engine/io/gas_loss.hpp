@@ -33,8 +33,20 @@ struct GasSectionBalance {
   double excess_loss = 0;        // (p_in - p_out) - friction_blasius - hydrostatic, Pa
 };
 
+// One bend's share of the loss: the excess loss of its section and of the leg after it
+// (where the flow recovers, up to the next bend), K = excess / q, and the equivalent length
+// of straight pipe that loses as much, K D / f with Blasius' f: what a bend adds to the line.
+struct BendLoss {
+  std::string name;
+  double excess_loss = 0; // Pa
+  double loss_coefficient = 0;
+  double equivalent_length = 0; // m
+};
+
 struct GasLossBreakdown {
   std::vector<GasSectionBalance> sections;
+  std::vector<BendLoss> bends;
+  double pipe_radius = 0;      // m
   double bulk_velocity = 0;    // inlet flow / inlet area, m/s
   double dynamic_pressure = 0; // q = rho U^2 / 2, Pa
   double reynolds = 0;

@@ -94,7 +94,7 @@ WallCellPlace wall_cell_place(const PipeSystem& pipe, const PipeWallCells& cells
     from_outer -= 360.0;
   while (from_outer <= -180.0)
     from_outer += 360.0;
-  p.around_deg = from_outer;
+  p.around_deg = std::abs(from_outer) < 1e-9 ? 0.0 : from_outer; // no "-0" on the outer wall
   return p;
 }
 

@@ -41,7 +41,15 @@ nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
                         {"weight_N", vec_json(s.weight)},
                         {"momentum_flux_change_N", vec_json(s.momentum_change)},
                         {"residual_N", vec_json(s.residual)}});
+  nlohmann::json bends = nlohmann::json::array();
+  for (const BendLoss& bend : b.bends)
+    bends.push_back({{"name", bend.name},
+                     {"excess_loss_Pa", bend.excess_loss},
+                     {"loss_coefficient", bend.loss_coefficient},
+                     {"equivalent_length_m", bend.equivalent_length},
+                     {"equivalent_length_D", bend.equivalent_length / (2.0 * b.pipe_radius)}});
   return {{"sections", sections},
+          {"bends", bends},
           {"bulk_velocity_m_s", b.bulk_velocity},
           {"dynamic_pressure_Pa", b.dynamic_pressure},
           {"reynolds", b.reynolds},
