@@ -110,6 +110,18 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
     if (l["froude"].is_number()) out += fmt::format(", Froude {:.3g}", l["froude"].get<double>());
     out += "\n";
   }
+  if (s.contains("conveying") && s["conveying"].is_object()) {
+    const auto& c = s["conveying"];
+    out += fmt::format("conveying: {}", c["flow_regime"].get<std::string>());
+    if (c.contains("particles_held"))
+      out += fmt::format(" (the pipe holds {:.0f} particles, {:+.3g} per s; terminal velocity "
+                         "{:.3g} m/s against the gas's {:.3g})",
+                         c["particles_held"]["mean"].get<double>(),
+                         c["particles_held"]["growth_per_s"].get<double>(),
+                         c["terminal_velocity_m_s"].get<double>(),
+                         c["gas_velocity_m_s"].get<double>());
+    out += "\n";
+  }
   if (s.contains("wear") && s["wear"].is_object()) {
     const auto& w = s["wear"];
     out += fmt::format("wear: {} wall impacts from t = {:g} s", w["impacts"].get<std::uint64_t>(),

@@ -129,7 +129,8 @@ json case_row(const Case& c, const std::vector<SweepAxis>& axes, std::size_t ind
            {"gas_velocity_m_s", number_or_nan(s, {"line", "gas_velocity_m_s"})},
            {"solids_rate_kg_h", number_or_nan(s, {"line", "solids_rate_kg_h"})},
            {"mass_loading", number_or_nan(s, {"line", "mass_loading"})},
-           {"wall_time_s", number_or_nan(s, {"wall_time"})}};
+           {"wall_time_s", number_or_nan(s, {"wall_time"})},
+           {"flow_regime", s.is_object() && s.contains("flow_regime") ? s["flow_regime"] : json()}};
   json values = json::object();
   std::size_t stride = 1;
   for (std::size_t a = axes.size(); a-- > 0;) {
@@ -308,7 +309,7 @@ json run_sweep(const SweepOptions& o) {
     for (const SweepAxis& a : o.axes)
       csv << "," << a.key;
     csv << ",status,exit_code,pressure_drop_Pa,pressure_gradient_Pa_m,gas_velocity_m_s,"
-           "solids_rate_kg_h,mass_loading,wall_time_s\n";
+           "solids_rate_kg_h,mass_loading,wall_time_s,flow_regime\n";
     for (const json& r : rows) {
       csv << r["case"].get<std::string>();
       for (const SweepAxis& a : o.axes)
@@ -317,6 +318,7 @@ json run_sweep(const SweepOptions& o) {
       for (const char* k : {"pressure_drop_Pa", "pressure_gradient_Pa_m", "gas_velocity_m_s",
                             "solids_rate_kg_h", "mass_loading", "wall_time_s"})
         csv << "," << csv_number(r[k]);
+      csv << "," << (r["flow_regime"].is_string() ? r["flow_regime"].get<std::string>() : "");
       csv << "\n";
     }
     csv.close();

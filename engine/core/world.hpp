@@ -11,6 +11,7 @@
 #include "components/gas_fields.hpp"
 #include "components/gas_reports.hpp"
 #include "components/gas_settings.hpp"
+#include "components/line_holdup.hpp"
 #include "components/materials.hpp"
 #include "components/particles.hpp"
 #include "components/pipe_wall_cells.hpp"
@@ -36,7 +37,7 @@ using ComponentTypes =
                GasFaceForcing, GasAdvectingVelocity, GasPredictedVelocity, PressureSolverState,
                GasTurbulenceReport, GasConvectionReport, GasDiffusionReport, GasPressureReport,
                GasFluxReport, GasMonitor, GasDragCoefficient, CouplingSettings, ParticleGasState,
-               CellStencils, CouplingAccumulator, FrozenGasField, CouplingReport>;
+               CellStencils, CouplingAccumulator, FrozenGasField, CouplingReport, LineHoldup>;
 
 // Every component says what a restart does with it and declares its name beside its struct
 // (components/fields.hpp): a new component that does not, does not compile.

@@ -8,6 +8,7 @@
 #include "systems/impact_monitor.hpp"
 #include "systems/inlet.hpp"
 #include "systems/integrator.hpp"
+#include "systems/line_holdup.hpp"
 #include "systems/outlet.hpp"
 #include "systems/pair_contact.hpp"
 #include "systems/probes.hpp"
@@ -56,6 +57,7 @@ void Simulation::build_stages() {
   }
   if (coupled) {
     close_.add(system_node<&coupling_close_interval>("coupling_close_interval"));
+    if (world_.get<LineHoldup>().segments > 0) close_.add(system_node<&line_holdup>("line_holdup"));
     freeze_.add(system_node<&coupling_freeze_gas_field>("coupling_freeze_gas_field"));
     close_.build(world_, profiler_);
     freeze_.build(world_, profiler_);

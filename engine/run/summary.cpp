@@ -3,6 +3,7 @@
 #include "engine/io/gas_loss.hpp"
 #include "engine/io/wear_output.hpp"
 #include "engine/run/coupling_summary.hpp"
+#include "engine/run/flow_regime.hpp"
 #include "engine/run/run_loop.hpp"
 #include "engine/run/run_warnings.hpp"
 #include "engine/run/simulation.hpp"
@@ -262,8 +263,7 @@ nlohmann::json gas_json(const World& w, const SceneInfo& info) {
 
 // The coupling's checks average over the probes' window (the earliest t_start), or the
 // second half of the run without probes.
-nlohmann::json coupling_json(const World& w, double simulated_time,
-                             std::vector<std::string>& warnings) {
+double steady_window(const World& w, double simulated_time) {
   double window = 0.5 * simulated_time;
   const auto& probes = w.get<ProbeSet>().probes;
   if (!probes.empty()) {
@@ -271,7 +271,12 @@ nlohmann::json coupling_json(const World& w, double simulated_time,
     for (const Probe& p : probes)
       window = std::min(window, p.t_start);
   }
-  return coupling_summary(w, window, warnings);
+  return window;
+}
+
+nlohmann::json coupling_json(const World& w, double simulated_time,
+                             std::vector<std::string>& warnings) {
+  return coupling_summary(w, steady_window(w, simulated_time), warnings);
 }
 
 nlohmann::json stability_json(const World& w, const RunNotes& said) {
@@ -333,6 +338,10 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
   const json coupling = w.get<CouplingSettings>().enabled
                             ? coupling_json(w, result.simulated_time, said.warnings)
                             : json();
+  const json conveying =
+      w.get<CouplingSettings>().enabled
+          ? conveying_json(w, steady_window(w, result.simulated_time), said.warnings)
+          : json();
   const auto& parallel = w.get<DemSettings>().parallel;
   return json{
       {"scene", info.name},
@@ -361,6 +370,8 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                                w.get<WearSettings>(), result.simulated_time)
                    : json()},
       {"coupling", coupling},
+      {"conveying", conveying},
+      {"flow_regime", conveying.is_object() ? conveying["flow_regime"] : json()},
       {"timestep", timestep_json(sim.timestep_report())}};
 }
 

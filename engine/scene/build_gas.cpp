@@ -56,6 +56,14 @@ void build_coupling(const SceneParams& sp, World& world, SceneInfo& info, WorkTe
   c.serial_below = std::size_t(keys.serial_below);
   c.overlap = keys.overlap;
   if (c.overlap) c.team = &team;
+  // the conveying-limit record (docs/outputs.md, "Conveying limits"): every 10 gas steps; a
+  // particle resting on the wall is slower than a fifth of the superficial gas velocity
+  if (const auto& pipe = world.get<Walls>().pipe) {
+    LineHoldup& holdup = world.get<LineHoldup>();
+    holdup.segments = pipe->segments.size();
+    holdup.every = 10;
+    holdup.settled_speed = 0.2 * gas.inlet_velocity;
+  }
 }
 
 } // namespace elbow

@@ -54,6 +54,25 @@ inline double drag_coefficient(DragLaw law, const GasProperties& gas, double dia
   return schiller_naumann_cd_re(re) * stokes_like;
 }
 
+// Terminal velocity of a sphere of diameter d and density rho_p falling in still gas under
+// gravity g: the speed where the drag beta(v) v balances the weight less the buoyancy, by
+// bisection (beta(v) v grows with v for both laws). For 2.8 mm pellets of 1123 kg/m^3 in air,
+// Schiller-Naumann gives 8.7 m/s (Newton's C_D = 0.44 regime).
+inline double terminal_velocity(DragLaw law, const GasProperties& gas, double diameter,
+                                double particle_density, double g) {
+  const double volume = std::numbers::pi * diameter * diameter * diameter / 6.0;
+  const double weight = volume * (particle_density - gas.density) * g;
+  if (!(weight > 0)) return 0.0;
+  double lo = 0.0, hi = 1.0;
+  while (drag_coefficient(law, gas, diameter, 1.0, hi) * hi < weight && hi < 1e6)
+    hi *= 2.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (drag_coefficient(law, gas, diameter, 1.0, mid) * mid < weight ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // Drag force on the particle, f_drag = beta (u - v).
 inline Vec3 drag_force(DragLaw law, const GasProperties& gas, double diameter, double eps_g,
                        const Vec3& slip) {
