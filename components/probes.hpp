@@ -19,6 +19,7 @@ struct Probe {
   Vec3 radial{0, 0, 1};    // inner -> outer wall of that bend, across the pipe here
   Vec3 binormal{0, 1, 0};  // axis x radial
   double t_start = 0, t_end = 1e300;
+  bool auto_start = false; // t_start = "auto": opens when the line is steady (ProbeSet)
   int bins = 10;
   int map_bins = 0;               // > 0: also a map_bins x map_bins cross-section map
   std::vector<double> mass;       // per bin, kg crossed
@@ -29,7 +30,8 @@ struct Probe {
   std::size_t back_crossings = 0; // upstream crossings: backflow through the plane
   double back_mass = 0;           // kg that crossed upstream
   static constexpr auto fields() {
-    return std::tuple{field("mass", &Probe::mass),
+    return std::tuple{field("t_start", &Probe::t_start),
+                      field("mass", &Probe::mass),
                       field("speed_mass", &Probe::speed_mass),
                       field("axial_mass", &Probe::axial_mass),
                       field("map_mass", &Probe::map_mass),
@@ -39,12 +41,34 @@ struct Probe {
   }
 };
 
+// The watch of t_start = "auto" (docs/outputs.md, "Probes"): every `watch_every` s the
+// particles in the pipe and the inlet and outlet counts so far; the window opens at the first
+// watch where, over the last `watch_span` s since the inlet started, the outlet has let out
+// what the inlet put in within `steady_tolerance` and the particles in the pipe changed by no
+// more than that share.
+struct ProbeWatch {
+  double every = 0.01, span = 0.2, tolerance = 0.05; // s, s, -
+  double inlet_start = 0;                            // s
+  std::vector<double> time, particles, inserted, removed_outlet;
+  double opened_at = -1; // s, < 0 while closed
+  static constexpr auto fields() {
+    return std::tuple{field("time", &ProbeWatch::time), field("particles", &ProbeWatch::particles),
+                      field("inserted", &ProbeWatch::inserted),
+                      field("removed_outlet", &ProbeWatch::removed_outlet),
+                      field("opened_at", &ProbeWatch::opened_at)};
+  }
+};
+
 struct ProbeSet {
   double diameter = 0;
   std::vector<Probe> probes;
+  bool watching = false; // some probe has t_start = "auto"
+  ProbeWatch watch;
   static constexpr std::string_view component_name = "ProbeSet";
   static constexpr Persistence persistence = Persistence::state;
-  static constexpr auto fields() { return std::tuple{field("probes", &ProbeSet::probes)}; }
+  static constexpr auto fields() {
+    return std::tuple{field("probes", &ProbeSet::probes), field("watch", &ProbeSet::watch)};
+  }
 };
 
 } // namespace elbow

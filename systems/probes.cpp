@@ -87,4 +87,30 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
   }
 }
 
+void probe_watch(const ParticleState& state, const ParticleCounts& counts, const DemClock& clock,
+                 ProbeSet& probes) {
+  ProbeWatch& w = probes.watch;
+  if (!probes.watching || w.opened_at >= 0) return;
+  if (!w.time.empty() && clock.time < w.time.back() + w.every - 1e-12) return;
+  w.time.push_back(clock.time);
+  w.particles.push_back(double(state.size()));
+  w.inserted.push_back(double(counts.inserted));
+  w.removed_outlet.push_back(double(counts.removed_outlet));
+  if (clock.time - w.span < w.inlet_start - 1e-12) return; // the inlet ran less than a span
+  const std::size_t now = w.time.size() - 1;
+  std::size_t then = now;
+  while (then > 0 && w.time[then - 1] >= clock.time - w.span - 1e-12)
+    --then;
+  if (then == now) return;
+  const double in = w.inserted[now] - w.inserted[then];
+  const double out = w.removed_outlet[now] - w.removed_outlet[then];
+  const double change = std::abs(w.particles[now] - w.particles[then]);
+  if (!(in > 0) || std::abs(out / in - 1.0) > w.tolerance ||
+      change > w.tolerance * w.particles[now])
+    return;
+  w.opened_at = clock.time;
+  for (Probe& probe : probes.probes)
+    if (probe.auto_start) probe.t_start = clock.time;
+}
+
 } // namespace elbow

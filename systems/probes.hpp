@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include "components/particles.hpp"
+#include "components/population.hpp"
 #include "components/probes.hpp"
 #include "components/settings.hpp"
 
@@ -13,5 +14,12 @@ namespace elbow {
 // gross solids flux through each bin (particles falling back are not subtracted).
 void probe_sample(const ParticleState& state, const ParticleProperties& props,
                   const DemSettings& settings, const DemClock& clock, ProbeSet& probes);
+
+// t_start = "auto" (ProbeWatch): every watch.every s, the particles in the pipe and the inlet
+// and outlet counts; at the first watch where the line is steady over the last watch.span s
+// (outlet over inlet within 1 +- tolerance, particles in the pipe changed by at most that
+// share), every automatic probe's window opens (t_start = now).
+void probe_watch(const ParticleState& state, const ParticleCounts& counts, const DemClock& clock,
+                 ProbeSet& probes);
 
 } // namespace elbow

@@ -64,10 +64,14 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
       const int bends = probe.value("bends", 1);
       const std::string after =
           bends > 1 ? fmt::format("bend {} of {}", probe.value("bend", bends), bends) : "the bend";
-      out += fmt::format("probe {} ({:g} D after {}, window {:g} s to {}): {} crossings",
+      const bool automatic = probe.contains("window_opened_at");
+      const std::string from = window[0].is_null()
+                                   ? "auto, never opened"
+                                   : fmt::format("{}{:g} s to {}", automatic ? "auto: " : "",
+                                                 window[0].get<double>(), until);
+      out += fmt::format("probe {} ({:g} D after {}, window {}): {} crossings",
                          probe.at("probe").get<std::string>(), probe.at("station_D").get<double>(),
-                         after, window[0].get<double>(), until,
-                         probe.at("crossings").get<std::uint64_t>());
+                         after, from, probe.at("crossings").get<std::uint64_t>());
       if (probe.contains("peak"))
         out += fmt::format(
             ", peak {:.3g} % of the mass at {:.2g}-{:.2g} of the way from the inner to the "

@@ -17,7 +17,8 @@ struct World;
 
 // 2: birth time, residence sums; 3: near-wall; 4: probe backflow; 5: the fields each
 // component declares (components/fields.hpp), the worst overlap and energy growth included;
-// 6: k and epsilon, and the k-epsilon floors among the gas limiter counts; 7: wall wear
+// 6: k and epsilon, and the k-epsilon floors among the gas limiter counts; 7: wall wear, the
+// line holdup, the probes' t_start and t_start = "auto" watch
 inline constexpr std::int64_t checkpoint_format_version = 7;
 
 // What a restart file says about itself, read without loading the state.

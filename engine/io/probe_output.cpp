@@ -29,11 +29,11 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
         const double m = p.mass[std::size_t(b)];
         const double pct = total > 0 ? 100.0 * m / total : 0.0;
         percent.push_back(pct);
-        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{:g},{}\n", p.name, p.station, b,
+        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{},{}\n", p.name, p.station, b,
                          double(b) / p.bins, double(b + 1) / p.bins, pct,
                          m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
                          m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
-                         p.crossings, p.t_start,
+                         p.crossings, p.t_start < 1e299 ? fmt::format("{:g}", p.t_start) : "",
                          p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
       }
       // Where the rope is: the bin with the most mass (the first of equals).
@@ -42,10 +42,18 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
         if (p.mass[std::size_t(b)] > p.mass[std::size_t(peak)]) peak = b;
       const nlohmann::json window_end =
           p.t_end < 1e299 ? nlohmann::json(p.t_end) : nlohmann::json(); // null: end of the run
-      nlohmann::json entry{{"probe", p.name},          {"station_D", p.station},
-                           {"bend", p.bend},           {"bends", p.bends},
-                           {"crossings", p.crossings}, {"window", {p.t_start, window_end}},
-                           {"mass_percent", percent}};
+      nlohmann::json entry{
+          {"probe", p.name},
+          {"station_D", p.station},
+          {"bend", p.bend},
+          {"bends", p.bends},
+          {"crossings", p.crossings},
+          {"window",
+           {p.t_start < 1e299 ? nlohmann::json(p.t_start) : nlohmann::json(), window_end}},
+          {"mass_percent", percent}};
+      if (p.auto_start) // t_start = "auto": when it opened (null: never)
+        entry["window_opened_at"] =
+            probes.watch.opened_at >= 0 ? nlohmann::json(probes.watch.opened_at) : nlohmann::json();
       if (total > 0)
         entry["peak"] = {{"bin", peak},
                          {"from", double(peak) / p.bins},
@@ -95,7 +103,15 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
 std::vector<std::string> probe_window_warnings(const ProbeSet& probes, double end_time) {
   std::vector<std::string> out;
   for (const Probe& probe : probes.probes)
-    if (probe.t_start >= end_time)
+    if (probe.auto_start && probe.t_start >= end_time)
+      out.push_back(fmt::format(
+          "probe {}: its automatic window never opened: the line did not become steady (the "
+          "outlet within {:g} % of the inlet and the particles in the pipe within {:g} %, over "
+          "{:.3g} s) by the end of the run at {:g} s; lengthen scene.duration or set "
+          "probe[].t_start",
+          probe.name, 100 * probes.watch.tolerance, 100 * probes.watch.tolerance, probes.watch.span,
+          end_time));
+    else if (probe.t_start >= end_time)
       out.push_back(fmt::format("probe {}: its averaging window never opened (t_start = {:g} s, "
                                 "the run ended at {:g} s); lower probe[].t_start or lengthen "
                                 "scene.duration",

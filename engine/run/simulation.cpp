@@ -77,6 +77,7 @@ void Simulation::build_stages() {
   }
   step_.add(system_node<&integrate_kick_drift>("integrate_kick_drift"));
   // Probes see the drift velocity (before the second kick), so crossings are exact.
+  if (world_.get<ProbeSet>().watching) step_.add(system_node<&probe_watch>("probe_watch"));
   if (!world_.get<ProbeSet>().probes.empty()) step_.add(system_node<&probe_sample>("probe_sample"));
   if (info_.wall_contacts) step_.add(system_node<&wall_contact>("wall_contact"));
   if (world_.get<WearSettings>().enabled) step_.add(system_node<&wall_wear>("wall_wear"));

@@ -68,7 +68,8 @@ Probe make_probe(const Params& p, const ProbeEntry& e, std::size_t k, const Pipe
   if (probe.name.empty()) // s/D after the bend (b2sD3: after bend 2, not the last)
     probe.name = probe.bend == probe.bends ? fmt::format("sD{:g}", probe.station)
                                            : fmt::format("b{}sD{:g}", probe.bend, probe.station);
-  probe.t_start = e.t_start;
+  probe.auto_start = e.t_start == auto_value; // closed until the line is steady (probe_watch)
+  probe.t_start = probe.auto_start ? 1e300 : e.t_start;
   probe.t_end = e.t_end.value_or(1e300);
   probe.bins = int(e.bins);
   probe.map_bins = int(e.map_bins);
@@ -130,6 +131,13 @@ void build_probes(const Params& p, const SceneParams& sp, World& world) {
     if (pipe->segments[k].kind == PipeSegmentSpec::Kind::bend) bends.push_back(k);
   for (std::size_t k = 0; k < sp.probe.size(); ++k)
     probes.probes.push_back(make_probe(p, sp.probe[k], k, *pipe, bends, probes.diameter));
+  for (const Probe& probe : probes.probes)
+    probes.watching = probes.watching || probe.auto_start;
+  // the steady-state watch of t_start = "auto": over a span of the transit time at the
+  // inlet velocity (at least 0.2 s), once the inlet has run that long
+  ProbeWatch& watch = probes.watch;
+  watch.inlet_start = sp.inlet.start;
+  watch.span = std::max(0.2, pipe->total_length / std::max(sp.inlet.velocity, 1.0));
 }
 
 // The wall cells and the wear models' constants (docs/outputs.md, "Wall wear"): with a pipe

@@ -113,6 +113,11 @@ struct ParamsBuilder {
     };
     switch (spec.type) {
     case KeyType::real: {
+      if (spec.takes_auto && node.as_string()) {
+        if (node.as_string()->get() == "auto") return auto_value;
+        fail(loc, key,
+             fmt::format("expected a number or \"auto\", got \"{}\"", node.as_string()->get()));
+      }
       const double v = number(node, "value");
       check_range(spec, v, key, loc);
       return v;

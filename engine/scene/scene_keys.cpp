@@ -63,6 +63,10 @@ KeySpec restart_safe(KeySpec k) {
   k.restart_safe = true;
   return k;
 }
+KeySpec takes_auto(KeySpec k) {
+  k.takes_auto = true;
+  return k;
+}
 
 // Material keys (Du et al. 2015, Tables 3-4). Walls use the same six keys.
 #define ELBOW_MATERIAL_KEYS(prefix, what)                                                          \
@@ -156,7 +160,10 @@ const std::array keys{
     integer("probe[].bend", "0", 0, 1000,
             "The bend the station is measured from, counted along the pipe from 1; 0: the last "
             "bend. The probe's inner and outer wall are that bend's."),
-    non_negative("probe[].t_start", "s", "0", "Start of the averaging window."),
+    takes_auto(non_negative(
+        "probe[].t_start", "s", "0",
+        "Start of the averaging window; \"auto\": when the particles in the pipe and the outlet "
+        "flux are steady (docs/outputs.md, \"Probes\").")),
     optional(
         positive("probe[].t_end", "s", "", "End of the averaging window (default: end of run).")),
     integer("probe[].bins", "10", 1, 1000, "Bins from the inner (0) to the outer (1) wall."),
@@ -273,6 +280,11 @@ std::string_view key_type_name(KeyType t) {
 std::string describe_range(const KeySpec& k) {
   if (k.type == KeyType::choice) return fmt::format("one of {}", k.choices);
   if (k.type != KeyType::real && k.type != KeyType::integer) return k.nonzero ? "non-zero" : "";
+  if (k.takes_auto) {
+    KeySpec numbers = k;
+    numbers.takes_auto = false;
+    return describe_range(numbers) + " or \"auto\"";
+  }
   const bool has_lo = !std::isinf(k.min), has_hi = !std::isinf(k.max);
   if (!has_lo && !has_hi) return "";
   if (has_lo && has_hi)

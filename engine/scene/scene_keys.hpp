@@ -25,7 +25,12 @@ struct KeySpec {
   bool optional = false;     // no default and not required
   bool nonzero = false;      // vec3 that must not be the zero vector
   bool restart_safe = false; // may differ on restart (changes no physics of the state)
+  bool takes_auto = false;   // a real key that also takes the string "auto" (as auto_value)
 };
+
+// What a real key declared takes_auto holds when the scene says "auto" (its range is for
+// numbers; every such key is non-negative, so -1 is never a number it could hold).
+inline constexpr double auto_value = -1.0;
 
 std::span<const KeySpec> scene_keys();
 
