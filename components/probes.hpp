@@ -21,11 +21,14 @@ struct Probe {
   double t_start = 0, t_end = 1e300;
   bool auto_start = false; // t_start = "auto": opens when the line is steady (ProbeSet)
   int bins = 10;
-  int map_bins = 0;               // > 0: also a map_bins x map_bins cross-section map
-  std::vector<double> mass;       // per bin, kg crossed
-  std::vector<double> speed_mass; // per bin, sum of m |v|
-  std::vector<double> axial_mass; // per bin, sum of m v.axis
-  std::vector<double> map_mass;   // row-major [radial][binormal]
+  int map_bins = 0;                  // > 0: also a map_bins x map_bins cross-section map
+  std::vector<double> mass;          // per bin, kg crossed
+  std::vector<double> speed_mass;    // per bin, sum of m |v|
+  std::vector<double> axial_mass;    // per bin, sum of m v.axis
+  std::vector<double> map_mass;      // row-major [radial][binormal]
+  std::vector<double> gas_axial_sum; // per bin: sum over gas samples of the gas velocity along
+                                     // the axis at the bin centre on the diameter (coupled)
+  double gas_samples = 0;
   std::size_t crossings = 0;      // downstream crossings (what the bins hold)
   std::size_t back_crossings = 0; // upstream crossings: backflow through the plane
   double back_mass = 0;           // kg that crossed upstream
@@ -35,6 +38,8 @@ struct Probe {
                       field("speed_mass", &Probe::speed_mass),
                       field("axial_mass", &Probe::axial_mass),
                       field("map_mass", &Probe::map_mass),
+                      field("gas_axial_sum", &Probe::gas_axial_sum),
+                      field("gas_samples", &Probe::gas_samples),
                       field("crossings", &Probe::crossings),
                       field("back_crossings", &Probe::back_crossings),
                       field("back_mass", &Probe::back_mass)};
@@ -61,6 +66,7 @@ struct ProbeWatch {
 
 struct ProbeSet {
   double diameter = 0;
+  double particle_density = 0; // kg/m^3, of the inlet's particles (solids volume fraction)
   std::vector<Probe> probes;
   bool watching = false; // some probe has t_start = "auto"
   ProbeWatch watch;

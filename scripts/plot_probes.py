@@ -6,13 +6,15 @@ usage: plot_probes.py DIR TITLE
 
 Reads what engine/io/probe_output.cpp writes:
   DIR/probes.csv            probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,
-                            mean_axial_velocity_m_s,crossings_total,window_start_s,window_end_s
+                            mean_axial_velocity_m_s,crossings_total,window_start_s,window_end_s,
+                            gas_axial_velocity_m_s,solids_volume_fraction
                             (blank speed: empty bin; blank window end: end of the run)
   DIR/probe_map_NAME.csv    '#' comment, then rows inner (0) -> outer (1) wall, columns
                             binormal -0.5 -> 0.5 D, mass percent per cell
 and writes
   DIR/probes_distribution.png    % of the particle mass flux per bin, one line per station
-  DIR/probes_velocity.png        mean particle speed per bin, one line per station
+  DIR/probes_velocity.png        mean particle speed per bin, one line per station (coupled
+                                 runs: the gas velocity along the axis dashed beside it)
   DIR/probe_map_NAME.png         2D cross-section map on the pipe disk (inner wall marked)
   DIR/probes_mean_velocity.png   mass-weighted mean speed against station (>= 4 stations)
 
@@ -67,7 +69,8 @@ def read_stations(path):
             s["crossings"] = 0 if math.isnan(crossings) else int(crossings)
             s["bins"].append((int(row["bin"]), _float(row["xi_lo"]), _float(row["xi_hi"]),
                               _float(row["mass_percent"]), _float(row["mean_speed_m_s"]),
-                              _float(row["mean_axial_velocity_m_s"])))
+                              _float(row["mean_axial_velocity_m_s"]),
+                              _float(row.get("gas_axial_velocity_m_s"))))
     for s in stations.values():
         s["bins"].sort()
         s["xi"] = [0.5 * (b[1] + b[2]) for b in s["bins"]]
@@ -75,6 +78,7 @@ def read_stations(path):
         s["pct"] = [b[3] for b in s["bins"]]
         s["speed"] = [b[4] for b in s["bins"]]
         s["axial"] = [b[5] for b in s["bins"]]
+        s["gas"] = [b[6] for b in s["bins"]]
     return list(stations.values())
 
 
@@ -218,8 +222,8 @@ def _plot_profiles(stations, labels, png, key, line_label, ylabel, y_floor, titl
         ax.plot(s["xi"], s[key], marker=marker, ms=5, lw=1.6, color=colour, label=line_label(s))
         top = max(top, max((p for p in s[key] if not math.isnan(p)), default=0.0))
     if have:
-        if before_legend:
-            before_legend(ax, have)
+        if before_legend:  # may draw more and return the top of what it drew
+            top = max(top, before_legend(ax, have) or 0.0)
         _legend(ax, fig, len(have))
     ax.set_xlim(0, 1)
     ax.set_ylim(0, max(y_floor, 1.12 * top))
@@ -263,9 +267,21 @@ def plot_distribution(stations, labels, title, png):
 
 
 def plot_velocity(stations, labels, title, png):
+    def gas_lines(ax, have):  # a coupled run: the gas the particles see, dashed, same colour
+        drawn = False
+        for s, (colour, _) in zip(have, _line_styles(len(have))):
+            if any(not math.isnan(v) for v in s["gas"]):
+                ax.plot(s["xi"], s["gas"], ls="--", lw=1.0, color=colour)
+                drawn = True
+        if not drawn:
+            return None
+        ax.plot([], [], ls="--", lw=1.0, color="0.3", label="gas along the axis (dashed)")
+        return max(v for s in have for v in s["gas"] if not math.isnan(v))
+
     _plot_profiles(stations, labels, png, "speed", labels.station_label,
-                   "mean particle speed [m/s]", 1.0,
+                   "mean speed [m/s]", 1.0,
                    f"{title}: particle velocity (cf. Du et al. 2015, Figs. 6b/7b)",
+                   before_legend=gas_lines,
                    note="mass-weighted mean |v| of crossing particles; empty bins blank")
 
 

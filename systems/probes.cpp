@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "systems/probes.hpp"
+#include "systems/coupling/interpolation.hpp"
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -84,6 +85,23 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
         probe.map_mass[std::size_t(c.xi * probe.map_bins) * std::size_t(probe.map_bins) +
                        std::size_t(c.eta * probe.map_bins)] += m;
     }
+  }
+}
+
+void probe_gas_profile(const FluidGrid& grid, const Walls& walls, const CouplingSettings& coupling,
+                       const DemClock& clock, const FrozenGasField& field, ProbeSet& probes) {
+  if (!walls.pipe) return;
+  const double nu = coupling.gas.viscosity / coupling.gas.density;
+  for (Probe& probe : probes.probes) {
+    if (clock.time <= probe.t_start || clock.time > probe.t_end) continue;
+    InterpolationReport counts;
+    for (int b = 0; b < probe.bins; ++b) {
+      const double xi = (b + 0.5) / probe.bins;
+      const Vec3 x = probe.point + (xi - 0.5) * probes.diameter * probe.radial;
+      const GasAtPoint at = gas_state_at(grid, *walls.pipe, field.u, field.grad_p, nu, x, counts);
+      probe.gas_axial_sum[std::size_t(b)] += at.velocity.dot(probe.axis);
+    }
+    probe.gas_samples += 1.0;
   }
 }
 

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "components/coupling.hpp"
+#include "components/fluid_grid.hpp"
 #include "components/particles.hpp"
 #include "components/population.hpp"
 #include "components/probes.hpp"
 #include "components/settings.hpp"
+#include "components/walls.hpp"
 
 namespace elbow {
 
@@ -19,6 +22,13 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
 // and outlet counts; at the first watch where the line is steady over the last watch.span s
 // (outlet over inlet within 1 +- tolerance, particles in the pipe changed by at most that
 // share), every automatic probe's window opens (t_start = now).
+// In a coupled run, at the end of each gas interval inside a probe's window: the gas velocity
+// the particles see (the frozen field with its wall layer, systems/coupling/interpolation.hpp)
+// along the probe's axis at each bin's centre on the diameter from the inner to the outer
+// wall, summed for the mean profile beside the particles'.
+void probe_gas_profile(const FluidGrid& grid, const Walls& walls, const CouplingSettings& coupling,
+                       const DemClock& clock, const FrozenGasField& field, ProbeSet& probes);
+
 void probe_watch(const ParticleState& state, const ParticleCounts& counts, const DemClock& clock,
                  ProbeSet& probes);
 

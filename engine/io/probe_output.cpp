@@ -3,6 +3,7 @@
 #include "engine/core/input_error.hpp"
 #include "engine/io/data_files.hpp"
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,19 @@
 #include <numbers>
 
 namespace elbow {
+namespace {
+
+// Area of the strip of a disc of radius R between the chords at xi_lo and xi_hi of the way
+// across its diameter (a probe bin's share of the cross-section).
+double strip_area(double R, double xi_lo, double xi_hi) {
+  auto left_of = [&](double xi) { // the disc's area left of the chord at u = x / R
+    const double u = std::clamp(2.0 * xi - 1.0, -1.0, 1.0);
+    return R * R * (u * std::sqrt(1.0 - u * u) + std::asin(u) + 0.5 * std::numbers::pi);
+  };
+  return left_of(xi_hi) - left_of(xi_lo);
+}
+
+} // namespace
 
 nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, double end_time) {
   nlohmann::json digest = nlohmann::json::array();
@@ -19,22 +33,39 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
   {
     std::ofstream f(path + ".part");
     f << "probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
-         "crossings_total,window_start_s,window_end_s\n";
+         "crossings_total,window_start_s,window_end_s,gas_axial_velocity_m_s,"
+         "solids_volume_fraction\n";
     for (const Probe& p : probes.probes) {
       double total = 0;
       for (double m : p.mass)
         total += m;
-      nlohmann::json percent = nlohmann::json::array();
+      const double window = std::min(p.t_end, end_time) - p.t_start;
+      nlohmann::json percent = nlohmann::json::array(), gas = nlohmann::json::array(),
+                     solids = nlohmann::json::array();
       for (int b = 0; b < p.bins; ++b) {
         const double m = p.mass[std::size_t(b)];
         const double pct = total > 0 ? 100.0 * m / total : 0.0;
         percent.push_back(pct);
-        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{},{}\n", p.name, p.station, b,
-                         double(b) / p.bins, double(b + 1) / p.bins, pct,
+        // the gas the particles see there, and the solids' volume fraction: their volume flux
+        // through the bin's strip of the cross-section over their mean axial velocity
+        const double ug =
+            p.gas_samples > 0 ? p.gas_axial_sum[std::size_t(b)] / p.gas_samples : std::nan("");
+        const double vax = m > 0 ? p.axial_mass[std::size_t(b)] / m : 0.0;
+        const double area =
+            strip_area(0.5 * probes.diameter, double(b) / p.bins, double(b + 1) / p.bins);
+        const double fraction = m > 0 && vax > 0 && window > 0 && probes.particle_density > 0
+                                    ? m / probes.particle_density / (area * window * vax)
+                                    : std::nan("");
+        gas.push_back(std::isfinite(ug) ? nlohmann::json(ug) : nlohmann::json());
+        solids.push_back(std::isfinite(fraction) ? nlohmann::json(fraction) : nlohmann::json());
+        f << fmt::format("{},{:g},{},{:.4g},{:.4g},{:.6g},{},{},{},{},{},{},{}\n", p.name,
+                         p.station, b, double(b) / p.bins, double(b + 1) / p.bins, pct,
                          m > 0 ? fmt::format("{:.6g}", p.speed_mass[std::size_t(b)] / m) : "",
                          m > 0 ? fmt::format("{:.6g}", p.axial_mass[std::size_t(b)] / m) : "",
                          p.crossings, p.t_start < 1e299 ? fmt::format("{:g}", p.t_start) : "",
-                         p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "");
+                         p.t_end < 1e299 ? fmt::format("{:g}", p.t_end) : "",
+                         std::isfinite(ug) ? fmt::format("{:.6g}", ug) : "",
+                         std::isfinite(fraction) ? fmt::format("{:.6g}", fraction) : "");
       }
       // Where the rope is: the bin with the most mass (the first of equals).
       int peak = 0;
@@ -50,7 +81,9 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
           {"crossings", p.crossings},
           {"window",
            {p.t_start < 1e299 ? nlohmann::json(p.t_start) : nlohmann::json(), window_end}},
-          {"mass_percent", percent}};
+          {"mass_percent", percent},
+          {"gas_axial_velocity_m_s", gas},
+          {"solids_volume_fraction", solids}};
       if (p.auto_start) // t_start = "auto": when it opened (null: never)
         entry["window_opened_at"] =
             probes.watch.opened_at >= 0 ? nlohmann::json(probes.watch.opened_at) : nlohmann::json();
@@ -64,7 +97,6 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
       entry["mass_down_kg"] = total;
       entry["mass_back_kg"] = p.back_mass;
       entry["backflow_share"] = total > 0 ? nlohmann::json(p.back_mass / total) : nlohmann::json();
-      const double window = std::min(p.t_end, end_time) - p.t_start;
       const double area = 0.25 * std::numbers::pi * probes.diameter * probes.diameter;
       entry["net_mass_flux_kg_m2_s"] =
           window > 0 ? nlohmann::json((total - p.back_mass) / (area * window)) : nlohmann::json();

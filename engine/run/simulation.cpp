@@ -58,6 +58,8 @@ void Simulation::build_stages() {
   if (coupled) {
     close_.add(system_node<&coupling_close_interval>("coupling_close_interval"));
     if (world_.get<LineHoldup>().segments > 0) close_.add(system_node<&line_holdup>("line_holdup"));
+    if (!world_.get<ProbeSet>().probes.empty())
+      close_.add(system_node<&probe_gas_profile>("probe_gas_profile"));
     freeze_.add(system_node<&coupling_freeze_gas_field>("coupling_freeze_gas_field"));
     close_.build(world_, profiler_);
     freeze_.build(world_, profiler_);

@@ -77,6 +77,7 @@ Probe make_probe(const Params& p, const ProbeEntry& e, std::size_t k, const Pipe
   probe.speed_mass.assign(std::size_t(probe.bins), 0.0);
   probe.axial_mass.assign(std::size_t(probe.bins), 0.0);
   probe.map_mass.assign(std::size_t(probe.map_bins) * std::size_t(probe.map_bins), 0.0);
+  probe.gas_axial_sum.assign(std::size_t(probe.bins), 0.0);
   return probe;
 }
 
@@ -126,6 +127,7 @@ void build_probes(const Params& p, const SceneParams& sp, World& world) {
   if (!pipe) return;
   auto& probes = world.get<ProbeSet>();
   probes.diameter = 2.0 * pipe->radius;
+  probes.particle_density = sp.particle_material.density;
   std::vector<std::size_t> bends; // segment index of each bend, in pipe order
   for (std::size_t k = 0; k < pipe->segments.size(); ++k)
     if (pipe->segments[k].kind == PipeSegmentSpec::Kind::bend) bends.push_back(k);

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// The gas profile and the solids volume fraction at a probe (docs/outputs.md, "Probes"), on
+// a coupled rising leg: the gas the particles see against the bulk velocity, the slip (in a
+// rising leg the gas must run faster than the particles it lifts), and the fraction against
+// the mass it was made from.
+#include "engine/run/run_loop.hpp"
+#include "engine/run/simulation.hpp"
+#include "tests/support.hpp"
+#include <cmath>
+#include <doctest/doctest.h>
+#include <numbers>
+
+using namespace elbow;
+
+TEST_CASE("probe profiles: gas beside the particles in a rising leg, and the solids fraction") {
+  // The short H-V pipe with a 0.6 m rising leg, gas at 15 m/s, pellets at 10 kg/(m^2 s) fed
+  // at 7 m/s; a probe 4 D after the bend (0.2 m up the rising leg), window 0.15-0.35 s.
+  std::string text = test::read_file(test::source_path("tests/scenes/pipe_inlet.toml"));
+  text += "\n[[probe]]\nstation = 4.0\nt_start = 0.15\n";
+  Simulation sim(Params::load(test::write_temp_file("profile_probe.toml", text),
+                              {"gas.model=\"simplified\"", "gas.inlet_velocity=15.0",
+                               "gas.dt=5e-4", "scene.duration=0.35",
+                               "geometry.segment[2].length=0.6", "inlet.mass_flux=10.0"}));
+  RunOptions options;
+  options.progress = false;
+  options.plots = false;
+  options.out_dir = test::temp_dir("probe_profiles") + "/out";
+  const RunResult r = run(sim, options);
+  REQUIRE(r.completed);
+  const auto& p = r.summary["probes"][0];
+  REQUIRE(p["crossings"].get<int>() > 100);
+  const Probe& probe = sim.world().get<ProbeSet>().probes.front();
+  // gas sampled once per gas interval in the window: 0.2 s / 5e-4 s
+  CHECK(probe.gas_samples == doctest::Approx(400).epsilon(0.01));
+  double mass = 0, rebuilt = 0;
+  const double R = 0.025, rho = 1123.0, window = 0.35 - 0.15;
+  for (int b = 0; b < 10; ++b) {
+    CAPTURE(b);
+    const double ug = p["gas_axial_velocity_m_s"][b].get<double>();
+    // the developed bulk flow of 15 m/s peaks ~1.2 U on the axis and falls towards the walls
+    // (the wall layer at the outer bins): within 0.4-1.4 U everywhere
+    CHECK(ug > 0.4 * 15.0);
+    CHECK(ug < 1.4 * 15.0);
+    const double m = probe.mass[std::size_t(b)];
+    mass += m;
+    if (m == 0) continue;
+    const double vp = probe.axial_mass[std::size_t(b)] / m;
+    CHECK(vp < ug); // the gas lifts them: it runs faster
+    // the fraction times the strip's area, the particles' axial velocity, their density and
+    // the window gives back the mass through the strip (the strip areas: exact disc chords)
+    auto left = [&](double xi) {
+      const double u = 2.0 * xi - 1.0;
+      return R * R * (u * std::sqrt(1.0 - u * u) + std::asin(u) + 0.5 * std::numbers::pi);
+    };
+    const double area = left((b + 1) / 10.0) - left(b / 10.0);
+    rebuilt += p["solids_volume_fraction"][b].get<double>() * area * vp * rho * window;
+  }
+  CHECK(rebuilt == doctest::Approx(mass).epsilon(1e-9));
+}
