@@ -4,9 +4,9 @@
 
 namespace elbow {
 
-void line_holdup(const Walls& walls, const GasClock& gas_clock, const DemClock& clock,
-                 const ParticleState& state, const WallContacts& contacts,
-                 const ParticleCounts& counts, LineHoldup& holdup) {
+void line_holdup(const Walls& walls, const FluidGrid& grid, const GasMomentumSource& source,
+                 const GasClock& gas_clock, const DemClock& clock, const ParticleState& state,
+                 const WallContacts& contacts, const ParticleCounts& counts, LineHoldup& holdup) {
   if (!walls.pipe || holdup.segments == 0 || gas_clock.step % std::uint64_t(holdup.every) != 0)
     return;
   const PipeSystem& pipe = *walls.pipe;
@@ -25,6 +25,15 @@ void line_holdup(const Walls& walls, const GasClock& gas_clock, const DemClock& 
     for (std::size_t s = 0; s < WallContacts::slots; ++s)
       on_wall = on_wall || contacts.wall[i * WallContacts::slots + s] == pipe_wall;
     if (on_wall && state.velocity.get(i).squaredNorm() < slow2) holdup.settled[k] += 1.0;
+  }
+  holdup.solids_force.resize(first + holdup.segments, 0.0);
+  if (source.S.size() >= grid.n_fluid && holdup.cell_piece.size() == grid.n_fluid) {
+    const double h3 = grid.h * grid.h * grid.h;
+    for (std::size_t c = 0; c < grid.n_fluid; ++c) { // cell order: deterministic sums
+      const std::size_t k = std::size_t(holdup.cell_piece[c]);
+      holdup.solids_force[first + k] +=
+          grid.volume_fraction[c] * h3 * source.S.get(c).dot(holdup.piece_direction[k]);
+    }
   }
   holdup.time.push_back(clock.time);
   holdup.inserted.push_back(double(counts.inserted));

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The gas profile and the solids volume fraction at a probe (docs/outputs.md, "Probes"), on
 // a coupled rising leg: the gas the particles see against the bulk velocity, the slip (in a
-// rising leg the gas must run faster than the particles it lifts), and the fraction against
-// the mass it was made from.
+// rising leg the gas must run faster than the particles it lifts), the fraction against the
+// mass it was made from, and the solids' share of the pressure drop against the weight the
+// gas holds up there.
 #include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
@@ -18,9 +19,9 @@ TEST_CASE("probe profiles: gas beside the particles in a rising leg, and the sol
   std::string text = test::read_file(test::source_path("tests/scenes/pipe_inlet.toml"));
   text += "\n[[probe]]\nstation = 4.0\nt_start = 0.15\n";
   Simulation sim(Params::load(test::write_temp_file("profile_probe.toml", text),
-                              {"gas.model=\"simplified\"", "gas.inlet_velocity=15.0",
-                               "gas.dt=5e-4", "scene.duration=0.35",
-                               "geometry.segment[2].length=0.6", "inlet.mass_flux=10.0"}));
+                              {"gas.model=\"simplified\"", "gas.inlet_velocity=15.0", "gas.dt=5e-4",
+                               "scene.duration=0.35", "geometry.segment[2].length=0.6",
+                               "inlet.mass_flux=10.0"}));
   RunOptions options;
   options.progress = false;
   options.plots = false;
@@ -56,4 +57,19 @@ TEST_CASE("probe profiles: gas beside the particles in a rising leg, and the sol
     rebuilt += p["solids_volume_fraction"][b].get<double>() * area * vp * rho * window;
   }
   CHECK(rebuilt == doctest::Approx(mass).epsilon(1e-9));
+  // The solids' share of the pressure drop in the same run (the conveying section): in the
+  // rising leg the gas holds up the particles' weight there (held x m g (1 - rho_g / rho_p)
+  // over the area) and accelerates them on top of it, so its share is at least that; the
+  // horizontal leg carries no weight.
+  const auto& pieces = r.summary["conveying"]["pieces"];
+  REQUIRE(pieces.size() == 3);
+  const auto& rising = pieces[2];
+  CHECK(rising["orientation"] == "rising");
+  const double m_p = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(0.0014, 3);
+  const double weight = rising["held_mean"].get<double>() * m_p * 9.81 * (1.0 - 1.225 / rho) /
+                        (std::numbers::pi * R * R);
+  CHECK(rising["weight_support_Pa"].get<double>() == doctest::Approx(weight).epsilon(1e-9));
+  CHECK(rising["solids_pressure_drop_Pa"].get<double>() > weight);
+  CHECK(pieces[0]["weight_support_Pa"].get<double>() == 0.0);
+  CHECK(pieces[0]["solids_pressure_drop_Pa"].get<double>() > 0.0); // accelerated by the gas
 }

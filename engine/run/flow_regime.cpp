@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <functional>
+#include <numbers>
 
 namespace elbow {
 namespace {
@@ -81,6 +82,9 @@ nlohmann::json conveying_json(const World& w, double window_start,
   const double vt = terminal_velocity(coupling.drag_law, coupling.gas, 2.0 * inlet.particle_radius,
                                       inlet.density, g.norm());
   const double U = gas.inlet_velocity;
+  const double particle_weight = // weight less buoyancy of one inlet particle, N
+      4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) *
+      (inlet.density - coupling.gas.density) * g.norm();
   out["inlet_particles_per_s"] = in_rate;
   out["outlet_particles_per_s"] = out_rate;
   out["gas_velocity_m_s"] = U;
@@ -131,13 +135,23 @@ nlohmann::json conveying_json(const World& w, double window_start,
                               : rise < -0.7          ? "falling"
                               : std::abs(rise) < 0.3 ? "horizontal"
                                                      : "inclined";
-    json p{{"piece", piece_name(*pipe, j)},
-           {"orientation", orientation},
-           {"held_mean", held.mean},
-           {"held_growth_per_s", held.slope},
-           {"settled_mean", rest.mean},
-           {"settled_growth_per_s", rest.slope},
-           {"finding", nullptr}};
+    // the solids' share of the pressure drop (docs/outputs.md, "Conveying limits"): the force
+    // the particles take from the gas over the cross-section; in a leg, the part that holds
+    // up their weight, and the rest (their acceleration and the wall's friction on them)
+    const Trend force = trend(h.time, first, [&](std::size_t k) {
+      return h.solids_force.size() > k * ns + j ? h.solids_force[k * ns + j] : 0.0;
+    });
+    const double area = std::numbers::pi * pipe->radius * pipe->radius;
+    const double solids_dp = force.mean / area;
+    const double weight_dp = leg ? held.mean * particle_weight * rise / area : 0.0;
+    json p{{"piece", piece_name(*pipe, j)},        {"orientation", orientation},
+           {"solids_pressure_drop_Pa", solids_dp}, {"held_mean", held.mean},
+           {"held_growth_per_s", held.slope},      {"settled_mean", rest.mean},
+           {"settled_growth_per_s", rest.slope},   {"finding", nullptr}};
+    if (leg) {
+      p["weight_support_Pa"] = weight_dp;
+      p["acceleration_and_wall_friction_Pa"] = solids_dp - weight_dp;
+    }
     if (std::string(orientation) == "rising" && U < vt && keeps_filling) {
       p["finding"] = "choking";
       worse("choking");

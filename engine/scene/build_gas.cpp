@@ -63,6 +63,23 @@ void build_coupling(const SceneParams& sp, World& world, SceneInfo& info, WorkTe
     holdup.segments = pipe->segments.size();
     holdup.every = 10;
     holdup.settled_speed = 0.2 * gas.inlet_velocity;
+    // the piece of each fluid cell by the arc length of its centre (as the gas loss breakdown)
+    const FluidGrid& grid = world.get<FluidGrid>();
+    holdup.cell_piece.resize(grid.n_fluid);
+    for (std::size_t c = 0; c < grid.n_fluid; ++c) {
+      const Vec3 x(grid.origin[0] + (grid.ci[c] + 0.5) * grid.h,
+                   grid.origin[1] + (grid.cj[c] + 0.5) * grid.h,
+                   grid.origin[2] + (grid.ck[c] + 0.5) * grid.h);
+      const double s = pipe_wall_query(*pipe, x).arc_length;
+      std::size_t k = 0;
+      while (k + 1 < pipe->segments.size() && s >= pipe->segments[k].s_end)
+        ++k;
+      holdup.cell_piece[c] = std::int16_t(k);
+    }
+    for (const PipeSegment& g : pipe->segments)
+      holdup.piece_direction.push_back(g.kind == PipeSegmentSpec::Kind::straight
+                                           ? g.axis_in
+                                           : Vec3((g.axis_in + g.axis_out).normalized()));
   }
 }
 
