@@ -70,7 +70,7 @@ TEST_CASE("t_start = \"auto\": a run shorter than the watch's span never opens i
   CHECK(digest["crossings"] == 0);
   bool warned = false;
   for (const auto& w : r.summary["stability"]["warnings"])
-    warned = warned || w.get<std::string>().find("its automatic window never opened") !=
-                           std::string::npos;
+    warned = warned ||
+             w.get<std::string>().find("its automatic window never opened") != std::string::npos;
   CHECK(warned);
 }

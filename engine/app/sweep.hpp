@@ -31,8 +31,8 @@ struct SweepOptions {
 };
 
 // Runs the cases not completed earlier (a case folder, named after the case's values, whose
-// summary.json says completed with the same overrides is kept), prints a line per case as it ends, writes DIR/sweep.csv,
-// DIR/sweep.json and DIR/sweep.png; returns the summary (sweep.json).
+// summary.json says completed with the same overrides is kept), prints a line per case as it ends,
+// writes DIR/sweep.csv, DIR/sweep.json and DIR/sweep.png; returns the summary (sweep.json).
 nlohmann::json run_sweep(const SweepOptions& options);
 
 } // namespace elbow
