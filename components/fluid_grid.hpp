@@ -131,4 +131,10 @@ struct FluidGrid {
   static constexpr Persistence persistence = Persistence::scene;
 };
 
+// Centre of stored cell c (ghosts included: their lattice index lies outside the box).
+inline Vec3 cell_centre(const FluidGrid& g, std::size_t c) {
+  return {g.origin[0] + (g.ci[c] + 0.5) * g.h, g.origin[1] + (g.cj[c] + 0.5) * g.h,
+          g.origin[2] + (g.ck[c] + 0.5) * g.h};
+}
+
 } // namespace elbow

@@ -401,6 +401,26 @@ double pipe_signed_distance(const PipeSystem& pipe, const Vec3& p) {
   return best.qn < pipe.radius ? -best.dist : best.dist;
 }
 
+std::size_t segment_at(const PipeSystem& pipe, double s) {
+  const auto it = std::upper_bound(pipe.segments.begin(), pipe.segments.end(), s,
+                                   [](double v, const PipeSegment& g) { return v < g.s_end; });
+  return it == pipe.segments.end() ? pipe.segments.size() - 1
+                                   : std::size_t(it - pipe.segments.begin());
+}
+
+std::string piece_name(const PipeSystem& pipe, std::size_t k) {
+  const std::size_t n = pipe.segments.size();
+  if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) {
+    int b = 0;
+    for (std::size_t j = 0; j <= k; ++j)
+      b += pipe.segments[j].kind == PipeSegmentSpec::Kind::bend;
+    return "bend " + std::to_string(b);
+  }
+  if (k == 0) return "inlet leg";
+  if (k + 1 == n) return "outlet leg";
+  return "leg " + std::to_string(k + 1);
+}
+
 CentrelineFrame centreline_at(const PipeSystem& pipe, double s) {
   if (pipe.segments.empty()) return {pipe.inlet_point, pipe.inlet_axis};
   if (!(s > 0.0)) return {pipe.inlet_point, pipe.inlet_axis}; // also NaN

@@ -122,6 +122,13 @@ bool pipe_wall_query_within(const PipeSystem& pipe, const Vec3& p, double reach,
 // signed_distance of pipe_wall_query.
 double pipe_signed_distance(const PipeSystem& pipe, const Vec3& p);
 
+// The piece that holds arc length s: the first whose s_end lies beyond it, the last past the
+// outlet (the sections of the loss breakdown, the wall cells, the conveying record).
+std::size_t segment_at(const PipeSystem& pipe, double s);
+
+// A piece's name in the outputs: "inlet leg", "bend 1", "leg 3" (by its index), "outlet leg".
+std::string piece_name(const PipeSystem& pipe, std::size_t k);
+
 // Centreline point and tangent at arc length s (clamped to [0, total_length]).
 CentrelineFrame centreline_at(const PipeSystem& pipe, double s);
 

@@ -30,13 +30,6 @@ BendSplit split_on_bend(const PipeSegment& g, const Vec3& u0) {
   return {u0.dot(g.bend_normal), u0.dot(g.radial_in)};
 }
 
-std::size_t segment_at(const PipeSystem& pipe, double s) {
-  const auto it = std::upper_bound(pipe.segments.begin(), pipe.segments.end(), s,
-                                   [](double v, const PipeSegment& g) { return v < g.s_end; });
-  return it == pipe.segments.end() ? pipe.segments.size() - 1
-                                   : std::size_t(it - pipe.segments.begin());
-}
-
 } // namespace
 
 PipeWallCells pipe_wall_cells(const PipeSystem& pipe, int around, double leg_step,

@@ -88,7 +88,7 @@ TEST_CASE("the regime from the holdup record: dilute, choking, still filling, sa
   auto rising_fills = [&](int j, double t) { return steady(j, t) + (j == 2 ? 4730.0 * t : 0.0); };
   said.clear();
   CHECK(regime(*world_with(6.0, rising_fills, none, 0.0), said) == "choking");
-  CHECK(any_has(said, "choking in leg 2 (rising): the gas at 6 m/s is below the particles' "
+  CHECK(any_has(said, "choking in outlet leg (rising): the gas at 6 m/s is below the particles' "
                       "terminal velocity 8.73 m/s"));
   CHECK(any_has(said, "blockage: the pipe keeps 100 % of the particles that enter"));
   // the same growth at 15 m/s, above the terminal velocity: blockage, not choking
@@ -103,7 +103,7 @@ TEST_CASE("the regime from the holdup record: dilute, choking, still filling, sa
   auto layer = [&](int j, double t) { return j == 0 ? 0.5 * steady(j, t) : 0.0; };
   said.clear();
   CHECK(regime(*world_with(9.0, steady, layer, 1.0), said) == "saltation");
-  CHECK(any_has(said, "saltation in leg 1 (horizontal): 300 of its 600 particles rest"));
+  CHECK(any_has(said, "saltation in inlet leg (horizontal): 300 of its 600 particles rest"));
 }
 
 TEST_CASE("a rising leg with the gas below the terminal velocity chokes (end to end)") {

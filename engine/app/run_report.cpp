@@ -134,11 +134,10 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
       const auto& h = w[model]["hotspot"];
       if (!h.is_object()) continue;
       const bool bend = h["piece"] == "bend";
-      out +=
-          fmt::format("; {} hotspot {} {} at {:.3g} {} along",
-                      model == std::string("finnie") ? "Finnie" : "Oka",
-                      h["piece"].get<std::string>(), h["piece_number"].get<int>(),
-                      h[bend ? "along_bend_deg" : "along_leg_m"].get<double>(), bend ? "deg" : "m");
+      out += fmt::format(
+          "; {} hotspot {} at {:.3g} {} along", model == std::string("finnie") ? "Finnie" : "Oka",
+          h["name"].get<std::string>(), h[bend ? "along_bend_deg" : "along_leg_m"].get<double>(),
+          bend ? "deg" : "m");
       if (h["around_from_outer_wall_deg"].is_number())
         out += fmt::format(", {:.0f} deg from the outer wall",
                            h["around_from_outer_wall_deg"].get<double>());

@@ -10,31 +10,6 @@
 namespace elbow {
 namespace {
 
-Vec3 cell_centre(const FluidGrid& g, std::size_t c) {
-  return {g.origin[0] + (g.ci[c] + 0.5) * g.h, g.origin[1] + (g.cj[c] + 0.5) * g.h,
-          g.origin[2] + (g.ck[c] + 0.5) * g.h};
-}
-
-int section_of(const PipeSystem& pipe, double s) {
-  const int n = int(pipe.segments.size());
-  for (int k = 0; k < n; ++k)
-    if (s < pipe.segments[k].s_end) return k;
-  return n - 1;
-}
-
-std::string section_name(const PipeSystem& pipe, int k) {
-  const int n = int(pipe.segments.size());
-  if (pipe.segments[k].kind == PipeSegmentSpec::Kind::bend) {
-    int b = 0;
-    for (int j = 0; j <= k; ++j)
-      b += pipe.segments[j].kind == PipeSegmentSpec::Kind::bend;
-    return fmt::format("bend {}", b);
-  }
-  if (k == 0) return "inlet leg";
-  if (k == n - 1) return "outlet leg";
-  return fmt::format("leg {}", k + 1);
-}
-
 // What the section sums share: the grid, the fields, the section of every stored cell
 // (ghosts sit before (-1) or after (ns) all sections) and the face-area sums of the end
 // pressures.
@@ -177,13 +152,13 @@ GasLossBreakdown gas_loss_breakdown(const FluidGrid& grid, const GasSolverSettin
     if (c >= grid.n_fluid)
       t.sec[c] = FluidCellKind(grid.kind[c]) == FluidCellKind::inlet_ghost ? -1 : ns;
     else
-      t.sec[c] = section_of(pipe, pipe_wall_query(pipe, cell_centre(grid, c)).arc_length);
+      t.sec[c] = int(segment_at(pipe, pipe_wall_query(pipe, cell_centre(grid, c)).arc_length));
   }
   out.sections.resize(std::size_t(ns));
   for (int k = 0; k < ns; ++k) {
     GasSectionBalance& b = out.sections[k];
     const PipeSegment& seg = pipe.segments[k];
-    b.name = section_name(pipe, k);
+    b.name = piece_name(pipe, std::size_t(k));
     b.s_begin = seg.s_begin;
     b.s_end = seg.s_end;
     b.axis_in = seg.axis_in;

@@ -137,6 +137,7 @@ nlohmann::json wear_json(const PipeSystem& pipe, const PipeWallCells& cells, con
       for (int i = 0; i <= p.segment; ++i)
         number += (pipe.segments[std::size_t(i)].kind == PipeSegmentSpec::Kind::bend) == p.bend;
       json place{{"cell", hot},
+                 {"name", piece_name(pipe, std::size_t(p.segment))},
                  {"segment", p.segment},
                  {"piece", p.bend ? "bend" : "leg"},
                  {"piece_number", number},

@@ -44,14 +44,6 @@ Trend trend(const std::vector<double>& t, std::size_t first,
   return r;
 }
 
-std::string piece_name(const PipeSystem& pipe, std::size_t k) {
-  int legs = 0, bends = 0;
-  for (std::size_t j = 0; j <= k; ++j)
-    (pipe.segments[j].kind == PipeSegmentSpec::Kind::bend ? bends : legs) += 1;
-  return pipe.segments[k].kind == PipeSegmentSpec::Kind::bend ? fmt::format("bend {}", bends)
-                                                              : fmt::format("leg {}", legs);
-}
-
 } // namespace
 
 nlohmann::json conveying_json(const World& w, double window_start,
@@ -89,23 +81,19 @@ nlohmann::json conveying_json(const World& w, double window_start,
   out["outlet_particles_per_s"] = out_rate;
   out["gas_velocity_m_s"] = U;
   out["terminal_velocity_m_s"] = vt;
-  const Trend total = trend(h.time, first, [&](std::size_t k) {
+  const auto held_in_pipe = [&](std::size_t k) {
     double s = 0;
     for (std::size_t j = 0; j < ns; ++j)
       s += h.held[k * ns + j];
     return s;
-  });
+  };
+  const Trend total = trend(h.time, first, held_in_pipe);
   // the same over the window's second half: a pipe still filling slows down, a blocked or
   // choking one does not
   std::size_t middle = first;
   while (middle < last && h.time[middle] < 0.5 * (h.time[first] + h.time[last]))
     ++middle;
-  const Trend late = trend(h.time, middle, [&](std::size_t k) {
-    double s = 0;
-    for (std::size_t j = 0; j < ns; ++j)
-      s += h.held[k * ns + j];
-    return s;
-  });
+  const Trend late = trend(h.time, middle, held_in_pipe);
   const bool filling = total.slope > kGrowing * in_rate;
   const bool keeps_filling = filling && late.slope > 0.5 * total.slope;
   out["particles_held"] = {{"mean", total.mean},

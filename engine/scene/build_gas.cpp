@@ -67,14 +67,8 @@ void build_coupling(const SceneParams& sp, World& world, SceneInfo& info, WorkTe
     const FluidGrid& grid = world.get<FluidGrid>();
     holdup.cell_piece.resize(grid.n_fluid);
     for (std::size_t c = 0; c < grid.n_fluid; ++c) {
-      const Vec3 x(grid.origin[0] + (grid.ci[c] + 0.5) * grid.h,
-                   grid.origin[1] + (grid.cj[c] + 0.5) * grid.h,
-                   grid.origin[2] + (grid.ck[c] + 0.5) * grid.h);
-      const double s = pipe_wall_query(*pipe, x).arc_length;
-      std::size_t k = 0;
-      while (k + 1 < pipe->segments.size() && s >= pipe->segments[k].s_end)
-        ++k;
-      holdup.cell_piece[c] = std::int16_t(k);
+      const double s = pipe_wall_query(*pipe, cell_centre(grid, c)).arc_length;
+      holdup.cell_piece[c] = std::int16_t(segment_at(*pipe, s));
     }
     for (const PipeSegment& g : pipe->segments)
       holdup.piece_direction.push_back(g.kind == PipeSegmentSpec::Kind::straight
