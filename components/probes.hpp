@@ -4,6 +4,7 @@
 // binned across the pipe from the bend's inner wall (0) to its outer wall (1).
 #pragma once
 #include "components/fields.hpp"
+#include "components/size_distribution.hpp"
 #include "components/vec3.hpp"
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ struct Probe {
   std::size_t crossings = 0;      // downstream crossings (what the bins hold)
   std::size_t back_crossings = 0; // upstream crossings: backflow through the plane
   double back_mass = 0;           // kg that crossed upstream
+  // with a size distribution (ProbeSet::sizes has classes > 1), row-major [class][bin]
+  std::vector<double> class_mass, class_axial_mass;
   static constexpr auto fields() {
     return std::tuple{field("t_start", &Probe::t_start),
                       field("mass", &Probe::mass),
@@ -42,7 +45,9 @@ struct Probe {
                       field("gas_samples", &Probe::gas_samples),
                       field("crossings", &Probe::crossings),
                       field("back_crossings", &Probe::back_crossings),
-                      field("back_mass", &Probe::back_mass)};
+                      field("back_mass", &Probe::back_mass),
+                      field("class_mass", &Probe::class_mass),
+                      field("class_axial_mass", &Probe::class_axial_mass)};
   }
 };
 
@@ -67,6 +72,7 @@ struct ProbeWatch {
 struct ProbeSet {
   double diameter = 0;
   double particle_density = 0; // kg/m^3, of the inlet's particles (solids volume fraction)
+  SizeDistribution sizes;      // the inlet's: crossings also counted per class if > 1
   std::vector<Probe> probes;
   bool watching = false; // some probe has t_start = "auto"
   ProbeWatch watch;

@@ -81,6 +81,12 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
       probe.speed_mass[b] += m * v.norm();
       probe.axial_mass[b] += m * v.dot(probe.axis);
       ++probe.crossings;
+      if (!probe.class_mass.empty()) {
+        const std::size_t k =
+            class_of(probes.sizes, 2.0 * props.radius[c.slot]) * std::size_t(probe.bins) + b;
+        probe.class_mass[k] += m;
+        probe.class_axial_mass[k] += m * v.dot(probe.axis);
+      }
       if (probe.map_bins > 0)
         probe.map_mass[std::size_t(c.xi * probe.map_bins) * std::size_t(probe.map_bins) +
                        std::size_t(c.eta * probe.map_bins)] += m;

@@ -28,7 +28,7 @@ std::unique_ptr<World> world_with(double U, const std::function<double(int, doub
   w->get<Walls>().pipe = build_single_bend_pipe(0.05, 0.5, 0.05, 1.0);
   Inlet& inlet = w->get<Inlet>();
   inlet.enabled = true;
-  inlet.particle_radius = 0.0014;
+  inlet.sizes = single_size(0.0028);
   inlet.density = 1123.0;
   w->get<GasSolverSettings>().inlet_velocity = U;
   w->get<DemSettings>().gravity = Vec3(0, 0, -g);

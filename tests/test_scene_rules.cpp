@@ -50,6 +50,40 @@ TEST_CASE("each rule between keys gives its message at the key to change") {
        "{file}:2: inlet.mass_flux: an inlet needs a pipe (geometry.*)"},
       {"inlet_particle_fits", pipe_scene + "[inlet]\nmass_flux = 30.0\nparticle_radius = 0.0125\n",
        "{file}:16: inlet.particle_radius: must be less than a quarter of the pipe diameter"},
+      {"inlet_particle_fits",
+       pipe_scene + "[inlet]\nmass_flux = 30.0\nsize_distribution = \"list\"\n"
+                    "[[inlet.size_class]]\ndiameter = 0.002\nmass_fraction = 0.5\n"
+                    "[[inlet.size_class]]\ndiameter = 0.03\nmass_fraction = 0.5\n",
+       "{file}:21: inlet.size_class[1].diameter: the largest particle, 0.03 m across, must be "
+       "less than half the pipe diameter"},
+      {"inlet_sizes",
+       pipe_scene + "[inlet]\nmass_flux = 30.0\nsize_distribution = \"list\"\n"
+                    "[[inlet.size_class]]\ndiameter = 0.002\nmass_fraction = 0.5\n"
+                    "[[inlet.size_class]]\ndiameter = 0.003\nmass_fraction = 0.4\n",
+       "{file}:19: inlet.size_class[0].mass_fraction: the 2 classes' mass fractions sum to 0.9, "
+       "not 1"},
+      {"inlet_sizes", pipe_scene + "[inlet]\nmass_flux = 30.0\nsize_distribution = \"list\"\n",
+       "{file}:16: inlet.size_distribution: \"list\" needs [[inlet.size_class]] tables "
+       "(diameter, mass_fraction)"},
+      {"inlet_sizes",
+       pipe_scene + "[inlet]\nmass_flux = 30.0\nsize_distribution = \"rosin_rammler\"\n"
+                    "particle_radius = 0.001\nrosin_rammler_diameter = 0.003\n"
+                    "rosin_rammler_spread = 3.0\n",
+       "{file}:17: inlet.particle_radius: not used with inlet.size_distribution = "
+       "\"rosin_rammler\""},
+      {"inlet_sizes",
+       pipe_scene + "[inlet]\nmass_flux = 30.0\nsize_distribution = \"rosin_rammler\"\n"
+                    "rosin_rammler_diameter = 0.003\n",
+       "{file}:16: inlet.size_distribution: \"rosin_rammler\" needs inlet.rosin_rammler_spread"},
+      {"inlet_sizes", pipe_scene + "[inlet]\nmass_flux = 30.0\nrosin_rammler_diameter = 0.003\n",
+       "{file}:16: inlet.rosin_rammler_diameter: not used with inlet.size_distribution = "
+       "\"single\""},
+      {"inlet_sizes",
+       pipe_scene + "[inlet]\nmass_flux = 30.0\nsize_distribution = \"rosin_rammler\"\n"
+                    "rosin_rammler_diameter = 0.003\nrosin_rammler_spread = 3.0\n"
+                    "min_diameter = 0.01\n",
+       "{file}:19: inlet.min_diameter: the sizes run from 0.01 to 0.00499118 m: "
+       "inlet.min_diameter must be below inlet.max_diameter"},
       {"probes_need_bend", particle + "[[probe]]\nstation = 1.0\n",
        "{file}:5: probe[0].station: probes need a pipe (geometry.*)"},
       {"probes_need_bend",

@@ -18,8 +18,9 @@ struct World;
 // 2: birth time, residence sums; 3: near-wall; 4: probe backflow; 5: the fields each
 // component declares (components/fields.hpp), the worst overlap and energy growth included;
 // 6: k and epsilon, and the k-epsilon floors among the gas limiter counts; 7: wall wear, the
-// line holdup, the probes' t_start and t_start = "auto" watch
-inline constexpr std::int64_t checkpoint_format_version = 7;
+// line holdup, the probes' t_start and t_start = "auto" watch; 8: the inlet's size classes (mass
+// owed, next diameter and mass inserted per class), the probes' counts per class
+inline constexpr std::int64_t checkpoint_format_version = 8;
 
 // What a restart file says about itself, read without loading the state.
 struct CheckpointHeader {

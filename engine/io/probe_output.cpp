@@ -24,12 +24,60 @@ double strip_area(double R, double xi_lo, double xi_hi) {
   return left_of(xi_hi) - left_of(xi_lo);
 }
 
+// With a size distribution: each class's share of the probe's mass and its own profile
+// across the pipe (mass percent of the class per bin, its mean axial velocity), as
+// probes_by_size.csv rows and the digest's "by_size".
+nlohmann::json write_size_rows(const ProbeSet& probes, const Probe& p, std::ofstream& f) {
+  const SizeDistribution& sizes = probes.sizes;
+  const std::size_t bins = std::size_t(p.bins);
+  double total = 0;
+  for (double m : p.class_mass)
+    total += m;
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t c = 0; c < sizes.classes(); ++c) {
+    double in_class = 0;
+    for (std::size_t b = 0; b < bins; ++b)
+      in_class += p.class_mass[c * bins + b];
+    nlohmann::json percent = nlohmann::json::array();
+    std::size_t peak = 0;
+    for (std::size_t b = 0; b < bins; ++b) {
+      const double m = p.class_mass[c * bins + b];
+      const double pct = in_class > 0 ? 100.0 * m / in_class : 0.0;
+      percent.push_back(pct);
+      if (m > p.class_mass[c * bins + peak]) peak = b;
+      f << fmt::format("{},{:g},{},{:.6g},{:.6g},{:.6g},{},{:.4g},{:.4g},{:.6g},{}\n", p.name,
+                       p.station, c, 1e3 * class_diameter(sizes, c), 1e3 * sizes.diameter_lo[c],
+                       1e3 * sizes.diameter_hi[c], b, double(b) / p.bins, double(b + 1) / p.bins,
+                       pct,
+                       m > 0 ? fmt::format("{:.6g}", p.class_axial_mass[c * bins + b] / m) : "");
+    }
+    nlohmann::json entry{
+        {"class", c},
+        {"diameter_m", class_diameter(sizes, c)},
+        {"mass_share", total > 0 ? nlohmann::json(in_class / total) : nlohmann::json()},
+        {"mass_percent", percent}};
+    if (in_class > 0)
+      entry["peak"] = {
+          {"bin", peak}, {"from", double(peak) / p.bins}, {"to", double(peak + 1) / p.bins}};
+    out.push_back(entry);
+  }
+  return out;
+}
+
 } // namespace
 
 nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, double end_time) {
   nlohmann::json digest = nlohmann::json::array();
   if (probes.probes.empty()) return digest;
   const std::string path = dir + "/probes.csv";
+  const bool by_size = probes.sizes.classes() > 1;
+  const std::string size_path = dir + "/probes_by_size.csv";
+  std::ofstream sizes_file;
+  if (by_size) {
+    sizes_file.open(size_path + ".part");
+    sizes_file << "probe,station_D,size_class,diameter_mm,diameter_lo_mm,diameter_hi_mm,bin,xi_lo,"
+                  "xi_hi,mass_percent_of_class,mean_axial_velocity_m_s\n";
+  }
   {
     std::ofstream f(path + ".part");
     f << "probe,station_D,bin,xi_lo,xi_hi,mass_percent,mean_speed_m_s,mean_axial_velocity_m_s,"
@@ -100,6 +148,7 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
       const double area = 0.25 * std::numbers::pi * probes.diameter * probes.diameter;
       entry["net_mass_flux_kg_m2_s"] =
           window > 0 ? nlohmann::json((total - p.back_mass) / (area * window)) : nlohmann::json();
+      if (by_size) entry["by_size"] = write_size_rows(probes, p, sizes_file);
       digest.push_back(entry);
       if (p.map_bins > 0) {
         const std::string map_path = dir + "/probe_map_" + p.name + ".csv";
@@ -126,6 +175,16 @@ nlohmann::json write_probe_csv(const ProbeSet& probes, const std::string& dir, d
       std::remove((path + ".part").c_str());
       throw InputError(fmt::format("{}: cannot write (disk full?)", path));
     }
+  }
+  if (by_size) {
+    sizes_file.close();
+    if (!sizes_file) {
+      std::remove((size_path + ".part").c_str());
+      std::remove((path + ".part").c_str());
+      throw InputError(fmt::format("{}: cannot write (disk full?)", size_path));
+    }
+    if (std::rename((size_path + ".part").c_str(), size_path.c_str()) != 0)
+      throw InputError(fmt::format("{}: cannot rename the finished file into place", size_path));
   }
   if (std::rename((path + ".part").c_str(), path.c_str()) != 0)
     throw InputError(fmt::format("{}: cannot rename the finished file into place", path));
@@ -157,6 +216,7 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
   nlohmann::json digest = write_probe_csv(probes, dir, end_time);
   if (probes.probes.empty()) return digest;
   files.push_back(dir + "/probes.csv");
+  if (probes.sizes.classes() > 1) files.push_back(dir + "/probes_by_size.csv");
   std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
   if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
   bool any_window_open = false;

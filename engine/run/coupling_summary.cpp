@@ -80,8 +80,9 @@ void add_mass_flux_balance(const World& w, std::size_t begin, std::size_t last,
   const Inlet& inlet = w.get<Inlet>();
   const double duration = r.time[last] - r.time[begin];
   if (!inlet.enabled || !(duration > 0)) return;
-  const double mass =
-      4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) * inlet.density;
+  // the mean inserted particle's mass: at steady state each size class leaves as it came
+  const ParticleCounts& counts = w.get<ParticleCounts>();
+  const double mass = counts.inserted > 0 ? counts.inserted_mass / double(counts.inserted) : 0.0;
   const double area = std::numbers::pi * std::pow(w.get<Walls>().pipe->radius, 2);
   const double out_flux =
       (r.removed_outlet[last] - r.removed_outlet[begin]) * mass / (area * duration);

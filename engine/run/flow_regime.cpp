@@ -71,16 +71,28 @@ nlohmann::json conveying_json(const World& w, double window_start,
   const CouplingSettings& coupling = w.get<CouplingSettings>();
   const Vec3 g = w.get<DemSettings>().gravity;
   const Vec3 up = g.norm() > 0 ? Vec3(-g / g.norm()) : Vec3::Zero();
-  const double vt = terminal_velocity(coupling.drag_law, coupling.gas, 2.0 * inlet.particle_radius,
-                                      inlet.density, g.norm());
+  // a size distribution: the classes' terminal velocities weighted by their mass fractions
+  double vt = 0;
+  nlohmann::json vt_by_class = nlohmann::json::array();
+  for (std::size_t c = 0; c < inlet.sizes.classes(); ++c) {
+    const double v = terminal_velocity(coupling.drag_law, coupling.gas,
+                                       class_diameter(inlet.sizes, c), inlet.density, g.norm());
+    vt += inlet.sizes.mass_fraction[c] * v;
+    vt_by_class.push_back(v);
+  }
   const double U = gas.inlet_velocity;
+  const ParticleCounts& counts = w.get<ParticleCounts>();
+  const double particle_mass = // the mean inserted particle
+      counts.inserted > 0
+          ? counts.inserted_mass / double(counts.inserted)
+          : inlet.density * std::numbers::pi / 6.0 * std::pow(class_diameter(inlet.sizes, 0), 3);
   const double particle_weight = // weight less buoyancy of one inlet particle, N
-      4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3) *
-      (inlet.density - coupling.gas.density) * g.norm();
+      particle_mass * (1.0 - coupling.gas.density / inlet.density) * g.norm();
   out["inlet_particles_per_s"] = in_rate;
   out["outlet_particles_per_s"] = out_rate;
   out["gas_velocity_m_s"] = U;
   out["terminal_velocity_m_s"] = vt;
+  if (inlet.sizes.classes() > 1) out["terminal_velocity_by_class_m_s"] = vt_by_class;
   const auto held_in_pipe = [&](std::size_t k) {
     double s = 0;
     for (std::size_t j = 0; j < ns; ++j)

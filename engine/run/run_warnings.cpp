@@ -16,8 +16,8 @@ void add_inlet_warning(const World& w, std::vector<std::string>& warnings) {
   if (!inlet.enabled || !w.get<Walls>().pipe || !(counts.insertion_time > 0)) return;
   const double r = w.get<Walls>().pipe->radius, area = std::numbers::pi * r * r;
   const double requested = inlet.mass_flux * area * counts.insertion_time;
-  const double particle =
-      inlet.density * 4.0 / 3.0 * std::numbers::pi * std::pow(inlet.particle_radius, 3);
+  const double particle = // the largest particle: what a class may still be owed
+      inlet.density * std::numbers::pi / 6.0 * std::pow(largest_diameter(inlet.sizes), 3);
   const double short_by = requested - counts.inserted_mass;
   if (short_by > 0.01 * requested && short_by > particle)
     warnings.push_back(fmt::format(

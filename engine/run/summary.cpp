@@ -68,6 +68,32 @@ double pipe_area(const PipeSystem& pipe) {
   return std::numbers::pi * pipe.radius * pipe.radius;
 }
 
+// The inlet's size classes, each with the mass share asked for and the one inserted
+// (docs/outputs.md, "particles").
+nlohmann::json inlet_size_summary(const Inlet& inlet, const ParticleCounts& c) {
+  const SizeDistribution& s = inlet.sizes;
+  nlohmann::json classes = nlohmann::json::array();
+  for (std::size_t k = 0; k < s.classes(); ++k)
+    classes.push_back(
+        {{"diameter_m", class_diameter(s, k)},
+         {"diameter_range_m", {s.diameter_lo[k], s.diameter_hi[k]}},
+         {"mass_fraction", s.mass_fraction[k]},
+         {"mass_fraction_inserted",
+          c.inserted_mass > 0 ? nlohmann::json(inlet.class_inserted_mass[k] / c.inserted_mass)
+                              : nlohmann::json()},
+         {"inserted_kg", inlet.class_inserted_mass[k]}});
+  nlohmann::json j{{"distribution", s.continuous() ? "rosin_rammler" : "list"},
+                   {"sauter_mean_diameter_m", sauter_mean_diameter(s)},
+                   {"smallest_diameter_m", smallest_diameter(s)},
+                   {"largest_diameter_m", largest_diameter(s)},
+                   {"classes", classes}};
+  if (s.continuous()) {
+    j["rosin_rammler_diameter_m"] = s.rosin_rammler_diameter;
+    j["rosin_rammler_spread"] = s.rosin_rammler_spread;
+  }
+  return j;
+}
+
 nlohmann::json particle_counts(const Simulation& sim) {
   const World& w = sim.world();
   const auto& c = w.get<ParticleCounts>();
@@ -84,6 +110,8 @@ nlohmann::json particle_counts(const Simulation& sim) {
     j["mass_flux_requested"] = inlet.mass_flux;
     j["mass_flux_achieved"] =
         c.insertion_time > 0 ? c.inserted_mass / (area * c.insertion_time) : 0.0;
+    if (inlet.sizes.classes() > 1 || inlet.sizes.continuous()) // a size distribution
+      j["sizes"] = inlet_size_summary(inlet, c);
     j["insertion_retries"] = inlet.placement_retries;
     j["insertion_deferred_steps"] = inlet.deferred_steps;
     // Insertion to the outlet face, over the particles that left by the outlet.
@@ -307,6 +335,7 @@ nlohmann::json stability_json(const World& w, const RunNotes& said) {
 nlohmann::json timestep_json(const TimestepReport& ts) {
   if (ts.verdict.empty()) return nlohmann::json();
   return {{"verdict", ts.verdict},
+          {"particle_radius_m", ts.radius},
           {"fraction_C", ts.fraction},
           {"impact_speed", ts.impact_speed},
           {"impact_speed_from", ts.impact_source},

@@ -2,6 +2,7 @@
 // The scene builder's pipe sections: the pipe from its segments, the inlet that feeds it,
 // and the probe stations past its bends.
 #include "engine/scene/bend_turn_check.hpp"
+#include "engine/scene/inlet_sizes.hpp"
 #include "engine/scene/particle_fit.hpp"
 #include "engine/scene/scene_sections.hpp"
 #include <fmt/format.h>
@@ -102,13 +103,19 @@ void build_inlet(const Params& p, const SceneParams& sp, World& world,
   auto& inlet = world.get<Inlet>();
   inlet.mass_flux = sp.inlet.mass_flux;
   inlet.enabled = inlet.mass_flux > 0;
-  inlet.particle_radius = sp.inlet.particle_radius;
+  inlet.sizes = inlet_size_distribution(sp.inlet);
   inlet.velocity = sp.inlet.velocity;
   inlet.start_time = sp.inlet.start;
   inlet.end_time = sp.inlet.end.value_or(1e300);
   inlet.material = particle_material;
   inlet.density = world.get<MaterialTable>().materials[particle_material].density;
   inlet.rng.seed(std::uint64_t(sp.scene.seed));
+  const std::size_t classes = inlet.sizes.classes();
+  inlet.class_mass_owed.assign(classes, 0.0);
+  inlet.class_inserted_mass.assign(classes, 0.0);
+  inlet.class_next_diameter.resize(classes);
+  for (std::size_t c = 0; c < classes; ++c) // a single size draws nothing
+    inlet.class_next_diameter[c] = draw_class_diameter(inlet.sizes, c, inlet.rng);
   const double fraction = inlet_solids_fraction(inlet.mass_flux, inlet.density, inlet.velocity);
   if (inlet.enabled && fraction > random_close_packing)
     p.fail("inlet.mass_flux",
@@ -131,8 +138,15 @@ void build_probes(const Params& p, const SceneParams& sp, World& world) {
   std::vector<std::size_t> bends; // segment index of each bend, in pipe order
   for (std::size_t k = 0; k < pipe->segments.size(); ++k)
     if (pipe->segments[k].kind == PipeSegmentSpec::Kind::bend) bends.push_back(k);
-  for (std::size_t k = 0; k < sp.probe.size(); ++k)
+  const Inlet& inlet = world.get<Inlet>(); // built before: its sizes split the probes' counts
+  if (inlet.enabled && inlet.sizes.classes() > 1) probes.sizes = inlet.sizes;
+  for (std::size_t k = 0; k < sp.probe.size(); ++k) {
     probes.probes.push_back(make_probe(p, sp.probe[k], k, *pipe, bends, probes.diameter));
+    Probe& probe = probes.probes.back();
+    const std::size_t split = probes.sizes.classes() * std::size_t(probe.bins);
+    probe.class_mass.assign(split, 0.0);
+    probe.class_axial_mass.assign(split, 0.0);
+  }
   for (const Probe& probe : probes.probes)
     probes.watching = probes.watching || probe.auto_start;
   // the steady-state watch of t_start = "auto": over a span of the transit time at the

@@ -110,10 +110,12 @@ TimestepReport check_scene_timestep(const Params& p, const SceneParams& sp, cons
   const auto& inlet = world.get<Inlet>();
   const auto& materials = world.get<MaterialTable>();
   const auto& settings = world.get<DemSettings>();
-  double r_min = props.radius.empty() ? inlet.particle_radius : props.radius[0];
+  // the smallest particle: the stiffest contact per mass (an inlet's smallest size class)
+  const double inlet_r_min = inlet.sizes.classes() ? 0.5 * smallest_diameter(inlet.sizes) : 0.0;
+  double r_min = props.radius.empty() ? inlet_r_min : props.radius[0];
   for (double r : props.radius)
     r_min = std::min(r_min, r);
-  if (inlet.enabled) r_min = std::min(r_min, inlet.particle_radius);
+  if (inlet.enabled) r_min = std::min(r_min, inlet_r_min);
   TimestepCheckInput check;
   check.dt = settings.dt;
   check.radius = r_min;

@@ -145,7 +145,31 @@ const std::array keys{
                            "Direction the bend turns the axis towards (perpendicular to it)."))),
     non_negative("inlet.mass_flux", "kg/(m^2 s)", "0",
                  "Solids mass flux G_s inserted over the inlet face (0: no inlet)."),
-    positive("inlet.particle_radius", "m", "0.0015", "Radius of inserted particles."),
+    positive("inlet.particle_radius", "m", "0.0015",
+             "Radius of inserted particles (inlet.size_distribution = \"single\")."),
+    choice("inlet.size_distribution", "\"single\"", "single|list|rosin_rammler",
+           "Sizes of inserted particles: one (inlet.particle_radius), the diameters of "
+           "[[inlet.size_class]] with their mass fractions, or Rosin-Rammler (docs/dem.md, "
+           "\"Size distributions\")."),
+    typed("inlet.size_class", KeyType::table_array, "-", "",
+          "Listed sizes (inlet.size_distribution = \"list\"), one [[inlet.size_class]] table "
+          "each; their mass fractions sum to 1."),
+    positive("inlet.size_class[].diameter", "m", "", "Particle diameter of the class."),
+    real("inlet.size_class[].mass_fraction", "-", "", 0.0, 1.0, true, false,
+         "The class's share of the solids mass."),
+    optional(positive("inlet.rosin_rammler_diameter", "m", "",
+                      "Rosin-Rammler d': the diameter with 1/e (36.8 %) of the mass coarser, "
+                      "R(d) = exp(-(d/d')^n).")),
+    optional(positive("inlet.rosin_rammler_spread", "-", "",
+                      "Rosin-Rammler spread n (larger: narrower).")),
+    optional(positive("inlet.min_diameter", "m", "",
+                      "Rosin-Rammler: smallest diameter inserted (default: the one with 1 % of "
+                      "the mass finer).")),
+    optional(positive("inlet.max_diameter", "m", "",
+                      "Rosin-Rammler: largest diameter inserted (default: the one with 1 % of "
+                      "the mass coarser).")),
+    integer("inlet.size_classes", "5", 1, 50,
+            "Rosin-Rammler: classes of equal mass the sizes are counted in (summary, probes)."),
     non_negative("inlet.velocity", "m/s", "7.0",
                  "Speed of inserted particles along the inlet axis."),
     non_negative("inlet.start", "s", "0", "Time the inlet opens."),

@@ -113,13 +113,33 @@ struct GeometrySection {
   }
 };
 
+struct SizeClassEntry {
+  double diameter = 0, mass_fraction = 0;
+  static constexpr auto keys() {
+    return std::tuple{key("diameter", &SizeClassEntry::diameter),
+                      key("mass_fraction", &SizeClassEntry::mass_fraction)};
+  }
+};
+
 struct InletSection {
   double mass_flux = 0, particle_radius = 0, velocity = 0, start = 0;
   std::optional<double> end;
+  std::string size_distribution;
+  std::vector<SizeClassEntry> size_class;
+  std::optional<double> rosin_rammler_diameter, rosin_rammler_spread, min_diameter, max_diameter;
+  std::int64_t size_classes = 0;
   static constexpr auto keys() {
     return std::tuple{key("mass_flux", &InletSection::mass_flux),
                       key("particle_radius", &InletSection::particle_radius),
-                      key("velocity", &InletSection::velocity), key("start", &InletSection::start),
+                      key("size_distribution", &InletSection::size_distribution),
+                      key("size_class", &InletSection::size_class),
+                      key("rosin_rammler_diameter", &InletSection::rosin_rammler_diameter),
+                      key("rosin_rammler_spread", &InletSection::rosin_rammler_spread),
+                      key("min_diameter", &InletSection::min_diameter),
+                      key("max_diameter", &InletSection::max_diameter),
+                      key("size_classes", &InletSection::size_classes),
+                      key("velocity", &InletSection::velocity),
+                      key("start", &InletSection::start),
                       key("end", &InletSection::end)};
   }
 };

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The rules between scene keys (engine/scene/scene_keys.hpp, SceneRule), each reported at
 // the key to change, and checked in declared order after the per-key checks.
+#include "engine/scene/inlet_sizes.hpp"
 #include "engine/scene/params.hpp"
 #include "engine/scene/scene_keys.hpp"
 #include "engine/scene/scene_params.hpp"
@@ -85,10 +86,64 @@ void rule_inlet_needs_pipe(const Params& p, const SceneParams& s) {
   if (s.inlet.mass_flux > 0 && !s.geometry.diameter)
     p.fail("inlet.mass_flux", "an inlet needs a pipe (geometry.*)");
 }
+// The inlet's sizes: each distribution's own keys, and only those.
+void rule_inlet_sizes(const Params& p, const SceneParams& s) {
+  const InletSection& in = s.inlet;
+  const std::string& kind = in.size_distribution;
+  const auto needs = [&](bool has, const char* key) {
+    if (!has) p.fail("inlet.size_distribution", fmt::format("\"{}\" needs {}", kind, key));
+  };
+  const auto unused = [&](bool has, const std::string& key) {
+    if (has) p.fail(key, fmt::format("not used with inlet.size_distribution = \"{}\"", kind));
+  };
+  if (kind != "single") unused(p.given("inlet.particle_radius"), "inlet.particle_radius");
+  if (kind == "list") {
+    needs(!in.size_class.empty(), "[[inlet.size_class]] tables (diameter, mass_fraction)");
+    double sum = 0;
+    for (const SizeClassEntry& e : in.size_class)
+      sum += e.mass_fraction;
+    if (std::abs(sum - 1.0) > 1e-3)
+      p.fail(Params::element("inlet.size_class", 0, "mass_fraction"),
+             fmt::format("the {} classes' mass fractions sum to {:.6g}, not 1",
+                         in.size_class.size(), sum));
+  } else if (!in.size_class.empty()) {
+    unused(true, Params::element("inlet.size_class", 0, "diameter"));
+  }
+  const bool rr = kind == "rosin_rammler";
+  if (rr) {
+    needs(in.rosin_rammler_diameter.has_value(), "inlet.rosin_rammler_diameter");
+    needs(in.rosin_rammler_spread.has_value(), "inlet.rosin_rammler_spread");
+    const SizeDistribution sizes = inlet_size_distribution(in);
+    if (!(smallest_diameter(sizes) < largest_diameter(sizes)))
+      p.fail(in.min_diameter ? "inlet.min_diameter" : "inlet.max_diameter",
+             fmt::format("the sizes run from {:g} to {:g} m: inlet.min_diameter must be below "
+                         "inlet.max_diameter",
+                         smallest_diameter(sizes), largest_diameter(sizes)));
+  } else {
+    unused(in.rosin_rammler_diameter.has_value(), "inlet.rosin_rammler_diameter");
+    unused(in.rosin_rammler_spread.has_value(), "inlet.rosin_rammler_spread");
+    unused(in.min_diameter.has_value(), "inlet.min_diameter");
+    unused(in.max_diameter.has_value(), "inlet.max_diameter");
+    unused(p.given("inlet.size_classes"), "inlet.size_classes");
+  }
+}
 void rule_inlet_particle_fits(const Params& p, const SceneParams& s) {
-  if (s.inlet.mass_flux > 0 && s.geometry.diameter &&
-      s.inlet.particle_radius >= quarter_diameter(s))
-    p.fail("inlet.particle_radius", "must be less than a quarter of the pipe diameter");
+  if (!(s.inlet.mass_flux > 0 && s.geometry.diameter)) return;
+  const double largest = largest_diameter(inlet_size_distribution(s.inlet));
+  if (0.5 * largest >= quarter_diameter(s)) {
+    const std::string kind = s.inlet.size_distribution;
+    std::size_t widest = 0; // the listed class to change
+    for (std::size_t k = 0; k < s.inlet.size_class.size(); ++k)
+      if (s.inlet.size_class[k].diameter > s.inlet.size_class[widest].diameter) widest = k;
+    p.fail(kind == "single" ? "inlet.particle_radius"
+           : kind == "rosin_rammler"
+               ? (s.inlet.max_diameter ? "inlet.max_diameter" : "inlet.rosin_rammler_diameter")
+               : Params::element("inlet.size_class", widest, "diameter"),
+           kind == "single" ? std::string("must be less than a quarter of the pipe diameter")
+                            : fmt::format("the largest particle, {:g} m across, must be less than "
+                                          "half the pipe diameter",
+                                          largest));
+  }
 }
 void rule_probes_need_bend(const Params& p, const SceneParams& s) {
   if (s.probe.empty()) return;
@@ -148,8 +203,14 @@ const std::array rules{
               &rule_segment_keys},
     SceneRule{"inlet_needs_pipe", "inlet.mass_flux > 0 needs a pipe (geometry.*).",
               &rule_inlet_needs_pipe},
+    SceneRule{"inlet_sizes",
+              "inlet.size_distribution's keys: \"single\" inlet.particle_radius; \"list\" "
+              "[[inlet.size_class]] with mass fractions summing to 1 (within 1e-3); "
+              "\"rosin_rammler\" inlet.rosin_rammler_diameter and _spread, min_diameter < "
+              "max_diameter. No key of another distribution.",
+              &rule_inlet_sizes},
     SceneRule{"inlet_particle_fits",
-              "With an inlet, inlet.particle_radius < geometry.diameter / 4.",
+              "With an inlet, the largest inserted diameter < geometry.diameter / 2.",
               &rule_inlet_particle_fits},
     SceneRule{"probes_need_bend",
               "[[probe]] needs a pipe with a bend (stations are measured from its exit).",

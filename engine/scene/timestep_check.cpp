@@ -132,6 +132,7 @@ TimestepReport check_timestep(const TimestepCheckInput& in) {
   r.impact_speed = in.impact_speed;
   r.impact_source = in.impact_source;
   r.overlap_limit = in.overlap_limit;
+  r.radius = in.radius;
   const Material& particle = in.particle;
   const double radius = in.radius, v = in.impact_speed;
   const double mass = particle.density * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
@@ -215,7 +216,7 @@ std::string GasCflReport::text() const {
 }
 
 std::string TimestepReport::text() const {
-  std::string out;
+  std::string out = fmt::format("smallest particle radius           {:.6g} m\n", radius);
   for (const auto& c : contacts) {
     out += fmt::format("{}:\n", c.pair);
     if (model == ContactModel::linear_spring_dashpot)

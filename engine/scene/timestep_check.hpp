@@ -59,6 +59,7 @@ struct TimestepReport {
   ContactModel model = ContactModel::hertz_mindlin; // whose scales these are
   double dt = 0, impact_speed = 0;
   std::string impact_source;
+  double radius = 0;   // m, the particle checked: the smallest (its contacts are the stiffest)
   double rayleigh = 0; // pi R sqrt(rho/G) / (0.1631 nu + 0.8766)
   std::vector<ContactTimescales> contacts;
   double fraction = 0;            // largest C over the contacts
