@@ -100,7 +100,8 @@ file(GLOB ELBOW_DATA_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/*.toml)
 set(ELBOW_DATA_SCRIPTS ${CMAKE_SOURCE_DIR}/scripts/plot_probes.py
                        ${CMAKE_SOURCE_DIR}/scripts/plot_study.py
                        ${CMAKE_SOURCE_DIR}/scripts/plot_wear.py
-                       ${CMAKE_SOURCE_DIR}/scripts/plot_sweep.py)
+                       ${CMAKE_SOURCE_DIR}/scripts/plot_sweep.py
+                       ${CMAKE_SOURCE_DIR}/scripts/plot_pressure.py)
 set(ELBOW_STAGED "")
 foreach(file ${ELBOW_DATA_SCENES} ${ELBOW_DATA_SCRIPTS})
   file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR} ${file})

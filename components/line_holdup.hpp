@@ -15,12 +15,14 @@ struct LineHoldup {
   std::size_t segments = 0; // pieces of the pipe (scene)
   double settled_speed = 0; // m/s: a particle in wall contact slower than this rests (scene)
   std::vector<std::int16_t> cell_piece; // the piece of each fluid cell (by arc length) (scene)
-  std::vector<Vec3> piece_direction;    // leg: its axis; bend: its chord (scene)
+  std::vector<Vec3> cell_direction;     // of each fluid cell, downstream: its leg's axis, or in a
+                                        // bend the centreline tangent at its arc length (scene)
   std::vector<double> time;             // s, per sample
   std::vector<double> held;    // per sample and piece: particles whose centre lies on the piece
   std::vector<double> settled; // of those, in contact with the wall and slower than settled_speed
   // per sample and piece: the force the particles take from the gas there, sum V_c S_c along
-  // the piece's direction, N (the gas loses it; over the area it is the solids' pressure drop)
+  // each cell's downstream direction, N (the gas loses it; over the area it is the solids'
+  // pressure drop)
   std::vector<double> solids_force;
   std::vector<double> inserted, removed_outlet; // particles so far, per sample
   static constexpr std::string_view component_name = "LineHoldup";

@@ -32,7 +32,7 @@ void line_holdup(const Walls& walls, const FluidGrid& grid, const GasMomentumSou
     for (std::size_t c = 0; c < grid.n_fluid; ++c) { // cell order: deterministic sums
       const std::size_t k = std::size_t(holdup.cell_piece[c]);
       holdup.solids_force[first + k] +=
-          grid.volume_fraction[c] * h3 * source.S.get(c).dot(holdup.piece_direction[k]);
+          grid.volume_fraction[c] * h3 * source.S.get(c).dot(holdup.cell_direction[c]);
     }
   }
   holdup.time.push_back(clock.time);

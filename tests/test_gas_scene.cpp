@@ -7,6 +7,7 @@
 #include "support.hpp"
 #include <cmath>
 #include <doctest/doctest.h>
+#include <sstream>
 
 using namespace elbow;
 
@@ -31,6 +32,8 @@ TEST_CASE("gas scene: the H-V bend's loss coefficient and the pipe's pressure dr
   Simulation sim(test::scene("scenes/hv_bend_gas.toml", {"scene.duration=0.4"}));
   RunOptions options;
   options.progress = false;
+  options.plots = false;
+  options.out_dir = test::temp_dir("gas_scene") + "/out";
   const RunResult result = run(sim, options);
   REQUIRE(result.completed);
   const auto& gas = result.summary["gas"];
@@ -75,6 +78,60 @@ TEST_CASE("gas scene: the H-V bend's loss coefficient and the pipe's pressure dr
             .epsilon(1e-3));
   MESSAGE("bend 1: K = " << double(own["loss_coefficient"]) << ", "
                          << double(own["equivalent_length_D"]) << " D");
+
+  // The pressure breakdown per piece (docs/outputs.md, "Pressure breakdown"): gas only, no
+  // solids part.
+  const auto& pb = result.summary["pressure_breakdown"];
+  REQUIRE(pb["pieces"].size() == 3);
+  CHECK(pb["includes_solids"] == false);
+  CHECK(pb["pieces"][0]["solids_Pa"].is_null());
+  const auto& in = pb["pieces"][0];
+  const auto& bend_piece = pb["pieces"][1];
+  const auto& out = pb["pieces"][2];
+  CHECK(out["piece"] == "outlet leg");
+  // the inlet leg's balance along the flow closes (friction + momentum = the drop) as its
+  // vector balance above: within 2 % of its drop (measured 0.4 %)
+  CHECK(std::abs(double(in["rest_Pa"])) < 0.02 * double(in["pressure_drop_Pa"]));
+  // the rising leg lifts the gas: rho g L = 1.225 x 9.81 x 1.0 m exactly
+  CHECK(double(out["gas_hydrostatic_Pa"]) == doctest::Approx(1.225 * 9.81 * 1.0).epsilon(1e-9));
+  // past a bend the skewed profile shears the wall harder than a developed flow: the rising
+  // leg's friction lies between Blasius' and 1.5 times it (measured 1.26)
+  const double blasius_leg = double(b["blasius_gradient_Pa_m"]) * 1.0;
+  CHECK(double(out["gas_wall_friction_Pa"]) > blasius_leg);
+  CHECK(double(out["gas_wall_friction_Pa"]) < 1.5 * blasius_leg);
+  // a leg's rest is its vector balance's residual along the axis (the turbulent stress across
+  // the end planes): the two outputs agree to 1 % (the scalar drop uses the end faces' mean
+  // pressures over pi R^2, the vector balance the grid's face areas: 0.1 % apart)
+  const double area = M_PI * 0.025 * 0.025;
+  CHECK(double(out["rest_Pa"]) ==
+        doctest::Approx(double(b["sections"][2]["residual_N"][2]) / area).epsilon(0.01));
+  // the bend's rest is its form loss: positive, and part of its whole excess loss (K q)
+  CHECK(double(bend_piece["rest_Pa"]) > 0);
+  CHECK(double(bend_piece["rest_Pa"]) < double(own["excess_loss_Pa"]));
+  // pressure_along_pipe.csv: its cross-section means between the stations give the drop of
+  // the face means within 2 % (measured 0.15 %)
+  std::istringstream csv(test::read_file(options.out_dir + "/pressure_along_pipe.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line == "s_m,pressure_Pa");
+  std::vector<double> s_m, p_pa;
+  char comma;
+  for (double x, y; csv >> x >> comma >> y;) {
+    s_m.push_back(x);
+    p_pa.push_back(y);
+  }
+  REQUIRE(s_m.size() > 100);
+  const auto at = [&](double x) { // linear interpolation
+    std::size_t k = 1;
+    while (k + 1 < s_m.size() && s_m[k] < x)
+      ++k;
+    const double w = (x - s_m[k - 1]) / (s_m[k] - s_m[k - 1]);
+    return p_pa[k - 1] + w * (p_pa[k] - p_pa[k - 1]);
+  };
+  const double length = 0.5 + 0.05 * M_PI / 2 + 1.0;
+  CHECK(at(0.05) - at(length - 0.05) == doctest::Approx(dp).epsilon(0.02));
+  CHECK(test::read_file(options.out_dir + "/pressure_sections.csv").rfind("piece,s_begin_m,", 0) ==
+        0);
 }
 
 TEST_CASE("gas scene with particles: the gas step and its DEM sub-steps share one clock") {

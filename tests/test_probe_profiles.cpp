@@ -3,7 +3,7 @@
 // a coupled rising leg: the gas the particles see against the bulk velocity, the slip (in a
 // rising leg the gas must run faster than the particles it lifts), the fraction against the
 // mass it was made from, and the solids' share of the pressure drop against the weight the
-// gas holds up there.
+// gas holds up there and against the coupled less the gas-only drop (the pressure breakdown).
 #include "engine/run/run_loop.hpp"
 #include "engine/run/simulation.hpp"
 #include "tests/support.hpp"
@@ -72,4 +72,37 @@ TEST_CASE("probe profiles: gas beside the particles in a rising leg, and the sol
   CHECK(rising["solids_pressure_drop_Pa"].get<double>() > weight);
   CHECK(pieces[0]["weight_support_Pa"].get<double>() == 0.0);
   CHECK(pieces[0]["solids_pressure_drop_Pa"].get<double>() > 0.0); // accelerated by the gas
+
+  // The pressure breakdown (docs/outputs.md, "Pressure breakdown") puts the same solids part
+  // beside the gas's own. Against an independent number: the same pipe run without
+  // particles. In dilute flow the drops add (Delta p = Delta p_gas + Delta p_solids), so the
+  // coupled drop less the gas-only drop is the solids' part: measured 31.3 Pa against 27.8 Pa
+  // (11 %; the rising leg 28.0 against 24.5). Within 25 %: the coupled drop is the final
+  // field's, the solids' part the window's mean.
+  const auto& breakdown = r.summary["pressure_breakdown"];
+  REQUIRE(breakdown["pieces"].size() == 3);
+  CHECK(breakdown["includes_solids"] == true);
+  for (std::size_t k = 0; k < 3; ++k)
+    CHECK(breakdown["pieces"][k]["solids_Pa"].get<double>() ==
+          pieces[k]["solids_pressure_drop_Pa"].get<double>());
+  Simulation gas_only(
+      Params::load(test::write_temp_file("profile_probe_gas.toml", text),
+                   {"gas.model=\"simplified\"", "gas.inlet_velocity=15.0", "gas.dt=5e-4",
+                    "scene.duration=0.35", "geometry.segment[2].length=0.6", "inlet.mass_flux=0"}));
+  RunOptions quiet;
+  quiet.progress = false;
+  const RunResult g = run(gas_only, quiet);
+  REQUIRE(g.completed);
+  const auto& gas_pieces = g.summary["pressure_breakdown"]["pieces"];
+  double added = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+    added += breakdown["pieces"][k]["pressure_drop_Pa"].get<double>() -
+             gas_pieces[k]["pressure_drop_Pa"].get<double>();
+  MESSAGE("solids' part " << breakdown["total"]["solids_Pa"].get<double>()
+                          << " Pa, coupled less gas-only drop " << added << " Pa");
+  CHECK(breakdown["total"]["solids_Pa"].get<double>() == doctest::Approx(added).epsilon(0.25));
+  const double rising_added = breakdown["pieces"][2]["pressure_drop_Pa"].get<double>() -
+                              gas_pieces[2]["pressure_drop_Pa"].get<double>();
+  CHECK(breakdown["pieces"][2]["solids_Pa"].get<double>() ==
+        doctest::Approx(rising_added).epsilon(0.25));
 }

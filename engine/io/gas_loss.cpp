@@ -21,6 +21,7 @@ struct SectionSums {
   int ns;
   std::vector<int> sec;
   std::vector<double> p_in, a_in, p_out, a_out;
+  std::vector<Vec3> tangent; // per fluid cell: the flow direction (leg axis, bend tangent)
   bool in_section(int k) const { return k >= 0 && k < ns; }
 };
 
@@ -69,6 +70,9 @@ void add_face_terms(SectionSums& t, GasLossBreakdown& out) {
         GasSectionBalance& b = out.sections[k];
         b.momentum_change += t.rho * sign * U[a] * A * U;
         b.end_pressure -= pf * A * sign * ea;
+        // along the flow at the end the face lies on: the entry (axis_in) or the exit
+        b.momentum_along_flow +=
+            t.rho * sign * U[a] * A * U.dot(k == downstream ? b.axis_in : b.axis_out);
       }
       if (t.in_section(downstream)) {
         t.p_in[downstream] += pf * A;
@@ -101,7 +105,9 @@ void add_wall_shear(const SectionSums& t, const GasTurbulence& turbulence, doubl
       const gas::WallStress ws =
           gas::face_wall_stress(grid, t.u, other, turbulence.u_tau, nu, a, c, wl);
       const double ut_a = t.u.component(a)[c] * (1.0 - nrm[a] * nrm[a]) - nrm[a] * other.dot(nrm);
-      out.sections[t.sec[c]].wall_shear[a] -= t.rho * h3 * ws.coefficient * wall_area * ut_a;
+      const double force = -t.rho * h3 * ws.coefficient * wall_area * ut_a;
+      out.sections[t.sec[c]].wall_shear[a] += force;
+      out.sections[t.sec[c]].wall_shear_along_flow += force * t.tangent[c][a];
     }
 }
 
@@ -147,12 +153,18 @@ GasLossBreakdown gas_loss_breakdown(const FluidGrid& grid, const GasSolverSettin
                 std::vector<double>(ns, 0.0),
                 std::vector<double>(ns, 0.0),
                 std::vector<double>(ns, 0.0),
-                std::vector<double>(ns, 0.0)};
+                std::vector<double>(ns, 0.0),
+                std::vector<Vec3>(grid.n_fluid)};
   for (std::size_t c = 0; c < grid.n_cells; ++c) {
-    if (c >= grid.n_fluid)
+    if (c >= grid.n_fluid) {
       t.sec[c] = FluidCellKind(grid.kind[c]) == FluidCellKind::inlet_ghost ? -1 : ns;
-    else
-      t.sec[c] = int(segment_at(pipe, pipe_wall_query(pipe, cell_centre(grid, c)).arc_length));
+      continue;
+    }
+    const double s_c = pipe_wall_query(pipe, cell_centre(grid, c)).arc_length;
+    t.sec[c] = int(segment_at(pipe, s_c));
+    const PipeSegment& seg = pipe.segments[std::size_t(t.sec[c])];
+    t.tangent[c] = seg.kind == PipeSegmentSpec::Kind::straight ? seg.axis_in
+                                                               : centreline_at(pipe, s_c).tangent;
   }
   out.sections.resize(std::size_t(ns));
   for (int k = 0; k < ns; ++k) {

@@ -28,9 +28,13 @@ struct GasSectionBalance {
   Vec3 momentum_change{0, 0, 0}; // momentum flux out - in
   Vec3 residual{0, 0, 0};        // forces - momentum change
   double wall_shear_axial = 0;   // legs: shear force along the flow (negative: drag), N
-  double friction_blasius = 0;   // Blasius friction loss of the section's length, Pa
-  double hydrostatic = 0;        // rho g (z_out - z_in), Pa
-  double excess_loss = 0;        // (p_in - p_out) - friction_blasius - hydrostatic, Pa
+  // Along the flow: the wall shear on each cell along its flow direction (a leg's axis, a
+  // bend's centreline tangent at the cell), and the momentum flux out along the exit axis
+  // less the flux in along the entry axis, N (the gas-only terms of the pressure breakdown).
+  double wall_shear_along_flow = 0, momentum_along_flow = 0;
+  double friction_blasius = 0; // Blasius friction loss of the section's length, Pa
+  double hydrostatic = 0;      // rho g (z_out - z_in), Pa
+  double excess_loss = 0;      // (p_in - p_out) - friction_blasius - hydrostatic, Pa
 };
 
 // One bend's share of the loss: the excess loss of its section and of the leg after it

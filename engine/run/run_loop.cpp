@@ -2,6 +2,7 @@
 #include "engine/run/run_loop.hpp"
 #include "engine/io/gas_io.hpp"
 #include "engine/io/pipe_surface.hpp"
+#include "engine/io/pressure_output.hpp"
 #include "engine/io/probe_output.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/io/wear_output.hpp"
@@ -122,6 +123,13 @@ public:
         if (std::filesystem::exists(png)) files.push_back(png);
       }
     }
+    // the pressure along the pipe and the per-piece breakdown (docs/outputs.md, "Pressure
+    // breakdown"), from the final gas fields
+    if (sim_.info().gas && world_.get<Walls>().pipe && world_.get<FluidGrid>().periodic_axis < 0)
+      write_pressure_outputs(pressure_along_pipe(world_.get<FluidGrid>(), *world_.get<Walls>().pipe,
+                                                 world_.get<GasPressure>()),
+                             result.summary.value("pressure_breakdown", nlohmann::json()),
+                             options_.out_dir, sim_.info().name, options_.plots, files);
     if (!result.checkpoint.empty()) files.push_back(result.checkpoint);
     result.summary["probes"] =
         probes_unused

@@ -4,6 +4,7 @@
 #include "engine/io/wear_output.hpp"
 #include "engine/run/coupling_summary.hpp"
 #include "engine/run/flow_regime.hpp"
+#include "engine/run/pressure_breakdown.hpp"
 #include "engine/run/run_loop.hpp"
 #include "engine/run/run_warnings.hpp"
 #include "engine/run/simulation.hpp"
@@ -36,6 +37,8 @@ nlohmann::json loss_breakdown_json(const GasLossBreakdown& b) {
                         {"hydrostatic_Pa", s.hydrostatic},
                         {"excess_loss_Pa", s.excess_loss},
                         {"wall_shear_axial_N", s.wall_shear_axial},
+                        {"wall_shear_along_flow_N", s.wall_shear_along_flow},
+                        {"momentum_along_flow_N", s.momentum_along_flow},
                         {"end_pressure_force_N", vec_json(s.end_pressure)},
                         {"wall_pressure_force_N", vec_json(s.wall_pressure)},
                         {"wall_shear_force_N", vec_json(s.wall_shear)},
@@ -400,6 +403,10 @@ nlohmann::json make_summary(const Simulation& sim, const RunResult& result,
                    : json()},
       {"coupling", coupling},
       {"conveying", conveying},
+      {"pressure_breakdown", gas.is_object() && gas.contains("loss_breakdown")
+                                 ? pressure_breakdown_json(gas["loss_breakdown"], conveying,
+                                                           pipe_area(*w.get<Walls>().pipe))
+                                 : json()},
       {"flow_regime", conveying.is_object() ? conveying["flow_regime"] : json()},
       {"timestep", timestep_json(sim.timestep_report())}};
 }

@@ -65,15 +65,17 @@ void build_coupling(const SceneParams& sp, World& world, SceneInfo& info, WorkTe
     holdup.settled_speed = 0.2 * gas.inlet_velocity;
     // the piece of each fluid cell by the arc length of its centre (as the gas loss breakdown)
     const FluidGrid& grid = world.get<FluidGrid>();
+    // and its downstream direction: the leg's axis, or the bend's centreline tangent there
     holdup.cell_piece.resize(grid.n_fluid);
+    holdup.cell_direction.resize(grid.n_fluid);
     for (std::size_t c = 0; c < grid.n_fluid; ++c) {
       const double s = pipe_wall_query(*pipe, cell_centre(grid, c)).arc_length;
-      holdup.cell_piece[c] = std::int16_t(segment_at(*pipe, s));
+      const std::size_t k = segment_at(*pipe, s);
+      const PipeSegment& g = pipe->segments[k];
+      holdup.cell_piece[c] = std::int16_t(k);
+      holdup.cell_direction[c] =
+          g.kind == PipeSegmentSpec::Kind::straight ? g.axis_in : centreline_at(*pipe, s).tangent;
     }
-    for (const PipeSegment& g : pipe->segments)
-      holdup.piece_direction.push_back(g.kind == PipeSegmentSpec::Kind::straight
-                                           ? g.axis_in
-                                           : Vec3((g.axis_in + g.axis_out).normalized()));
   }
 }
 
