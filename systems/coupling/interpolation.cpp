@@ -185,7 +185,7 @@ Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array
   PipeWallPoint w;
   bool near = q < 0;
   if (!near) {
-    const Vec3 centre = g.origin + g.h * Vec3(g.ci[q] + 0.5, g.cj[q] + 0.5, g.ck[q] + 0.5);
+    const Vec3 centre = cell_centre(g, std::size_t(q));
     near = g.wall_distance[q] - (x - centre).norm() < y_ref;
   }
   if (!near || !pipe_wall_query_within(pipe, x, y_ref, w)) return v;

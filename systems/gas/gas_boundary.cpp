@@ -19,8 +19,7 @@ double developed_profile(const FluidGrid& g, const Vec3& x) {
 }
 
 Vec3 face_centre(const FluidGrid& g, std::size_t q, int a) {
-  Vec3 c(g.origin[0] + (g.ci[q] + 0.5) * g.h, g.origin[1] + (g.cj[q] + 0.5) * g.h,
-         g.origin[2] + (g.ck[q] + 0.5) * g.h);
+  Vec3 c = cell_centre(g, q);
   c[a] -= 0.5 * g.h;
   return c;
 }

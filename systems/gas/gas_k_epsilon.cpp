@@ -41,8 +41,7 @@ InletValues inlet_values(const FluidGrid& g, const GasSolverSettings& s, std::si
   const double k_in = k_epsilon::inlet_k(U, s.inlet_turbulence_intensity);
   const InletValues uniform{k_in, k_epsilon::inlet_epsilon(k_in, s.inlet_length_scale)};
   if (s.inlet_profile != InletProfile::developed) return uniform;
-  const Vec3 x(g.origin[0] + (g.ci[q] + 0.5) * g.h, g.origin[1] + (g.cj[q] + 0.5) * g.h,
-               g.origin[2] + (g.ck[q] + 0.5) * g.h);
+  const Vec3 x = cell_centre(g, q);
   Vec3 a = Vec3::Zero();
   a[g.inlet_axis] = 1.0;
   const Vec3 d = x - g.inlet_point;
