@@ -70,15 +70,17 @@ def main():
         if solids:
             parts += [("weight_support_Pa", "solids: weight support", "C3"),
                       ("acceleration_and_wall_friction_Pa", "solids: acceleration, friction",
-                       "C1")]
+                       "C1"),
+                      ("bend_solids", "solids: in a bend", "C5")]
         up = [0.0] * len(pieces)
         down = [0.0] * len(pieces)
         for key, label, colour in parts:
             values = []
             for r in pieces:
-                v = number(r, key)
-                if key == "weight_support_Pa" and v is None:  # a bend: its solids part whole
-                    v = number(r, "solids_Pa")
+                if key == "bend_solids":  # a bend's solids part is not split: shown whole
+                    v = number(r, "solids_Pa") if number(r, "weight_support_Pa") is None else 0.0
+                else:
+                    v = number(r, key)
                 values.append(v or 0.0)
             bases = [up[i] if v >= 0 else down[i] for i, v in enumerate(values)]
             bottom.bar(x, values, 0.6, bottom=bases, color=colour, label=label)

@@ -17,6 +17,8 @@ and writes
                                  runs: the gas velocity along the axis dashed beside it)
   DIR/probe_map_NAME.png         2D cross-section map on the pipe disk (inner wall marked)
   DIR/probes_mean_velocity.png   mass-weighted mean speed against station (>= 4 stations)
+  DIR/probes_by_size.png         with a size distribution (DIR/probes_by_size.csv): one panel
+                                 per probe, each size class's mass profile across the pipe
 
 Stations without crossings are listed as such and left out of the lines; the script still
 exits 0 and writes every plot it has data for. Run it with a Python that has matplotlib
@@ -373,6 +375,46 @@ def save_figure(fig, png):
         plt.close(fig)
 
 
+def read_by_size(path):
+    """probes_by_size.csv: probe name -> list of classes (diameter_mm, xi_lo, pct) in order."""
+    probes = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            classes = probes.setdefault(row["probe"], {"station": _float(row["station_D"]),
+                                                        "classes": {}})["classes"]
+            c = classes.setdefault(int(row["size_class"]),
+                                   {"diameter_mm": _float(row["diameter_mm"]), "xi": [], "pct": []})
+            c["xi"].append(0.5 * (_float(row["xi_lo"]) + _float(row["xi_hi"])))
+            c["pct"].append(_float(row["mass_percent_of_class"]))
+    return probes
+
+
+def plot_by_size(probes, title, png):
+    """One panel per probe: each size class's mass profile from the inner to the outer wall."""
+    names = list(probes)
+    columns = min(len(names), 3)
+    rows = (len(names) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.4 * rows), squeeze=False)
+    for k, name in enumerate(names):
+        ax = axes[k // columns][k % columns]
+        classes = probes[name]["classes"]
+        colours = plt.cm.viridis([i / max(1, len(classes) - 1) for i in range(len(classes))])
+        for colour, (_, c) in zip(colours, sorted(classes.items())):
+            ax.plot(c["xi"], c["pct"], "-o", ms=3, color=colour,
+                    label=f"{c['diameter_mm']:.2f} mm")
+        ax.set_title(f"{name}", fontsize=9)
+        ax.set_xlabel("inner wall (0) -> outer wall (1)", fontsize=8)
+        ax.set_ylabel("% of the class's mass", fontsize=8)
+        ax.set_xlim(0, 1)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    for k in range(len(names), rows * columns):
+        axes[k // columns][k % columns].axis("off")
+    fig.suptitle(f"{title}: profiles by particle size", fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, png)
+
+
 def main(argv):
     if len(argv) != 3:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
@@ -403,6 +445,10 @@ def main(argv):
         if len(stations) >= 4:
             attempt("mean velocity", plot_mean_velocity, stations, labels, title,
                     os.path.join(directory, "probes_mean_velocity.png"))
+    by_size_path = os.path.join(directory, "probes_by_size.csv")
+    if os.path.exists(by_size_path):
+        attempt("by size", plot_by_size, read_by_size(by_size_path), title,
+                os.path.join(directory, "probes_by_size.png"))
     by_name = {s["name"]: s for s in stations}
     for path in maps:
         name = os.path.basename(path)[len("probe_map_"):-len(".csv")]

@@ -55,6 +55,23 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
       out += fmt::format("mass flux: requested {:.4g} kg/(m^2 s), achieved {:.4g} ({:+.2f} %)\n",
                          req, got, req > 0 ? 100.0 * (got - req) / req : 0.0);
     }
+    if (p.contains("sizes")) { // a size distribution: each class's share asked for and inserted
+      const auto& z = p["sizes"];
+      std::string classes;
+      for (const auto& c : z["classes"])
+        classes += fmt::format(
+            "{}{:.3g} mm {:.3g}/{} %", classes.empty() ? "" : ", ",
+            1e3 * c["diameter_m"].get<double>(), 100.0 * c["mass_fraction"].get<double>(),
+            c["mass_fraction_inserted"].is_number()
+                ? fmt::format("{:.3g}", 100.0 * c["mass_fraction_inserted"].get<double>())
+                : std::string("-"));
+      out += fmt::format(
+          "sizes: {}, {:.3g}-{:.3g} mm, d32 {:.3g} mm; per class requested/inserted "
+          "mass: {}\n",
+          z["distribution"].get<std::string>() == "rosin_rammler" ? "Rosin-Rammler" : "listed",
+          1e3 * z["smallest_diameter_m"].get<double>(), 1e3 * z["largest_diameter_m"].get<double>(),
+          1e3 * z["sauter_mean_diameter_m"].get<double>(), classes);
+    }
   }
   if (s.contains("probes"))
     for (const auto& probe : s.at("probes")) {
@@ -83,6 +100,15 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
         out += fmt::format("; net {:.3g} kg/(m^2 s), backflow {:.2g} % of the mass",
                            probe["net_mass_flux_kg_m2_s"].get<double>(),
                            100.0 * probe["backflow_share"].get<double>());
+      if (probe.contains("by_size")) { // where each size class crosses
+        std::string by;
+        for (const auto& c : probe["by_size"])
+          if (c.contains("peak"))
+            by += fmt::format("{}{:.3g} mm at {:.2g}-{:.2g}", by.empty() ? "" : ", ",
+                              1e3 * c["diameter_m"].get<double>(), c["peak"]["from"].get<double>(),
+                              c["peak"]["to"].get<double>());
+        if (!by.empty()) out += "; peaks by size: " + by;
+      }
       out += "\n";
     }
   if (s.contains("gas") && s["gas"].is_object() && s["gas"].contains("pressure_drop_Pa"))
@@ -92,6 +118,18 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
                     s["gas"]["pressure_drop_Pa"].get<double>(),
                     s["gas"]["pressure_drop_stations_m"].get<double>(),
                     s["gas"]["pressure_drop_spread_Pa"].get<double>());
+  if (s.contains("pressure_breakdown") && s["pressure_breakdown"].is_object()) {
+    std::string pieces; // each piece's drop, the gas's own part beside the solids'
+    for (const auto& p : s["pressure_breakdown"]["pieces"]) {
+      pieces += fmt::format("{}{} {:.3g} (gas {:.3g}", pieces.empty() ? "" : ", ",
+                            p["piece"].get<std::string>(), p["pressure_drop_Pa"].get<double>(),
+                            p["gas_Pa"].get<double>());
+      if (p["solids_Pa"].is_number())
+        pieces += fmt::format(", solids {:.3g}", p["solids_Pa"].get<double>());
+      pieces += fmt::format(", rest {:.3g})", p["rest_Pa"].get<double>());
+    }
+    out += fmt::format("pressure by piece [Pa]: {}\n", pieces);
+  }
   if (s.contains("gas") && s["gas"].is_object() && s["gas"].contains("loss_breakdown")) {
     const auto& b = s["gas"]["loss_breakdown"];
     const bool solids = b.value("includes_solids", false);

@@ -68,24 +68,13 @@ void write_pressure_outputs(const PressureProfile& profile, const nlohmann::json
   write_atomically(dir + "/pressure_along_pipe.csv", text);
   files.push_back(dir + "/pressure_along_pipe.csv");
   if (breakdown.is_object() && breakdown.contains("pieces")) {
-    const char* columns[] = {"s_begin_m",
-                             "s_end_m",
-                             "pressure_drop_Pa",
-                             "gas_Pa",
-                             "gas_wall_friction_Pa",
-                             "gas_momentum_Pa",
-                             "gas_hydrostatic_Pa",
-                             "solids_Pa",
-                             "weight_support_Pa",
-                             "acceleration_and_wall_friction_Pa",
-                             "rest_Pa"};
     std::string rows = "piece";
-    for (const char* c : columns)
+    for (const char* c : pressure_breakdown_columns)
       rows += fmt::format(",{}", c);
     rows += "\n";
     for (const auto& p : breakdown["pieces"]) {
       rows += p.value("piece", "");
-      for (const char* c : columns) {
+      for (const char* c : pressure_breakdown_columns) {
         rows += ',';
         rows += number_or_blank(p, c);
       }

@@ -219,6 +219,7 @@ nlohmann::json write_probe_outputs(const ProbeSet& probes, const std::string& di
   if (probes.sizes.classes() > 1) files.push_back(dir + "/probes_by_size.csv");
   std::vector<std::string> plots = {"probes_distribution.png", "probes_velocity.png"};
   if (probes.probes.size() >= 4) plots.push_back("probes_mean_velocity.png");
+  if (probes.sizes.classes() > 1) plots.push_back("probes_by_size.png");
   bool any_window_open = false;
   for (const Probe& probe : probes.probes) {
     any_window_open = any_window_open || probe.t_start < end_time;

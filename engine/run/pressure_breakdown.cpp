@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/run/pressure_breakdown.hpp"
+#include "engine/io/pressure_output.hpp"
+#include <span>
 #include <string>
 
 namespace elbow {
@@ -22,15 +24,10 @@ nlohmann::json pressure_breakdown_json(const nlohmann::json& loss_breakdown,
     return json();
   const bool solids = conveying.is_object() && conveying.contains("pieces");
   json pieces = json::array();
-  const char* sums[] = {"pressure_drop_Pa",
-                        "gas_Pa",
-                        "gas_wall_friction_Pa",
-                        "gas_momentum_Pa",
-                        "gas_hydrostatic_Pa",
-                        "solids_Pa",
-                        "weight_support_Pa",
-                        "acceleration_and_wall_friction_Pa",
-                        "rest_Pa"};
+  // the pressures of a row (engine/io/pressure_output.hpp), summed over the pieces
+  const std::span<const char* const> sums(pressure_breakdown_columns.begin() +
+                                              pressure_breakdown_first_pressure,
+                                          pressure_breakdown_columns.end());
   json total = json::object();
   for (const char* k : sums)
     total[k] = 0.0;
