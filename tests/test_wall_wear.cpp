@@ -185,5 +185,59 @@ TEST_CASE("the dry H-V bend: cell sums match the totals and the hotspot lies on 
     CHECK(hot["piece"] == "bend");
     CHECK(std::abs(hot["around_from_outer_wall_deg"].get<double>()) < 90.0);
     CHECK(hot["depth_rate_m_s"].get<double>() > 0.0);
+    // the one bend's own hotspot is the line's, and it holds most of the removed volume
+    CHECK(j["bends"][0][std::string(model) + "_hotspot"]["cell"] == hot["cell"]);
+    CHECK(j["bends"][0][std::string(model) + "_volume_share"].get<double>() > 0.5);
   }
+}
+
+TEST_CASE("wear of a two-bend line: each bend's own hotspot and share, the line's the hottest") {
+  // A 0.5 m leg, a bend up, a 0.5 m rising leg, a bend to +x, a 0.5 m leg (R = 0.05 m). Made-up
+  // removed volumes: a cell on each bend, bend 2's deeper per area, and one on the first leg.
+  PipeSegmentSpec leg, up, over;
+  leg.kind = PipeSegmentSpec::Kind::straight;
+  leg.length = 0.5;
+  up.kind = over.kind = PipeSegmentSpec::Kind::bend;
+  up.bend_radius = over.bend_radius = 0.05;
+  up.angle = over.angle = 0.5 * pi;
+  up.turn = Vec3(0, 0, 1);
+  over.turn = Vec3(1, 0, 0);
+  const PipeSystem pipe =
+      build_pipe(0.05, Vec3(0, 0, 0), Vec3(1, 0, 0), {leg, up, leg, over, leg}, 0);
+  const PipeWallCells cells = pipe_wall_cells(pipe);
+  WallWear wear;
+  wear.resize(cells.cells());
+  // the cell at arc length s, angle index j round the pipe
+  const auto cell_at = [&](double s, std::size_t j) {
+    std::size_t band = 0;
+    while (cells.ring_s[band + 1] < s)
+      ++band;
+    return band * std::size_t(cells.around) + j;
+  };
+  const double bend_1 = 0.5 + 0.25 * 0.05 * 0.5 * pi,
+               bend_2 = 1.0 + 0.05 * 0.5 * pi + 0.7 * 0.05 * 0.5 * pi;
+  const std::size_t c1 = cell_at(bend_1, 3), c2 = cell_at(bend_2, 5), c0 = cell_at(0.2, 0);
+  wear.finnie_volume[c1] = 1e-9 * cells.area[c1];
+  wear.finnie_volume[c2] = 3e-9 * cells.area[c2];
+  wear.finnie_volume[c0] = 0.5e-9 * cells.area[c0];
+  WearSettings settings;
+  settings.start = 0.0;
+  const auto j = wear_json(pipe, cells, wear, settings, 1.0);
+  REQUIRE(j["bends"].size() == 2);
+  const auto& b1 = j["bends"][0]["finnie_hotspot"];
+  const auto& b2 = j["bends"][1]["finnie_hotspot"];
+  CHECK(b1["cell"] == c1);
+  CHECK(b1["name"] == "bend 1");
+  CHECK(b1["along_bend_deg"].get<double>() == doctest::Approx(22.5).epsilon(0.12)); // a 5 deg band
+  CHECK(b2["cell"] == c2);
+  CHECK(b2["name"] == "bend 2");
+  CHECK(b2["depth_rate_m_s"].get<double>() == doctest::Approx(3e-9).epsilon(1e-12));
+  CHECK(j["finnie"]["hotspot"]["cell"] == c2); // the line's hottest is bend 2's
+  // each bend's share of the removed volume; the leg's cell is on neither
+  const double total = wear.finnie_volume[c0] + wear.finnie_volume[c1] + wear.finnie_volume[c2];
+  CHECK(j["bends"][0]["finnie_volume_share"].get<double>() ==
+        doctest::Approx(wear.finnie_volume[c1] / total).epsilon(1e-12));
+  CHECK(j["bends"][1]["finnie_volume_share"].get<double>() ==
+        doctest::Approx(wear.finnie_volume[c2] / total).epsilon(1e-12));
+  CHECK(j["bends"][0]["oka_hotspot"].is_null()); // Oka removed nothing
 }

@@ -182,6 +182,21 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
       out += fmt::format(", {:.3g} mm/year", h["depth_rate_mm_per_year"].get<double>());
     }
     out += "\n";
+    if (w["bends"].size() > 1) // several bends: each one's own hotspot (Oka: steep impacts)
+      for (const auto& b : w["bends"]) {
+        const auto& h = b["oka_hotspot"];
+        if (!h.is_object()) continue;
+        out += fmt::format("wear: bend {}: Oka hotspot at {:.3g} deg along", b["number"].get<int>(),
+                           h["along_bend_deg"].get<double>());
+        if (h["around_from_outer_wall_deg"].is_number())
+          out += fmt::format(", {:.0f} deg from the outer wall",
+                             h["around_from_outer_wall_deg"].get<double>());
+        out += fmt::format(", {:.3g} mm/year; {:.0f} % of the Oka volume removed, {:.0f} % of "
+                           "Finnie's\n",
+                           h["depth_rate_mm_per_year"].get<double>(),
+                           100.0 * b["oka_volume_share"].get<double>(),
+                           100.0 * b["finnie_volume_share"].get<double>());
+      }
   }
   if (s.contains("metrics") && !s["metrics"].empty()) {
     out += "monitored particle:\n";

@@ -112,16 +112,57 @@ nlohmann::json wear_json(const PipeSystem& pipe, const PipeWallCells& cells, con
           {{"finnie_flow_stress_Pa", settings.flow_stress},
            {"oka_vickers_hardness_GPa", settings.vickers_hardness},
            {"oka_wear_constant", settings.oka_wear_constant}}}};
-  json bends = json::array();
-  for (const PipeSegment& g : pipe.segments)
-    if (g.kind == PipeSegmentSpec::Kind::bend)
-      bends.push_back({{"number", bends.size() + 1},
-                       {"s_begin_m", g.s_begin},
-                       {"s_end_m", g.s_end},
-                       {"angle_deg", g.angle * kDegrees}});
-  j["bends"] = bends;
+  // Where a cell is, as the summary names it (its piece, how far along, round the pipe), with
+  // the depth rate of `rate` (m per s of the window).
+  const auto place_json = [&](std::size_t cell, double rate) {
+    const WallCellPlace p = wall_cell_place(pipe, cells, cell);
+    int number = 0; // the piece's number among the bends, or among the legs, from 1
+    for (int i = 0; i <= p.segment; ++i)
+      number += (pipe.segments[std::size_t(i)].kind == PipeSegmentSpec::Kind::bend) == p.bend;
+    json place{
+        {"cell", cell},
+        {"name", piece_name(pipe, std::size_t(p.segment))},
+        {"segment", p.segment},
+        {"piece", p.bend ? "bend" : "leg"},
+        {"piece_number", number},
+        {"s_m", p.s},
+        {"around_from_outer_wall_deg", std::isfinite(p.around_deg) ? json(p.around_deg) : json()}};
+    place[p.bend ? "along_bend_deg" : "along_leg_m"] = p.along;
+    place["depth_rate_m_s"] = rate;
+    place["depth_rate_mm_per_year"] = rate * 1e3 * kSecondsPerYear;
+    return place;
+  };
   const std::pair<const char*, const std::vector<double>*> models[] = {
       {"finnie", &wear.finnie_volume}, {"oka", &wear.oka_volume}};
+  // each cell's piece, for the bends' own hotspots
+  std::vector<int> segment(cells.cells());
+  for (std::size_t c = 0; c < cells.cells(); ++c)
+    segment[c] = wall_cell_place(pipe, cells, c).segment;
+  json bends = json::array();
+  for (std::size_t k = 0; k < pipe.segments.size(); ++k) {
+    const PipeSegment& g = pipe.segments[k];
+    if (g.kind != PipeSegmentSpec::Kind::bend) continue;
+    json bend{{"number", bends.size() + 1},
+              {"s_begin_m", g.s_begin},
+              {"s_end_m", g.s_end},
+              {"angle_deg", g.angle * kDegrees}};
+    for (const auto& [name, volume] : models) { // the bend's own hottest cell and its share
+      double best = -1, on_bend = 0, total = 0;
+      std::size_t hot = 0;
+      for (std::size_t c = 0; c < cells.cells(); ++c) {
+        total += (*volume)[c];
+        if (segment[c] != int(k)) continue;
+        on_bend += (*volume)[c];
+        const double rate = (*volume)[c] / cells.area[c];
+        if (rate > best) best = rate, hot = c;
+      }
+      bend[std::string(name) + "_hotspot"] =
+          best > 0 && window > 0 ? place_json(hot, best / window) : json();
+      bend[std::string(name) + "_volume_share"] = total > 0 ? json(on_bend / total) : json();
+    }
+    bends.push_back(bend);
+  }
+  j["bends"] = bends;
   for (const auto& [name, volume] : models) {
     double total = 0, best = -1;
     std::size_t hot = 0;
@@ -131,26 +172,7 @@ nlohmann::json wear_json(const PipeSystem& pipe, const PipeWallCells& cells, con
       if (rate > best) best = rate, hot = c;
     }
     json m{{"removed_volume_rate_m3_s", window > 0 ? total / window : 0.0}};
-    if (best > 0 && window > 0) {
-      const WallCellPlace p = wall_cell_place(pipe, cells, hot);
-      int number = 0; // the piece's number among the bends, or among the legs, from 1
-      for (int i = 0; i <= p.segment; ++i)
-        number += (pipe.segments[std::size_t(i)].kind == PipeSegmentSpec::Kind::bend) == p.bend;
-      json place{{"cell", hot},
-                 {"name", piece_name(pipe, std::size_t(p.segment))},
-                 {"segment", p.segment},
-                 {"piece", p.bend ? "bend" : "leg"},
-                 {"piece_number", number},
-                 {"s_m", p.s},
-                 {"around_from_outer_wall_deg",
-                  std::isfinite(p.around_deg) ? json(p.around_deg) : json()}};
-      place[p.bend ? "along_bend_deg" : "along_leg_m"] = p.along;
-      m["hotspot"] = place;
-      m["hotspot"]["depth_rate_m_s"] = best / window;
-      m["hotspot"]["depth_rate_mm_per_year"] = best / window * 1e3 * kSecondsPerYear;
-    } else {
-      m["hotspot"] = json();
-    }
+    m["hotspot"] = best > 0 && window > 0 ? place_json(hot, best / window) : json();
     j[name] = m;
   }
   return j;
