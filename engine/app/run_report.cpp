@@ -191,11 +191,13 @@ std::string run_report(const nlohmann::json& s, const SceneInfo& info) {
         if (h["around_from_outer_wall_deg"].is_number())
           out += fmt::format(", {:.0f} deg from the outer wall",
                              h["around_from_outer_wall_deg"].get<double>());
-        out += fmt::format(", {:.3g} mm/year; {:.0f} % of the Oka volume removed, {:.0f} % of "
-                           "Finnie's\n",
-                           h["depth_rate_mm_per_year"].get<double>(),
-                           100.0 * b["oka_volume_share"].get<double>(),
-                           100.0 * b["finnie_volume_share"].get<double>());
+        const auto share = [&](const char* key) { // null when a model removed nothing
+          return b[key].is_number() ? fmt::format("{:.0f} %", 100.0 * b[key].get<double>())
+                                    : std::string("none");
+        };
+        out += fmt::format(", {:.3g} mm/year; {} of the Oka volume removed, {} of Finnie's\n",
+                           h["depth_rate_mm_per_year"].get<double>(), share("oka_volume_share"),
+                           share("finnie_volume_share"));
       }
   }
   if (s.contains("metrics") && !s["metrics"].empty()) {
