@@ -191,8 +191,8 @@ TEST_CASE("Rosin-Rammler at the inlet: equal-mass classes inserted, sizes inside
   const auto full = nlohmann::json::parse(test::read_file(dir + "/full/summary.json"));
   const auto& classes = full["particles"]["sizes"]["classes"];
   REQUIRE(classes.size() == 4);
-  // 0.06 s: 17.7 g, a quarter per class, each short by less than its largest particle
-  // (11.2 mg of 4 mm): within 0.4 % of the quarter
+  // 0.06 s: 17.7 g, 4.4 g per class, each short by less than its largest particle
+  // (37.6 mg at 4 mm): within 0.9 % of the quarter
   for (const auto& c : classes)
     CHECK(c["mass_fraction_inserted"].get<double>() == doctest::Approx(0.25).epsilon(0.02));
   CHECK(full["timestep"]["particle_radius_m"].get<double>() == 0.0010);
