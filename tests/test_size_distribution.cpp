@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Inlet size distributions (docs/dem.md, "Size distributions"): Rosin-Rammler's closed forms
 // and its equal-mass classes, and draws whose mass follows the distribution within a class.
-// The insertion, time-step check, probes and restart on runs: tests/test_size_distribution_runs.cpp.
+// The insertion, time-step check, probes and restart on runs:
+// tests/test_size_distribution_runs.cpp.
 #include "components/size_distribution.hpp"
 #include <algorithm>
 #include <cmath>
