@@ -332,7 +332,9 @@ PipeSystem build_pipe(double diameter, const Vec3& inlet_point, const Vec3& inle
 
 namespace {
 
-// The full answer for the nearest surface found by nearest_surface.
+// The full answer for the nearest surface found by nearest_surface; the arc length (an
+// atan2 in a bend) only `WithArcLength`.
+template <bool WithArcLength>
 void finish_query(const PipeSystem& pipe, const Vec3& p, const Nearest& best, PipeWallPoint& out) {
   const double r = pipe.radius;
   const PipeSegment& g = pipe.segments[static_cast<std::size_t>(best.seg)];
@@ -360,6 +362,7 @@ void finish_query(const PipeSystem& pipe, const Vec3& p, const Nearest& best, Pi
   out.normal = -dir;
   out.signed_distance = qn < r ? -dist : dist;
   out.segment = best.seg;
+  if constexpr (!WithArcLength) return;
   if (geo.bend_interior) {
     // phi_y >= 0 here (wedge test); abs() turns a -0.0 into +0.0 so atan2 cannot give -pi.
     const double phi = std::min(std::atan2(std::abs(geo.phi_y), geo.phi_x), g.angle);
@@ -374,7 +377,7 @@ void finish_query(const PipeSystem& pipe, const Vec3& p, const Nearest& best, Pi
 PipeWallPoint pipe_wall_query(const PipeSystem& pipe, const Vec3& p) {
   PipeWallPoint out;
   const Nearest best = nearest_surface(pipe, p);
-  if (best.seg >= 0) finish_query(pipe, p, best, out);
+  if (best.seg >= 0) finish_query<true>(pipe, p, best, out);
   return out;
 }
 
@@ -391,7 +394,7 @@ bool pipe_wall_query_within(const PipeSystem& pipe, const Vec3& p, double reach,
     out.segment = best.seg;
     return false;
   }
-  finish_query(pipe, p, best, out);
+  finish_query<false>(pipe, p, best, out); // no arc length: the contact work needs none
   return true;
 }
 

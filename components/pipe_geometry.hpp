@@ -111,10 +111,11 @@ PipeSystem build_single_bend_pipe(double diameter, double inlet_leg, double bend
 // p = closest - signed_distance * normal. On a centreline the normal is a fixed choice.
 PipeWallPoint pipe_wall_query(const PipeSystem& pipe, const Vec3& p);
 
-// The same answer, but the wall point, normal and arc length are only worked out when the
-// wall is within `reach` of p (|signed_distance| <= reach; returns true). Otherwise returns
-// false with only signed_distance and segment set (the cheap part of the query). For
-// contact detection with reach = the particle radius.
+// The same answer without the arc length (left 0; in a bend it costs an atan2), and the wall
+// point and normal only worked out when the wall is within `reach` of p (|signed_distance| <=
+// reach; returns true). Otherwise returns false with only signed_distance and segment set
+// (the cheap part of the query). For contact detection with reach = the particle radius,
+// and the coupling's wall layer.
 bool pipe_wall_query_within(const PipeSystem& pipe, const Vec3& p, double reach,
                             PipeWallPoint& out);
 

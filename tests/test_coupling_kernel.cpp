@@ -11,7 +11,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <doctest/doctest.h>
+#include <limits>
 #include <random>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -72,6 +75,41 @@ TEST_CASE("quadratic B-spline kernel: partition of unity and first moment on the
     const double m = w.first * w.w[0] + (w.first + 1) * w.w[1] + (w.first + 2) * w.w[2];
     CHECK(m == doctest::Approx(s).epsilon(1e-14));
     CHECK(std::abs(s - (w.first + 1)) <= 0.5); // the middle node is the nearest
+  }
+}
+
+TEST_CASE("clamp_node_index is std::fmin(std::fmax(v, -1e9), 1e9) for every kind of input") {
+  // The inline clamp replaced the two library calls in the kernel and the stencil gather; the
+  // interpolated gas state stays bitwise the same only if every input, NaN and the signed
+  // zeros included, maps to the same value (compared through the bits).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (double v : {0.0,
+                   -0.0,
+                   1.0,
+                   -1.0,
+                   3.5,
+                   -2.25,
+                   1e9,
+                   -1e9,
+                   1e9 + 1,
+                   -1e9 - 1,
+                   2e9,
+                   -2e9,
+                   std::nextafter(1e9, 0.0),
+                   std::nextafter(-1e9, 0.0),
+                   1e300,
+                   -1e300,
+                   inf,
+                   -inf,
+                   nan,
+                   -nan,
+                   std::numeric_limits<double>::denorm_min()}) {
+    const double want = std::fmin(std::fmax(v, -1e9), 1e9), got = clamp_node_index(v);
+    std::uint64_t want_bits, got_bits;
+    std::memcpy(&want_bits, &want, sizeof want);
+    std::memcpy(&got_bits, &got, sizeof got);
+    CHECK_MESSAGE(want_bits == got_bits, "v = ", v);
   }
 }
 

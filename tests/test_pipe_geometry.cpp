@@ -784,7 +784,8 @@ TEST_CASE("pipe_bounds is the exact box of the pipe volume") {
   }
 }
 
-TEST_CASE("pipe_wall_query_within gives the full answer near the wall, the sign elsewhere") {
+TEST_CASE("pipe_wall_query_within gives the full answer (less the arc length) near the wall, the "
+          "sign elsewhere") {
   // Same code path as pipe_wall_query, so the comparison is bitwise.
   for (int which = 0; which < 5; ++which) {
     const PipeSystem pipe = which < 3 ? paper_pipe(kCases[which]) : general_pipe(which - 3);
@@ -801,7 +802,7 @@ TEST_CASE("pipe_wall_query_within gives the full answer near the wall, the sign 
         ++near;
         CHECK(q.closest == full.closest);
         CHECK(q.normal == full.normal);
-        CHECK(q.arc_length == full.arc_length);
+        CHECK(q.arc_length == 0.0); // not worked out by the contact query
       } else {
         ++far;
       }

@@ -37,11 +37,25 @@ struct CellBlock {
   std::int32_t q[4][4][4]; // [k][j][i], -1 off the grid or not stored
 };
 
-// Spline weights of component a's face lattice along each axis at x.
-void face_weights(const FluidGrid& g, int a, const Vec3& x, SplineWeights s[3]) {
-  for (int b = 0; b < 3; ++b)
-    s[b] = quadratic_bspline((x[b] - g.origin[b]) / g.h - (b == a ? 0.0 : 0.5));
-}
+// Spline weights at x of the face lattices along each axis: an a-face lattice has its nodes
+// at whole cells along a and at cell centres along the other two axes, so the three
+// lattices share six 1-D splines.
+struct FaceSplines {
+  SplineWeights along[3];  // axis b for the b-face lattice (node at a whole cell)
+  SplineWeights across[3]; // axis b for the other two lattices (node at a cell centre)
+  explicit FaceSplines(const FluidGrid& g, const Vec3& x) {
+    for (int b = 0; b < 3; ++b) {
+      const double s = (x[b] - g.origin[b]) / g.h;
+      along[b] = quadratic_bspline(s - 0.0);
+      across[b] = quadratic_bspline(s - 0.5);
+    }
+  }
+  // Spline weights of component a's face lattice along each axis.
+  void of_component(int a, SplineWeights s[3]) const {
+    for (int b = 0; b < 3; ++b)
+      s[b] = b == a ? along[b] : across[b];
+  }
+};
 
 void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
   // Dense offsets of the four planes along each axis (-1: off the grid).
@@ -50,7 +64,7 @@ void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
   for (int b = 0; b < 3; ++b) {
     const double s = (x[b] - g.origin[b]) / g.h;
     // (clamped like quadratic_bspline: far off the grid, or not finite, gives no cell)
-    block.lo[b] = int(std::fmin(std::fmax(std::floor(s), -1e9), 1e9)) - 1;
+    block.lo[b] = int(clamp_node_index(std::floor(s))) - 1;
     for (int k = 0; k < 4; ++k) {
       const int i = lattice_index(g, b, block.lo[b] + k);
       off[b][k] = i < 0 ? -1 : i * stride[b];
@@ -70,7 +84,7 @@ void gather_block(const FluidGrid& g, const Vec3& x, CellBlock& block) {
 bool block_component(const FluidGrid& g, int a, const std::vector<double>& face, const Vec3& x,
                      const CellBlock& block, double& value) {
   SplineWeights s[3];
-  face_weights(g, a, x, s);
+  FaceSplines(g, x).of_component(a, s);
   const int di = s[0].first - block.lo[0], dj = s[1].first - block.lo[1],
             dk = s[2].first - block.lo[2];
   const std::uint8_t* usable = g.usable[a].data();
@@ -98,29 +112,23 @@ bool block_component(const FluidGrid& g, int a, const std::vector<double>& face,
   return true;
 }
 
-// Interpolates all three components of a face field at x; counts missing components.
-Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3Array* second_face,
-                       const Vec3& x, const CellBlock& block, Vec3* second, std::uint64_t& missing);
-Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
-                       const CellBlock& block, std::uint64_t& missing) {
-  return interpolate_faces(g, face, nullptr, x, block, nullptr, missing);
-}
-
 // Both fields share the lattices, the usable masks and so the weight sums: one pass each
-// component, sum w_f u_f / sum w_f and sum w_f v_f / sum w_f.
-Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3Array* second_face,
-                       const Vec3& x, const CellBlock& block, Vec3* second,
-                       std::uint64_t& missing) {
+// component, sum w_f u_f / sum w_f and (Two) sum w_f v_f / sum w_f. Counts missing components.
+template <bool Two>
+Vec3 interpolate_face_fields(const FluidGrid& g, const Vec3Array& face,
+                             const Vec3Array* second_face, const Vec3& x, const CellBlock& block,
+                             Vec3* second, std::uint64_t& missing) {
   Vec3 out = Vec3::Zero();
-  if (second) *second = Vec3::Zero();
+  if constexpr (Two) *second = Vec3::Zero();
+  const FaceSplines splines(g, x);
   for (int a = 0; a < 3; ++a) {
     SplineWeights s[3];
-    face_weights(g, a, x, s);
+    splines.of_component(a, s);
     const int di = s[0].first - block.lo[0], dj = s[1].first - block.lo[1],
               dk = s[2].first - block.lo[2];
     const std::uint8_t* usable = g.usable[a].data();
     const double* u = face.component(a);
-    const double* v = second_face ? second_face->component(a) : u;
+    const double* v = Two ? second_face->component(a) : nullptr;
     double num = 0.0, num2 = 0.0, den = 0.0;
     for (int c = 0; c < 3; ++c)
       for (int b = 0; b < 3; ++b) {
@@ -131,23 +139,28 @@ Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3Arra
           if (q < 0 || !usable[q]) continue;
           const double w = s[0].w[i];
           rn += w * u[q];
-          rn2 += w * v[q];
+          if constexpr (Two) rn2 += w * v[q];
           rd += w;
         }
         const double wyz = s[1].w[b] * s[2].w[c];
         num += wyz * rn;
-        num2 += wyz * rn2;
+        if constexpr (Two) num2 += wyz * rn2;
         den += wyz * rd;
       }
     if (!(den > 0.0)) {
-      ++missing;
-      if (second_face) ++missing;
+      missing += Two ? 2 : 1;
       continue;
     }
     out[a] = num / den;
-    if (second) (*second)[a] = num2 / den;
+    if constexpr (Two) (*second)[a] = num2 / den;
   }
   return out;
+}
+
+// One face field at x.
+Vec3 interpolate_faces(const FluidGrid& g, const Vec3Array& face, const Vec3& x,
+                       const CellBlock& block, std::uint64_t& missing) {
+  return interpolate_face_fields<false>(g, face, nullptr, x, block, nullptr, missing);
 }
 
 } // namespace
@@ -176,8 +189,9 @@ Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array
                      InterpolationReport& counts, GasAtPoint* wall_out = nullptr) {
   CellBlock block;
   gather_block(g, x, block);
-  Vec3 v = interpolate_faces(g, u, second, x, block, second ? second_out : nullptr,
-                             counts.no_fluid_face);
+  Vec3 v = second ? interpolate_face_fields<true>(g, u, second, x, block, second_out,
+                                                  counts.no_fluid_face)
+                  : interpolate_faces(g, u, x, block, counts.no_fluid_face);
   const double y_ref = wall_model::reference_distance(g);
   // The wall distance is 1-Lipschitz: y(x) >= y(centre) - |x - centre|. Only where that
   // bound is below y_ref does the exact wall query run.

@@ -17,9 +17,16 @@ struct SplineWeights {
   double w[3] = {0, 0, 0};
 };
 
+// std::fmin(std::fmax(v, -1e9), 1e9) without the two library calls: the same value for
+// every input (NaN gives -1e9, as fmax returns its other operand).
+inline double clamp_node_index(double v) {
+  const double lo = v > -1e9 ? v : -1e9;
+  return lo < 1e9 ? lo : 1e9;
+}
+
 inline SplineWeights quadratic_bspline(double s) {
   // Clamped so that a position far off any grid still gives valid (far off) node indices.
-  const double nearest = std::fmin(std::fmax(std::floor(s + 0.5), -1e9), 1e9);
+  const double nearest = clamp_node_index(std::floor(s + 0.5));
   const double r = s - nearest;
   SplineWeights out;
   out.first = std::int32_t(nearest) - 1;
