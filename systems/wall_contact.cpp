@@ -2,9 +2,11 @@
 #include "systems/wall_contact.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "systems/parallel.hpp"
+#include "systems/wall_kernel.hpp"
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace elbow {
@@ -109,6 +111,154 @@ void resolve_particle(const WallContext& c, std::size_t i, bool pipe_skipped) {
   c.forces.torque.set(i, torque);
 }
 
+// The Hertz-Mindlin path: each particle's contact geometry is gathered as in
+// resolve_particle, its touching contacts go into a block of lanes, and the law runs over
+// the whole block at once (systems/wall_kernel.hpp, bitwise the scalar law); then each
+// particle sums its lanes in wall order, as resolve_particle does.
+class WallBatch {
+public:
+  explicit WallBatch(const WallContext& c) : c_(c) {}
+
+  // The contact work of particle i, deferred to the next flush (made before the block could
+  // overflow: a particle's lanes stay in one block).
+  void add(std::size_t i, bool pipe_skipped) {
+    if (lanes_ + c_.walls.planes.size() + 1 > wall_block || owners_ == wall_block) flush();
+    gather(i, pipe_skipped);
+  }
+
+  // The law over the lanes, then each particle's sums and contact history.
+  void flush() {
+    wall_contact_block(c_.dt, lanes_, b_);
+    for (std::size_t o = 0; o < owners_; ++o) {
+      const Owner& w = owner_[o];
+      Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+      for (std::size_t k = w.first; k < w.end; ++k) {
+        force += Vec3(b_.fx[k], b_.fy[k], b_.fz[k]);
+        torque += Vec3(b_.qx[k], b_.qy[k], b_.qz[k]);
+        if (slot_[k] < 0) continue; // beyond the slots: counted, force kept
+        const std::size_t s = std::size_t(slot_[k]);
+        c_.contacts.tangential.set(s, Vec3(b_.tx[k], b_.ty[k], b_.tz[k]));
+        c_.contacts.normal_force[s] = b_.fn[k];
+      }
+      c_.forces.force.set(w.particle, force);
+      c_.forces.torque.set(w.particle, torque);
+    }
+    lanes_ = owners_ = 0;
+  }
+
+private:
+  struct Owner {
+    std::size_t particle, first, end;
+  };
+
+  void gather(std::size_t i, bool pipe_skipped) {
+    const ParticleState& state = c_.state;
+    const ParticleProperties& props = c_.props;
+    WallContacts& contacts = c_.contacts;
+    const Vec3 x = state.position.get(i);
+    const double radius = props.radius[i];
+    const Vec3 omega = state.angular_velocity.get(i);
+    const Vec3 velocity = state.velocity.get(i);
+    std::int16_t old_wall[slots];
+    std::int8_t old_side[slots];
+    Vec3 old_t[slots];
+    for (std::size_t k = 0; k < slots; ++k) {
+      old_wall[k] = contacts.wall[i * slots + k];
+      old_side[k] = contacts.side[i * slots + k];
+      old_t[k] = old_wall[k] >= 0 ? contacts.tangential.get(i * slots + k) : Vec3::Zero();
+    }
+    double max_overlap = -HUGE_VAL;
+    std::uint8_t flags = pipe_skipped ? WallContacts::pipe_query_skipped : 0;
+    std::size_t used = 0;
+    const double spin = omega.norm();
+    const double spin_per_torque = c_.dt * radius / props.inertia[i];
+    const std::size_t first = lanes_;
+    auto touch = [&](std::int16_t w, double d, const Vec3& wall_normal, std::uint16_t material) {
+      const double overlap = radius - std::abs(d);
+      max_overlap = std::max(max_overlap, overlap);
+      if (overlap <= 0.0) return;
+      const std::int8_t side = d >= 0.0 ? 1 : -1;
+      Vec3 delta_t = Vec3::Zero();
+      bool continued = false;
+      for (std::size_t k = 0; k < slots; ++k)
+        if (old_wall[k] == w) {
+          delta_t = old_t[k];
+          continued = true;
+          if (old_side[k] != side) flags |= WallContacts::crossed_wall;
+        }
+      if (!continued && std::size_t(w) == c_.walls.planes.size())
+        flags |= WallContacts::pipe_impact;
+      const Vec3 normal = double(side) * wall_normal; // from the wall towards the centre
+      const Vec3 lever = -(radius - overlap) * normal;
+      const Vec3 contact_velocity = velocity + omega.cross(lever);
+      const PairConstants& pc = c_.materials.pair(props.material[i], material);
+      const std::size_t k = lanes_++;
+      b_.overlap[k] = overlap;
+      b_.nx[k] = normal.x(), b_.ny[k] = normal.y(), b_.nz[k] = normal.z();
+      b_.lx[k] = lever.x(), b_.ly[k] = lever.y(), b_.lz[k] = lever.z();
+      b_.vx[k] = contact_velocity.x(), b_.vy[k] = contact_velocity.y();
+      b_.vz[k] = contact_velocity.z();
+      b_.radius[k] = radius, b_.mass[k] = props.mass[i];
+      b_.spin_per_torque[k] = spin_per_torque;
+      b_.wx[k] = omega.x(), b_.wy[k] = omega.y(), b_.wz[k] = omega.z(), b_.spin[k] = spin;
+      b_.youngs[k] = pc.effective_youngs, b_.shear[k] = pc.effective_shear;
+      b_.beta[k] = pc.beta, b_.friction[k] = pc.friction;
+      b_.rolling_friction[k] = pc.rolling_friction;
+      b_.tx[k] = delta_t.x(), b_.ty[k] = delta_t.y(), b_.tz[k] = delta_t.z();
+      if (used == slots) {
+        c_.overflowed.fetch_add(1, std::memory_order_relaxed); // count only: sums stay exact
+        slot_[k] = -1;
+        return;
+      }
+      const std::size_t s = i * slots + used++;
+      slot_[k] = std::ptrdiff_t(s);
+      contacts.wall[s] = w;
+      contacts.side[s] = side;
+    };
+    const std::size_t planes = c_.walls.planes.size();
+    for (std::size_t w = 0; w < planes; ++w) {
+      const Plane& plane = c_.walls.planes[w];
+      touch(std::int16_t(w), (x - plane.point).dot(plane.normal), plane.normal, plane.material);
+    }
+    if (c_.walls.pipe && pipe_skipped) {
+      max_overlap = std::max(max_overlap, -contacts.clearance[i]); // see WallContacts
+    } else if (c_.walls.pipe) {
+      PipeWallPoint q;
+      pipe_wall_query_within(*c_.walls.pipe, x, radius, q);
+      if (q.signed_distance > radius) flags |= WallContacts::outside_pipe;
+      const double gap = -q.signed_distance - radius; // surface to wall, inside the pipe
+      contacts.clearance[i] = gap > 0.0 ? gap : -1.0;
+      contacts.clearance_origin.set(i, x);
+      if (std::abs(q.signed_distance) < radius)
+        touch(std::int16_t(planes), -q.signed_distance, q.normal, c_.walls.pipe->material);
+      else
+        max_overlap = std::max(max_overlap, radius - std::abs(q.signed_distance));
+    }
+    for (std::size_t k = used; k < slots; ++k)
+      contacts.wall[i * slots + k] = -1;
+    contacts.max_overlap[i] = max_overlap;
+    contacts.flags[i] = flags;
+    if (lanes_ == first) { // touches nothing
+      c_.forces.force.set(i, Vec3::Zero());
+      c_.forces.torque.set(i, Vec3::Zero());
+      return;
+    }
+    owner_[owners_++] = {i, first, lanes_};
+  }
+
+  const WallContext& c_;
+  WallBlock b_;
+  std::ptrdiff_t slot_[wall_block];
+  Owner owner_[wall_block];
+  std::size_t lanes_ = 0, owners_ = 0;
+};
+
+// Whether every pair the walls can see uses Hertz-Mindlin (the block's law).
+bool walls_all_hertz(const MaterialTable& materials) {
+  return std::all_of(materials.pairs.begin(), materials.pairs.end(),
+                     [](const PairConstants& p) { return p.model == ContactModel::hertz_mindlin; });
+}
+
 } // namespace
 
 void wall_contact(const ParticleState& state, const ParticleProperties& props, const Walls& walls,
@@ -122,6 +272,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
   const WallContext context{state,       props,    walls,  materials,
                             settings.dt, contacts, forces, overflowed};
   const bool pipe = walls.pipe.has_value();
+  const bool blocked = walls_all_hertz(materials);
   const std::size_t chunks = (n + chunk - 1) / chunk;
   for_each_slot(
       settings.parallel, chunks,
@@ -156,12 +307,17 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
             skip_pipe[i - begin] = clear[i] > 0.0 && moved_sq < clear[i] * clear[i];
           }
         }
+        std::optional<WallBatch> batch;
+        if (blocked) batch.emplace(context);
         for (std::size_t i = begin; i < end; ++i) {
           const std::size_t k = i - begin;
           const bool had_contact = contacts.wall[i * slots] >= 0; // slots fill from the front
           const bool skipped = pipe && skip_pipe[k];
           if (had_contact || overlap[k] > 0.0 || (pipe && !skipped)) {
-            resolve_particle(context, i, skipped);
+            if (batch)
+              batch->add(i, skipped);
+            else
+              resolve_particle(context, i, skipped); // the linear law: one contact at a time
             continue;
           }
           // No contact.
@@ -172,6 +328,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
           forces.force.set(i, Vec3::Zero());
           forces.torque.set(i, Vec3::Zero());
         }
+        if (batch) batch->flush();
       },
       chunk, LoopCost::compute);
   contacts.overflow += overflowed.load();
