@@ -5,8 +5,10 @@
 // drag function, and the start-up of a particle at rest in a uniform stream.
 #include "systems/coupling/drag.hpp"
 #include <cmath>
+#include <cstring>
 #include <doctest/doctest.h>
 #include <functional>
+#include <vector>
 
 using namespace elbow;
 
@@ -82,6 +84,36 @@ TEST_CASE("Schiller-Naumann drag coefficient in its three ranges, by hand") {
   CHECK(drag_coefficient(DragLaw::schiller_naumann, air, d, 1.0, 0.0) ==
         doctest::Approx(3.0 * M_PI * air.viscosity * d).epsilon(1e-14));
   CHECK(drag_force(DragLaw::schiller_naumann, air, d, 1.0, Vec3::Zero()) == Vec3::Zero());
+}
+
+TEST_CASE("Schiller-Naumann over a block is bitwise drag_coefficient, in every range") {
+  // fluid_force takes the block form (vectorised but for the pow); the particles' forces stay
+  // byte-identical only if each coefficient is. Slip speeds from rest to Re ~ 5e4 (all three
+  // ranges and their edges), mixed sizes and gas fractions, a NaN slip passed through.
+  std::vector<double> d, eps, w;
+  for (int i = 0; i < 3000; ++i) {
+    d.push_back(1e-4 + 4e-3 * std::fmod(0.618034 * i, 1.0));
+    eps.push_back(i % 2 ? 1.0 : 0.4 + 0.6 * std::fmod(0.414214 * i, 1.0));
+    w.push_back(i % 97 == 0 ? 0.0 : 200.0 * std::pow(std::fmod(0.732051 * i, 1.0), 3.0));
+  }
+  for (double re_edge : {0.5, 1000.0}) { // exactly on each range's edge
+    d.push_back(1e-3), eps.push_back(1.0);
+    w.push_back(re_edge * air.viscosity / (air.density * 1e-3));
+  }
+  d.push_back(1e-3), eps.push_back(1.0), w.push_back(std::nan(""));
+  std::vector<double> beta(d.size());
+  schiller_naumann_coefficients(air, d.size(), d.data(), eps.data(), w.data(), beta.data());
+  int low = 0, mid = 0, high = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double want = drag_coefficient(DragLaw::schiller_naumann, air, d[i], eps[i], w[i]);
+    const double re = particle_reynolds(air, d[i], eps[i], w[i]);
+    (re <= 0.5 ? low : re <= 1000 ? mid : high) += 1;
+    CHECK_MESSAGE((std::memcmp(&want, &beta[i], sizeof want) == 0), "d ", d[i], " eps ", eps[i],
+                  " w ", w[i], ": ", want, " against ", beta[i]);
+  }
+  CHECK(low > 30);
+  CHECK(mid > 1000);
+  CHECK(high > 100);
 }
 
 TEST_CASE("Di Felice drag: Dallavalle C_D and the voidage function eps^(2 - chi)") {

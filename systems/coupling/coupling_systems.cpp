@@ -165,20 +165,40 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
   if (fluid.force.size() != n) fluid.reset(n);
+  const bool schiller_naumann = settings.drag_law == DragLaw::schiller_naumann;
   for_each_range(
       dem.parallel, n,
       [&](std::size_t b, std::size_t e) {
-        for (std::size_t p = b; p < e; ++p) {
-          const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
-          const double beta = drag_coefficient(settings.drag_law, settings.gas,
-                                               2.0 * props.radius[p], gs.eps_g[p], slip.norm());
-          const Vec3 drag = beta * slip;
-          const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
-          fluid.force.set(p, f.on_particle);
-          gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
-          gs.pending_beta[p] += beta;
-          gs.pending_position.set(p, gs.pending_position.get(p) + state.position.get(p));
-          gs.pending_steps[p] += 1.0;
+        // The drag coefficients of the range first (Schiller-Naumann: over blocks, so that all
+        // but its pow vectorises; docs/coupling.md), then the forces.
+        constexpr std::size_t block = 256;
+        double diameter[block], speed[block], beta_of[block];
+        for (std::size_t b0 = b; b0 < e; b0 += block) {
+          const std::size_t m = std::min(block, e - b0);
+          for (std::size_t k = 0; k < m; ++k) {
+            const Vec3 slip = gs.gas_velocity.get(b0 + k) - state.velocity.get(b0 + k);
+            diameter[k] = 2.0 * props.radius[b0 + k];
+            speed[k] = slip.norm();
+          }
+          if (schiller_naumann)
+            schiller_naumann_coefficients(settings.gas, m, diameter, gs.eps_g.data() + b0, speed,
+                                          beta_of);
+          else
+            for (std::size_t k = 0; k < m; ++k)
+              beta_of[k] = drag_coefficient(settings.drag_law, settings.gas, diameter[k],
+                                            gs.eps_g[b0 + k], speed[k]);
+          for (std::size_t k = 0; k < m; ++k) {
+            const std::size_t p = b0 + k;
+            const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
+            const double beta = beta_of[k];
+            const Vec3 drag = beta * slip;
+            const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
+            fluid.force.set(p, f.on_particle);
+            gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
+            gs.pending_beta[p] += beta;
+            gs.pending_position.set(p, gs.pending_position.get(p) + state.position.get(p));
+            gs.pending_steps[p] += 1.0;
+          }
         }
       },
       1, LoopCost::compute);                          // the drag law (pow, sqrt) per particle

@@ -7,7 +7,9 @@
 #include "components/coupling.hpp"
 #include "components/gas_settings.hpp"
 #include "components/vec3.hpp"
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <numbers>
 
@@ -52,6 +54,33 @@ inline double drag_coefficient(DragLaw law, const GasProperties& gas, double dia
   if (law == DragLaw::di_felice)
     return di_felice_cd_re(re) * stokes_like * std::pow(eps_g, 2.0 - di_felice_chi(re));
   return schiller_naumann_cd_re(re) * stokes_like;
+}
+
+// The Schiller-Naumann drag coefficients of `count` particles at once: drag_coefficient
+// operation for operation, the law's branches turned into selects, so that all but the pow of
+// 0.5 < Re <= 1000 (a scalar call per particle) vectorises. Bitwise drag_coefficient's result.
+inline void schiller_naumann_coefficients(const GasProperties& gas, std::size_t count,
+                                          const double* diameter, const double* eps_g,
+                                          const double* slip_speed, double* beta) {
+  constexpr std::size_t block = 256;
+  double re[block], stokes_like[block], power[block];
+  for (std::size_t b = 0; b < count; b += block) {
+    const std::size_t m = std::min(block, count - b);
+    for (std::size_t k = 0; k < m; ++k) {
+      const double d = diameter[b + k], eps = eps_g[b + k];
+      re[k] = particle_reynolds(gas, d, eps, slip_speed[b + k]);
+      const double area = 0.25 * std::numbers::pi * d * d;
+      stokes_like[k] = area * gas.viscosity / (2.0 * eps * d);
+    }
+    for (std::size_t k = 0; k < m; ++k)
+      power[k] = re[k] > 0.5 && re[k] <= 1000.0 ? std::pow(re[k], 0.687) : 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double cd_re = re[k] <= 0.5      ? 24.0
+                           : re[k] <= 1000.0 ? 24.0 * (1.0 + 0.15 * power[k])
+                                             : 0.44 * re[k];
+      beta[b + k] = cd_re * stokes_like[k];
+    }
+  }
 }
 
 // Terminal velocity of a sphere of diameter d and density rho_p falling in still gas under
