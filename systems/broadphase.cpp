@@ -389,8 +389,77 @@ void rebuild(const ParticleState& state, const ParticleProperties& props,
 
 } // namespace
 
+namespace {
+
+// Rows removed since the list was made (particles out of the outlet), the others in their
+// order, perhaps new ones appended: the list stays valid for the rest, so the removed rows and
+// the entries naming them are dropped and the slots renumbered instead of a rebuild (a
+// conveying line loses a particle every few tens of steps). The survivors keep their reference
+// positions and allowances, so every pair that can touch is still listed; each row stays
+// ordered by partner id, and the touching entries keep their history. False (and the list
+// untouched) when the rows changed any other way, e.g. reordered.
+bool drop_removed_rows(const ParticleProperties& props, NeighbourList& list) {
+  const std::size_t m = list.row_id.size(), n = props.size();
+  if (list.builds == 0 || list.built_for_version == props.version || m == 0 ||
+      list.offsets.size() != m + 1 || list.reference_position.size() != m ||
+      list.allowance.size() < m)
+    return false;
+  // Old row k goes to slot new_slot[k] (-1: removed). Slots are matched in order; whatever
+  // is left at the end must be new (an id above every old row's: ids grow with insertion).
+  std::vector<std::int64_t> new_slot(m, -1);
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < m; ++k)
+    if (kept < n && props.id[kept] == list.row_id[k]) new_slot[k] = std::int64_t(kept++);
+  if (kept == m) return false; // nothing removed: another kind of change
+  const std::uint64_t newest_old = *std::max_element(list.row_id.begin(), list.row_id.end());
+  for (std::size_t q = kept; q < n; ++q)
+    if (props.id[q] <= newest_old) return false;
+  auto& s = list.scratch;
+  s.offsets.assign(kept + 1, 0);
+  s.partner.clear();
+  s.partner_id.clear();
+  s.tangential.clear();
+  s.overlap.clear();
+  for (std::size_t k = 0; k < m; ++k) {
+    if (new_slot[k] < 0) continue;
+    for (auto e = list.offsets[k]; e < list.offsets[k + 1]; ++e) {
+      const std::int64_t q = new_slot[list.partner[e]];
+      if (q < 0) continue;
+      s.partner.push_back(std::uint32_t(q));
+      s.partner_id.push_back(list.partner_id[e]);
+      s.tangential.push_back(list.tangential.get(e));
+      s.overlap.push_back(list.overlap[e]);
+    }
+    s.offsets[std::size_t(new_slot[k]) + 1] = std::uint32_t(s.partner.size());
+  }
+  Vec3Array reference;
+  std::vector<double> allowance;
+  std::vector<std::uint64_t> row_id;
+  allowance.reserve(kept);
+  row_id.reserve(kept);
+  for (std::size_t k = 0; k < m; ++k) {
+    if (new_slot[k] < 0) continue;
+    reference.push_back(list.reference_position.get(k));
+    allowance.push_back(list.allowance[k]);
+    row_id.push_back(list.row_id[k]);
+  }
+  list.offsets.swap(s.offsets);
+  list.partner.swap(s.partner);
+  list.partner_id.swap(s.partner_id);
+  std::swap(list.tangential, s.tangential);
+  list.overlap.swap(s.overlap);
+  list.reference_position = std::move(reference);
+  list.allowance = std::move(allowance);
+  list.row_id = std::move(row_id);
+  list.built_for_version = props.version;
+  return true;
+}
+
+} // namespace
+
 void broadphase(const ParticleState& state, const ParticleProperties& props,
                 const DemSettings& settings, NeighbourList& list) {
+  drop_removed_rows(props, list);
   if (list_still_valid(settings.parallel, state, props, list)) {
     if (list.reference_position.size() < state.size())
       extend_with_new_particles(state, props, settings, list);

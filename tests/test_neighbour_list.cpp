@@ -79,6 +79,40 @@ TEST_CASE("neighbour list: no overlapping pair is ever missing (pipe with inlet 
   CHECK(touching_steps > 100);
 }
 
+TEST_CASE("neighbour list: kept through outlet removals (no rebuild), still complete") {
+  // The same pipe run on until particles leave by the outlet, no reordering: a step that
+  // removes particles and triggers no rebuild went through drop_removed_rows (the removed
+  // rows and their partners' entries dropped, the slots renumbered). After each such step
+  // no overlapping pair may be missing and every entry must have its exact mirror. That the
+  // forces are bitwise those of a rebuild is checked on the shipped scenes (same output
+  // files before and after).
+  Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",
+                             {"dem.reorder_interval=0", "scene.duration=0.12"}));
+  std::size_t kept = 0, missing = 0, mismatched = 0;
+  const auto& counts = sim.world().get<ParticleCounts>();
+  const auto& list = sim.world().get<NeighbourList>();
+  for (int k = 0; k < 24000; ++k) {
+    const std::uint64_t removed = counts.removed_outlet, builds = list.builds;
+    REQUIRE(sim.advance(1));
+    if (counts.removed_outlet == removed) continue;
+    // removed at the end of step k; its list is taken over in step k + 1's broadphase, and
+    // is current after step k + 1 unless that step removed particles as well
+    const std::uint64_t removed_by_k = counts.removed_outlet;
+    REQUIRE(sim.advance(1));
+    if (list.builds != builds) continue; // a rebuild was due anyway (a particle moved on)
+    if (counts.removed_outlet != removed_by_k) continue;
+    ++kept;
+    missing += missing_pairs(sim);
+    mismatched += mirror_mismatches(sim);
+  }
+  MESSAGE(counts.removed_outlet, " particles left by the outlet; the list was kept through ", kept,
+          " of the removals");
+  CHECK(counts.removed_outlet > 50);
+  CHECK(kept > 10);
+  CHECK(missing == 0);
+  CHECK(mismatched == 0);
+}
+
 TEST_CASE("neighbour list: no overlapping pair is ever missing (tiny skin, every step)") {
   // Two colliding spheres with a skin of 5 % of the radius: the list is rebuilt every few
   // steps through the whole collision; checked after every step.
