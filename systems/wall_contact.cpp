@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 
 namespace elbow {
@@ -27,97 +26,14 @@ struct WallContext {
   std::atomic<std::uint64_t>& overflowed;
 };
 
-// Full Hertz-Mindlin contact work for particle i against every wall it may touch: the
-// planes it touches, the pipe (queried unless `pipe_skipped`), and the history it had.
-void resolve_particle(const WallContext& c, std::size_t i, bool pipe_skipped) {
-  const ParticleState& state = c.state;
-  const ParticleProperties& props = c.props;
-  WallContacts& contacts = c.contacts;
-  const Vec3 x = state.position.get(i);
-  const double radius = props.radius[i];
-  const Vec3 omega = state.angular_velocity.get(i);
-  const Vec3 velocity = state.velocity.get(i);
-  // The previous slots of this particle; rewritten below in wall order.
-  std::int16_t old_wall[slots];
-  std::int8_t old_side[slots];
-  Vec3 old_t[slots];
-  for (std::size_t k = 0; k < slots; ++k) {
-    old_wall[k] = contacts.wall[i * slots + k];
-    old_side[k] = contacts.side[i * slots + k];
-    old_t[k] = old_wall[k] >= 0 ? contacts.tangential.get(i * slots + k) : Vec3::Zero();
-  }
-  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-  double max_overlap = -HUGE_VAL;
-  std::uint8_t flags = pipe_skipped ? WallContacts::pipe_query_skipped : 0;
-  std::size_t used = 0;
-  const double spin = omega.norm();
-  auto touch = [&](std::int16_t w, double d, const Vec3& wall_normal, std::uint16_t material) {
-    const double overlap = radius - std::abs(d);
-    max_overlap = std::max(max_overlap, overlap);
-    if (overlap <= 0.0) return;
-    const std::int8_t side = d >= 0.0 ? 1 : -1;
-    Vec3 delta_t = Vec3::Zero();
-    bool continued = false;
-    for (std::size_t k = 0; k < slots; ++k)
-      if (old_wall[k] == w) {
-        delta_t = old_t[k];
-        continued = true;
-        if (old_side[k] != side) flags |= WallContacts::crossed_wall;
-      }
-    if (!continued && std::size_t(w) == c.walls.planes.size()) flags |= WallContacts::pipe_impact;
-    const Vec3 normal = double(side) * wall_normal; // from the wall towards the centre
-    const Vec3 lever = -(radius - overlap) * normal;
-    const PairConstants& pc = c.materials.pair(props.material[i], material);
-    const ContactGeometry g{overlap, normal, velocity + omega.cross(lever), radius, props.mass[i]};
-    const ContactForce f = contact_force(pc, g, delta_t, c.dt);
-    force += f.force;
-    const double k = rolling_resistance(pc.rolling_friction, f.normal_force, spin,
-                                        c.dt * radius / props.inertia[i]);
-    torque += lever.cross(f.tangential) + rolling_torque(k, radius, omega);
-    if (used == slots) {
-      c.overflowed.fetch_add(1, std::memory_order_relaxed); // count only: sums stay exact
-      return;
-    }
-    const std::size_t s = i * slots + used++;
-    contacts.wall[s] = w;
-    contacts.side[s] = side;
-    contacts.tangential.set(s, delta_t);
-    contacts.normal_force[s] = f.normal_force;
-  };
-  const std::size_t planes = c.walls.planes.size();
-  for (std::size_t w = 0; w < planes; ++w) {
-    const Plane& plane = c.walls.planes[w];
-    touch(std::int16_t(w), (x - plane.point).dot(plane.normal), plane.normal, plane.material);
-  }
-  if (c.walls.pipe && pipe_skipped) {
-    max_overlap = std::max(max_overlap, -contacts.clearance[i]); // see WallContacts
-  } else if (c.walls.pipe) {
-    PipeWallPoint q;
-    pipe_wall_query_within(*c.walls.pipe, x, radius, q);
-    if (q.signed_distance > radius) flags |= WallContacts::outside_pipe;
-    const double gap = -q.signed_distance - radius; // surface to wall, inside the pipe
-    contacts.clearance[i] = gap > 0.0 ? gap : -1.0;
-    contacts.clearance_origin.set(i, x);
-    if (std::abs(q.signed_distance) < radius)
-      touch(std::int16_t(planes), -q.signed_distance, q.normal, c.walls.pipe->material);
-    else
-      max_overlap = std::max(max_overlap, radius - std::abs(q.signed_distance));
-  }
-  for (std::size_t k = used; k < slots; ++k)
-    contacts.wall[i * slots + k] = -1;
-  contacts.max_overlap[i] = max_overlap;
-  contacts.flags[i] = flags;
-  c.forces.force.set(i, force);
-  c.forces.torque.set(i, torque);
-}
-
-// The Hertz-Mindlin path: each particle's contact geometry is gathered as in
-// resolve_particle, its touching contacts go into a block of lanes, and the law runs over
-// the whole block at once (systems/wall_kernel.hpp, bitwise the scalar law); then each
-// particle sums its lanes in wall order, as resolve_particle does.
+// The contact work of the particles that may touch a wall, in two passes. Each particle's
+// geometry is gathered one at a time (the planes, the pipe query, the history slots, the
+// flags) and each touching contact becomes a lane of a block; then the law runs over the
+// block (Hertz-Mindlin: systems/wall_kernel.hpp, vectorised and bitwise the scalar law; the
+// linear law: the scalar law lane by lane), and each particle sums its lanes in wall order.
 class WallBatch {
 public:
-  explicit WallBatch(const WallContext& c) : c_(c) {}
+  WallBatch(const WallContext& c, bool hertz) : c_(c), hertz_(hertz) {}
 
   // The contact work of particle i, deferred to the next flush (made before the block could
   // overflow: a particle's lanes stay in one block).
@@ -128,7 +44,11 @@ public:
 
   // The law over the lanes, then each particle's sums and contact history.
   void flush() {
-    wall_contact_block(c_.dt, lanes_, b_);
+    if (hertz_)
+      wall_contact_block(c_.dt, lanes_, b_);
+    else
+      for (std::size_t k = 0; k < lanes_; ++k)
+        scalar_lane(k);
     for (std::size_t o = 0; o < owners_; ++o) {
       const Owner& w = owner_[o];
       Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -150,6 +70,24 @@ private:
   struct Owner {
     std::size_t particle, first, end;
   };
+
+  // Lane k by the scalar law of its pair (contact_force, rolling_resistance, rolling_torque).
+  void scalar_lane(std::size_t k) {
+    WallBlock& b = b_;
+    const Vec3 normal(b.nx[k], b.ny[k], b.nz[k]), lever(b.lx[k], b.ly[k], b.lz[k]);
+    const Vec3 omega(b.wx[k], b.wy[k], b.wz[k]);
+    const ContactGeometry g{b.overlap[k], normal, Vec3(b.vx[k], b.vy[k], b.vz[k]), b.radius[k],
+                            b.mass[k]};
+    Vec3 delta_t(b.tx[k], b.ty[k], b.tz[k]);
+    const ContactForce f = contact_force(*pair_[k], g, delta_t, c_.dt);
+    const double roll = rolling_resistance(pair_[k]->rolling_friction, f.normal_force, b.spin[k],
+                                           b.spin_per_torque[k]);
+    const Vec3 torque = lever.cross(f.tangential) + rolling_torque(roll, b.radius[k], omega);
+    b.fn[k] = f.normal_force;
+    b.fx[k] = f.force.x(), b.fy[k] = f.force.y(), b.fz[k] = f.force.z();
+    b.qx[k] = torque.x(), b.qy[k] = torque.y(), b.qz[k] = torque.z();
+    b.tx[k] = delta_t.x(), b.ty[k] = delta_t.y(), b.tz[k] = delta_t.z();
+  }
 
   void gather(std::size_t i, bool pipe_skipped) {
     const ParticleState& state = c_.state;
@@ -205,6 +143,7 @@ private:
       b_.beta[k] = pc.beta, b_.friction[k] = pc.friction;
       b_.rolling_friction[k] = pc.rolling_friction;
       b_.tx[k] = delta_t.x(), b_.ty[k] = delta_t.y(), b_.tz[k] = delta_t.z();
+      pair_[k] = &pc;
       if (used == slots) {
         c_.overflowed.fetch_add(1, std::memory_order_relaxed); // count only: sums stay exact
         slot_[k] = -1;
@@ -247,13 +186,15 @@ private:
   }
 
   const WallContext& c_;
+  const bool hertz_;
   WallBlock b_;
+  const PairConstants* pair_[wall_block];
   std::ptrdiff_t slot_[wall_block];
   Owner owner_[wall_block];
   std::size_t lanes_ = 0, owners_ = 0;
 };
 
-// Whether every pair the walls can see uses Hertz-Mindlin (the block's law).
+// Whether every pair uses Hertz-Mindlin (the vectorised block's law).
 bool walls_all_hertz(const MaterialTable& materials) {
   return std::all_of(materials.pairs.begin(), materials.pairs.end(),
                      [](const PairConstants& p) { return p.model == ContactModel::hertz_mindlin; });
@@ -272,7 +213,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
   const WallContext context{state,       props,    walls,  materials,
                             settings.dt, contacts, forces, overflowed};
   const bool pipe = walls.pipe.has_value();
-  const bool blocked = walls_all_hertz(materials);
+  const bool hertz = walls_all_hertz(materials);
   const std::size_t chunks = (n + chunk - 1) / chunk;
   for_each_slot(
       settings.parallel, chunks,
@@ -307,17 +248,13 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
             skip_pipe[i - begin] = clear[i] > 0.0 && moved_sq < clear[i] * clear[i];
           }
         }
-        std::optional<WallBatch> batch;
-        if (blocked) batch.emplace(context);
+        WallBatch batch(context, hertz);
         for (std::size_t i = begin; i < end; ++i) {
           const std::size_t k = i - begin;
           const bool had_contact = contacts.wall[i * slots] >= 0; // slots fill from the front
           const bool skipped = pipe && skip_pipe[k];
           if (had_contact || overlap[k] > 0.0 || (pipe && !skipped)) {
-            if (batch)
-              batch->add(i, skipped);
-            else
-              resolve_particle(context, i, skipped); // the linear law: one contact at a time
+            batch.add(i, skipped);
             continue;
           }
           // No contact.
@@ -328,7 +265,7 @@ void wall_contact(const ParticleState& state, const ParticleProperties& props, c
           forces.force.set(i, Vec3::Zero());
           forces.torque.set(i, Vec3::Zero());
         }
-        if (batch) batch->flush();
+        batch.flush();
       },
       chunk, LoopCost::compute);
   contacts.overflow += overflowed.load();
