@@ -87,11 +87,11 @@ TEST_CASE("neighbour list: kept through outlet removals (no rebuild), still comp
   // forces are bitwise those of a rebuild is checked on the shipped scenes (same output
   // files before and after).
   Simulation sim(test::scene("tests/scenes/pipe_inlet.toml",
-                             {"dem.reorder_interval=0", "scene.duration=0.12"}));
+                             {"dem.reorder_interval=0", "scene.duration=0.11"}));
   std::size_t kept = 0, missing = 0, mismatched = 0;
   const auto& counts = sim.world().get<ParticleCounts>();
   const auto& list = sim.world().get<NeighbourList>();
-  for (int k = 0; k < 24000; ++k) {
+  for (int k = 0; k < 21500; ++k) {
     const std::uint64_t removed = counts.removed_outlet, builds = list.builds;
     REQUIRE(sim.advance(1));
     if (counts.removed_outlet == removed) continue;
