@@ -129,6 +129,11 @@ private:
       const Vec3 normal = double(side) * wall_normal; // from the wall towards the centre
       const Vec3 lever = -(radius - overlap) * normal;
       const Vec3 contact_velocity = velocity + omega.cross(lever);
+      if (lanes_ == wall_block) { // one sphere through more than 64 walls at once (only
+        // coincident planes do that): beyond the block, counted with the slots' overflow
+        c_.overflowed.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
       const PairConstants& pc = c_.materials.pair(props.material[i], material);
       const std::size_t k = lanes_++;
       b_.overlap[k] = overlap;
