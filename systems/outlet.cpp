@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "systems/outlet.hpp"
+#include "systems/flag_scan.hpp"
 #include "systems/parallel.hpp"
+#include <algorithm>
 
 namespace elbow {
 namespace {
@@ -21,27 +23,38 @@ char leaving_reason(const PipeSystem& pipe, const Vec3& x, bool flagged_outside)
   return flagged_outside ? 3 : 0;
 }
 
+void screen_open_faces(const OpenFaceScreen& screen, const ParticleState& state,
+                       const WallContacts& wall_contacts, std::size_t begin, std::size_t end,
+                       char* near) {
+  // Local copies and raw pointers: a char store may alias anything, so without them the
+  // compiler reloads every pointer and constant per particle and the loop stays scalar.
+  const OpenFaceScreen s = screen;
+  const double *x = state.position.x.data(), *y = state.position.y.data(),
+               *z = state.position.z.data();
+  for (std::size_t i = begin; i < end; ++i)
+    near[i - begin] = char(s.near_open_face(x[i], y[i], z[i]));
+  const std::uint8_t* flags = wall_contacts.flags.data();
+  const std::size_t flagged_end = std::min(end, wall_contacts.particles());
+  for (std::size_t i = begin; i < flagged_end; ++i)
+    near[i - begin] |= char((flags[i] & WallContacts::outside_pipe) != 0);
+}
+
 std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,
                                   const ParticleState& state, const WallContacts& wall_contacts) {
   const std::size_t n = state.size();
-  // 1 outlet, 2 inlet, 3 escaped. A branch-free screen first: past either face plane, or
-  // flagged outside by the wall contacts; the exact tests only for those.
+  // 1 outlet, 2 inlet, 3 escaped. The branch-free screen first; the exact tests only for
+  // the particles it passes.
   std::vector<char> reason(n, 0);
   const std::size_t flagged_walls = std::min(n, wall_contacts.particles());
   const OpenFaceScreen screen(pipe);
   for_each_range(parallel, n, [&](std::size_t begin, std::size_t end) {
-    const double *x = state.position.x.data(), *y = state.position.y.data(),
-                 *z = state.position.z.data();
-    for (std::size_t i = begin; i < end; ++i)
-      reason[i] = char(screen.near_open_face(x[i], y[i], z[i]));
-    for (std::size_t i = begin; i < std::min(end, flagged_walls); ++i)
-      reason[i] |= char((wall_contacts.flags[i] & WallContacts::outside_pipe) != 0);
-    for (std::size_t i = begin; i < end; ++i) {
-      if (!reason[i]) continue;
-      reason[i] = leaving_reason(pipe, state.position.get(i),
-                                 i < flagged_walls &&
-                                     (wall_contacts.flags[i] & WallContacts::outside_pipe));
-    }
+    char* r = reason.data();
+    screen_open_faces(screen, state, wall_contacts, begin, end, r + begin);
+    for_each_flagged(r, begin, end, [&](std::size_t i) {
+      r[i] = leaving_reason(pipe, state.position.get(i),
+                            i < flagged_walls &&
+                                (wall_contacts.flags[i] & WallContacts::outside_pipe));
+    });
   });
   return reason;
 }
@@ -55,8 +68,7 @@ void outlet_removal(const Walls& walls, const DemSettings& settings, const DemCl
   const std::vector<char> reason =
       leaving_reasons(*walls.pipe, settings.parallel, state, rows.get<WallContacts>());
   std::size_t removed = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!reason[i]) continue;
+  for_each_flagged(reason.data(), 0, n, [&](std::size_t i) {
     ++removed;
     if (reason[i] == 1) {
       ++counts.removed_outlet;
@@ -72,7 +84,7 @@ void outlet_removal(const Walls& walls, const DemSettings& settings, const DemCl
                        state.velocity.get(i), "outside the pipe by more than a radius (removed)",
                        0.0});
     }
-  }
+  });
   if (removed == 0) return;
   remove_particle_rows(rows, reason);
 }

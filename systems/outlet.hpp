@@ -26,6 +26,13 @@ struct OpenFaceScreen {
   }
 };
 
+// The screen over particles [begin, end): near[i - begin] is nonzero where particle i is
+// near an open face or flagged outside the pipe by its wall contacts (the only particles
+// that can leave this step). Vectorised; shared by outlet_removal and coupling_pay_leaving.
+void screen_open_faces(const OpenFaceScreen& screen, const ParticleState& state,
+                       const WallContacts& wall_contacts, std::size_t begin, std::size_t end,
+                       char* near);
+
 // The same for one particle at x (flagged_outside: its wall contacts found it outside).
 char leaving_reason(const PipeSystem& pipe, const Vec3& x, bool flagged_outside);
 std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,

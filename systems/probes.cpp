@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "systems/probes.hpp"
 #include "systems/coupling/interpolation.hpp"
+#include "systems/flag_scan.hpp"
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,8 +46,7 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
         flag[i] = ((now >= -margin) & (before < margin)) | ((now < margin) & (before >= -margin));
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!candidate[i]) continue;
+    for_each_flagged(candidate.data(), 0, n, [&](std::size_t i) {
       // Runs right after the drift: x = x_before + dt v exactly, v the drift velocity.
       const Vec3 x = state.position.get(i);
       const Vec3 v = state.velocity.get(i);
@@ -54,17 +54,17 @@ void probe_sample(const ParticleState& state, const ParticleProperties& props,
       const double before = now - dt * v.dot(probe.axis);
       const bool downstream = before < 0.0 && now >= 0.0;
       const bool upstream = before >= 0.0 && now < 0.0;
-      if (!downstream && !upstream) continue;
+      if (!downstream && !upstream) return;
       const Vec3 d = x - probe.point;
       const double u = d.dot(probe.radial), w = d.dot(probe.binormal);
-      if (u * u + w * w > half_d * half_d * 1.0001) continue;
+      if (u * u + w * w > half_d * half_d * 1.0001) return;
       if (upstream) {
         back.push_back({props.id[i], i, 0.0, 0.0});
-        continue;
+        return;
       }
       crossings.push_back({props.id[i], i, std::clamp(u / probes.diameter + 0.5, 0.0, 1.0 - 1e-12),
                            std::clamp(w / probes.diameter + 0.5, 0.0, 1.0 - 1e-12)});
-    }
+    });
     // Accumulate in id order: the sums do not depend on storage order.
     const auto by_id = [](const Crossing& a, const Crossing& b) { return a.id < b.id; };
     std::sort(crossings.begin(), crossings.end(), by_id);

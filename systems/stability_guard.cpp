@@ -2,6 +2,7 @@
 #include "systems/stability_guard.hpp"
 #include "systems/parallel.hpp"
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -67,35 +68,60 @@ void track_energy(const ParticleState& state, const ParticleProperties& props,
   }
 }
 
+// The wall part of the scan over particles [begin, end): skipped pipe queries, and the
+// wall overlaps over the radius (only overlaps > 0 count). Raw pointers and branch-free
+// sums, so that the loop vectorises; the largest ratio is taken as the largest bit pattern
+// (the same order for doubles >= 0; a NaN ratio, which std::max would skip, is masked out).
+void scan_wall_overlaps(const double* overlap, const double* radius, const std::uint8_t* flags,
+                        std::size_t begin, std::size_t end, double limit, Scan& acc) {
+  // crossed_wall as its own 0/1 value: GCC 12 does not vectorise "(flags & 1) != 0"
+  static_assert(WallContacts::crossed_wall == 1);
+  std::size_t skipped = 0, over = 0, crossed = 0;
+  std::uint64_t max_bits = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    skipped += (flags[i] & WallContacts::pipe_query_skipped) != 0;
+    const bool touching = overlap[i] > 0.0;
+    const double ratio = overlap[i] / radius[i];
+    const std::uint64_t keep = -std::uint64_t(touching & (ratio >= 0.0));
+    max_bits = std::max(max_bits, std::bit_cast<std::uint64_t>(ratio) & keep);
+    over += touching & (ratio > limit);
+    crossed += std::size_t(touching) & std::size_t(flags[i] & WallContacts::crossed_wall);
+  }
+  acc.skipped += skipped;
+  acc.over += over;
+  acc.crossed += crossed;
+  acc.max_ratio = std::max(acc.max_ratio, std::bit_cast<double>(max_bits));
+}
+
 // One pass over the particles (parallel, fixed-order join): non-finite states, runaway
 // speeds, skipped pipe queries, and the wall overlaps of the step.
 Scan scan_particles(const ParticleState& state, const ParticleProperties& props,
                     const WallContacts& wall_contacts, const DemSettings& settings) {
   const double limit = settings.overlap_warning;
   const double runaway2 = settings.runaway_speed * settings.runaway_speed;
+  const std::size_t walled = wall_contacts.particles();
   return reduce_range(
       settings.parallel, state.size(), Scan{},
       [&](std::size_t begin, std::size_t end, Scan acc) {
+        // Raw pointers and branch-free sums, so that the loops vectorise.
+        const double *x = state.position.x.data(), *y = state.position.y.data(),
+                     *z = state.position.z.data(), *vx = state.velocity.x.data(),
+                     *vy = state.velocity.y.data(), *vz = state.velocity.z.data(),
+                     *wx = state.angular_velocity.x.data(), *wy = state.angular_velocity.y.data(),
+                     *wz = state.angular_velocity.z.data();
+        std::size_t non_finite = 0, runaway = 0;
         for (std::size_t i = begin; i != end; ++i) {
           // NaN and Inf propagate through a sum: one test covers all nine values.
-          acc.non_finite +=
-              !std::isfinite(state.position.x[i] + state.position.y[i] + state.position.z[i] +
-                             state.velocity.x[i] + state.velocity.y[i] + state.velocity.z[i] +
-                             state.angular_velocity.x[i] + state.angular_velocity.y[i] +
-                             state.angular_velocity.z[i]);
-          const double v2 = state.velocity.x[i] * state.velocity.x[i] +
-                            state.velocity.y[i] * state.velocity.y[i] +
-                            state.velocity.z[i] * state.velocity.z[i];
-          acc.runaway += v2 > runaway2;
-          if (i < wall_contacts.particles())
-            acc.skipped += (wall_contacts.flags[i] & WallContacts::pipe_query_skipped) != 0;
-          if (i < wall_contacts.particles() && wall_contacts.max_overlap[i] > 0.0) {
-            const double ratio = wall_contacts.max_overlap[i] / props.radius[i];
-            acc.max_ratio = std::max(acc.max_ratio, ratio);
-            acc.over += ratio > limit;
-            acc.crossed += (wall_contacts.flags[i] & WallContacts::crossed_wall) != 0;
-          }
+          non_finite +=
+              !std::isfinite(x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]);
+          runaway += vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i] > runaway2;
         }
+        acc.non_finite += non_finite;
+        acc.runaway += runaway;
+        const std::size_t stop = std::min(end, walled);
+        if (begin < stop)
+          scan_wall_overlaps(wall_contacts.max_overlap.data(), props.radius.data(),
+                             wall_contacts.flags.data(), begin, stop, limit, acc);
         return acc;
       },
       [](Scan a, const Scan& b) {

@@ -3,6 +3,7 @@
 #include "systems/coupling/deposition.hpp"
 #include "systems/coupling/drag.hpp"
 #include "systems/coupling/interpolation.hpp"
+#include "systems/flag_scan.hpp"
 #include "systems/gas/wall_model.hpp"
 #include "systems/outlet.hpp"
 #include "systems/parallel.hpp"
@@ -221,18 +222,16 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
   // allocation-free, in slot order.
   const PipeSystem& pipe = *walls.pipe;
   const OpenFaceScreen screen(pipe);
-  const std::size_t flagged = std::min(state.size(), wall_contacts.particles());
+  const std::size_t n = state.size(), flagged = std::min(n, wall_contacts.particles());
   std::int32_t cell[CellStencils::width];
   double weight[CellStencils::width];
-  for (std::size_t p = 0; p < state.size(); ++p) {
-    const Vec3 x = state.position.get(p);
+  auto pay = [&](std::size_t p) {
     const bool outside = p < flagged && (wall_contacts.flags[p] & WallContacts::outside_pipe);
-    if (!(screen.near_open_face(x.x(), x.y(), x.z()) || outside)) continue;
-    if (!leaving_reason(pipe, x, outside)) continue;
+    if (!leaving_reason(pipe, state.position.get(p), outside)) return;
     ++report.leaving_deposits;
     if (!cell_stencil(grid, payment_point(gs, state, p), cell, weight)) {
       ++report.unresolved; // past the grid's fluid cells: nothing to receive it
-      continue;
+      return;
     }
     const Vec3 f = gs.pending_force.get(p);
     const double beta = gs.pending_beta[p];
@@ -245,6 +244,13 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
     }
     acc.deposited += f;
     clear_pending(gs, p);
+  };
+  constexpr std::size_t chunk = 512;
+  char near[chunk];
+  for (std::size_t b = 0; b < n; b += chunk) {
+    const std::size_t e = std::min(n, b + chunk);
+    screen_open_faces(screen, state, wall_contacts, b, e, near);
+    for_each_flagged(near, 0, e - b, [&](std::size_t k) { pay(b + k); });
   }
 }
 
