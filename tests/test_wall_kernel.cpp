@@ -3,10 +3,13 @@
 // replaces in wall_contact (contact_force, rolling_resistance, rolling_torque), lane by lane and
 // bit for bit: wall_contact's outputs stay byte-identical only if every lane is. Random
 // contacts that stick, slide, pull apart (tensile damping), spin and do not, with and without
-// rolling friction, and a history parallel to the normal (its projection is zero).
+// rolling friction, and a history parallel to the normal (its projection is zero). And
+// wall_contact with more touching walls than a block holds.
 #include "components/materials.hpp"
+#include "engine/run/simulation.hpp"
 #include "systems/hertz_mindlin.hpp"
 #include "systems/wall_kernel.hpp"
+#include "tests/support.hpp"
 #include <cstdint>
 #include <cstring>
 #include <doctest/doctest.h>
@@ -114,4 +117,35 @@ TEST_CASE("wall kernel: every lane bitwise the scalar Hertz-Mindlin law with rol
   CHECK(tensile > 100);
   CHECK(still > 100);
   CHECK(parallel > 100);
+}
+
+TEST_CASE("wall contacts: a sphere through more walls than a block holds keeps the block's") {
+  // 70 coincident floors under one resting sphere: a block holds 64 lanes, so the 6 beyond
+  // it are dropped and counted, as are the 60 lanes past the 4 history slots (their force
+  // kept): 66 overflows, and the force is that of 64 floors. Only coincident planes can do
+  // this; the guard keeps the block from being written past its end.
+  auto setup_force = [](int walls, std::uint64_t& overflow) {
+    std::vector<std::string> keys = {"particle[0].position=[0.0, 0.0, 0.0019]",
+                                     "particle[0].velocity=[0.0, 0.0, 0.0]"};
+    std::string extra;
+    for (int w = 1; w < walls; ++w)
+      extra += "\n[[wall]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n";
+    const std::string path = test::write_temp_file(
+        "many_walls_" + std::to_string(walls) + ".toml",
+        test::read_file(test::source_path("tests/scenes/sliding.toml")) + extra);
+    Simulation sim(Params::load(path, keys));
+    REQUIRE(sim.advance(0)); // the set-up contact pass only
+    overflow = sim.world().get<WallContacts>().overflow;
+    return sim.world().get<WallForces>().force.get(0);
+  };
+  std::uint64_t one_overflow = 0, many_overflow = 0;
+  const Vec3 one = setup_force(1, one_overflow);
+  const Vec3 many = setup_force(70, many_overflow);
+  CHECK(one_overflow == 0);
+  CHECK(many_overflow == 66);
+  REQUIRE(one.z() > 0.0);
+  // 64 equal terms summed in order: within 64 roundings of the product
+  CHECK(many.z() == doctest::Approx(64.0 * one.z()).epsilon(1e-13));
+  CHECK(many.x() == 0.0);
+  CHECK(many.y() == 0.0);
 }
