@@ -173,11 +173,13 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
         // The drag coefficients of the range first (Schiller-Naumann: over blocks, so that all
         // but its pow vectorises; docs/coupling.md), then the forces.
         constexpr std::size_t block = 256;
-        double diameter[block], speed[block], beta_of[block];
+        double diameter[block], speed[block], beta_of[block], slip_x[block], slip_y[block],
+            slip_z[block];
         for (std::size_t b0 = b; b0 < e; b0 += block) {
           const std::size_t m = std::min(block, e - b0);
           for (std::size_t k = 0; k < m; ++k) {
             const Vec3 slip = gs.gas_velocity.get(b0 + k) - state.velocity.get(b0 + k);
+            slip_x[k] = slip.x(), slip_y[k] = slip.y(), slip_z[k] = slip.z();
             diameter[k] = 2.0 * props.radius[b0 + k];
             speed[k] = slip.norm();
           }
@@ -190,7 +192,7 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
                                             gs.eps_g[b0 + k], speed[k]);
           for (std::size_t k = 0; k < m; ++k) {
             const std::size_t p = b0 + k;
-            const Vec3 slip = gs.gas_velocity.get(p) - state.velocity.get(p);
+            const Vec3 slip(slip_x[k], slip_y[k], slip_z[k]);
             const double beta = beta_of[k];
             const Vec3 drag = beta * slip;
             const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
