@@ -79,7 +79,8 @@ struct WallForces : ForceBuffer {
 struct ContactForces : ForceBuffer {
   static constexpr std::string_view component_name = "ContactForces";
 };
-// Gas-particle forces (drag, pressure gradient).
+// Gas-particle forces (drag, pressure gradient). The torque stays zero (the gas exerts none
+// on a sphere here), and the integrator does not read it.
 struct FluidForces : ForceBuffer {
   static constexpr std::string_view component_name = "FluidForces";
 };

@@ -8,12 +8,15 @@ namespace {
 
 // Raw views of the force buffers; a buffer shorter than the particle count lacks the
 // newest particles (inserted after the last force pass), which have no force yet.
+// columns: 6, or 3 for a buffer whose torque is zero by construction (the gas exerts none:
+// FluidForces), which is not read (adding +0.0 to the sum, which starts at +0.0, changes no bit).
 struct ForceView {
   const double *fx, *fy, *fz, *tx, *ty, *tz;
   std::size_t n;
-  explicit ForceView(const ForceBuffer& b)
+  int columns;
+  ForceView(const ForceBuffer& b, bool torque)
       : fx(b.force.x.data()), fy(b.force.y.data()), fz(b.force.z.data()), tx(b.torque.x.data()),
-        ty(b.torque.y.data()), tz(b.torque.z.data()), n(b.force.size()) {}
+        ty(b.torque.y.data()), tz(b.torque.z.data()), n(b.force.size()), columns(torque ? 6 : 3) {}
 };
 
 constexpr std::size_t kick_block_size = 256;
@@ -51,7 +54,8 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
           const FluidForces& fluid, const DemSettings& settings, ParticleState& state, bool drift) {
   const double h = 0.5 * settings.dt, dt = settings.dt;
   const double gx = settings.gravity.x(), gy = settings.gravity.y(), gz = settings.gravity.z();
-  const ForceView sources[3] = {ForceView(wall), ForceView(contact), ForceView(fluid)};
+  const ForceView sources[3] = {ForceView(wall, true), ForceView(contact, true),
+                                ForceView(fluid, false)};
   double* __restrict vx = state.velocity.x.data();
   double* __restrict vy = state.velocity.y.data();
   double* __restrict vz = state.velocity.z.data();
@@ -69,7 +73,7 @@ void kick(const ParticleProperties& props, const WallForces& wall, const Contact
       for (const ForceView& s : sources) {
         const double* src[6] = {s.fx, s.fy, s.fz, s.tx, s.ty, s.tz};
         const std::size_t stop = std::min(e, s.n);
-        for (int c = 0; c < 6; ++c)
+        for (int c = 0; c < s.columns; ++c)
           for (std::size_t i = b; i < stop; ++i)
             f[c][i - b] += src[c][i];
       }
