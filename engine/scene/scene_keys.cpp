@@ -101,12 +101,14 @@ const std::array keys{
     restart_safe(integer("dem.parallel_grain", "1024", 1, 1e12,
                          "Particles per task of a parallel particle loop; results do not "
                          "depend on it.")),
-    real("dem.skin_ratio", "-", "1.0", 0.0, 10.0, false, false,
-         "Largest neighbour-list skin as a fraction of the largest radius. Each particle may "
-         "move an allowance of up to half of it before the list is rebuilt."),
-    integer("dem.skin_steps", "40", 0, 1e9,
-            "A particle's allowance covers this many steps at its speed at the build (within "
-            "[1/10, 1] of the largest); 0 gives every particle the largest."),
+    restart_safe(real("dem.skin_ratio", "-", "1.0", 0.0, 10.0, false, false,
+                      "Largest neighbour-list skin as a fraction of the largest radius. Each "
+                      "particle may move an allowance of up to half of it before the list is "
+                      "rebuilt; results do not depend on it (2.0 in the shipped dilute lines).")),
+    restart_safe(integer("dem.skin_steps", "40", 0, 1e9,
+                         "A particle's allowance covers this many steps at its speed at the build "
+                         "(within [1/10, 1] of the largest); 0 gives every particle the largest. "
+                         "Results do not depend on it.")),
     integer("dem.reorder_interval", "2000", 0, 1e12,
             "Steps between reorderings of particle storage by cell (0 = never)."),
     real("dem.overlap_warning", "-", "0.2", 0.0, 1.0, true, false,
