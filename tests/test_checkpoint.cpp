@@ -3,6 +3,7 @@
 // uninterrupted one; SIGINT stops cleanly with a restart file; a killed write leaves the old
 // file readable; damaged or mismatched files are refused with exit 2.
 #include "engine/app/exit_codes.hpp"
+#include "engine/io/hdf5_archive.hpp"
 #include "engine/io/snapshot_writer.hpp"
 #include "engine/run/restart.hpp"
 #include "engine/run/simulation.hpp"
@@ -258,6 +259,19 @@ void poke_version(const std::string& file, std::int64_t version) {
   H5Awrite(a, H5T_NATIVE_INT64, &version);
   H5Aclose(a), H5Fclose(f);
 }
+// Adds `line` to the recorded scene of a restart file (and its hash): a file written
+// before some key was declared restart-safe records that key; this makes one.
+void add_recorded_key(const std::string& file, const std::string& line) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  std::string config;
+  REQUIRE(read_attr(f, "restart_config", config));
+  config += line + "\n";
+  H5Adelete(f, "restart_config");
+  H5Adelete(f, "scene_hash");
+  write_attr(f, "restart_config", config);
+  write_attr(f, "scene_hash", text_hash(config));
+  H5Fclose(f);
+}
 } // namespace
 
 TEST_CASE("a damaged, foreign or mismatched restart file is refused with exit 2") {
@@ -314,6 +328,17 @@ TEST_CASE("a damaged, foreign or mismatched restart file is refused with exit 2"
       fmt::format("run '{}' --restart '{}' --quiet --out '{}/o'", other, good, dir));
   CHECK(res.exit_code == exit_bad_input);
   CHECK(res.output.find("in the restart file") != std::string::npos);
+  // A file written before a key was declared restart-safe records it: that key is ignored,
+  // any other key the scene does not set is refused.
+  const std::string older = variant("older.h5", bytes);
+  add_recorded_key(older, "dem.skin_ratio = 1.0");
+  r = test::run_elbow(fmt::format("run '{}' --restart '{}' --quiet --out '{}/older' "
+                                  "--set scene.duration=3e-4",
+                                  scene, older, dir));
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  const std::string foreign = variant("foreign_key.h5", bytes);
+  add_recorded_key(foreign, "wall[7].point = [0.0, 0.0, 0.0]");
+  refused(foreign, "the restart file sets wall[7].point = [0.0, 0.0, 0.0], the scene does not");
   // Keys declared restart-safe may change.
   r = test::run_elbow(
       fmt::format("run --restart '{}' --quiet --out '{}/ok' --set scene.duration=3e-4 "

@@ -19,22 +19,25 @@ std::map<std::string, std::string> config_lines(const std::string& text) {
   return out;
 }
 
+// Whether `key` ("probe[2].bins" is looked up as "probe[].bins") may change on a restart.
+bool restart_safe_key(const std::string& key) {
+  std::string name;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    name += key[i];
+    if (key[i] == '[')
+      while (i + 1 < key.size() && key[i + 1] != ']')
+        ++i;
+  }
+  const KeySpec* spec = find_key(name);
+  return spec && spec->restart_safe;
+}
+
 } // namespace
 
 std::string restart_config(const Params& params) {
   std::string out;
-  for (const auto& [key, entry] : params.entries()) {
-    std::string name; // "probe[2].bins" -> "probe[].bins"
-    for (std::size_t i = 0; i < key.size(); ++i) {
-      name += key[i];
-      if (key[i] == '[')
-        while (i + 1 < key.size() && key[i + 1] != ']')
-          ++i;
-    }
-    const KeySpec* spec = find_key(name);
-    if (spec && spec->restart_safe) continue;
-    out += fmt::format("{} = {}\n", key, params.literal(key));
-  }
+  for (const auto& [key, entry] : params.entries())
+    if (!restart_safe_key(key)) out += fmt::format("{} = {}\n", key, params.literal(key));
   return out;
 }
 
@@ -60,8 +63,9 @@ void check_restart_matches(const Params& params, const CheckpointHeader& h,
                                      "in `elbow keys` may differ)",
                                      value, it == theirs.end() ? "absent" : it->second, path));
     }
+    // (a key made restart-safe since the file was written is in its config only)
     for (const auto& [key, value] : theirs)
-      if (!mine.count(key))
+      if (!mine.count(key) && !restart_safe_key(key))
         throw InputError(fmt::format("{}: {}: the restart file sets {} = {}, the scene does not",
                                      params.file(), key, key, value));
   }
