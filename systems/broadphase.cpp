@@ -387,10 +387,6 @@ void rebuild(const ParticleState& state, const ParticleProperties& props,
   carry_history(settings.parallel, props, old, same_slots, list);
 }
 
-} // namespace
-
-namespace {
-
 // Rows removed since the list was made (particles out of the outlet), the others in their
 // order, perhaps new ones appended: the list stays valid for the rest, so the removed rows and
 // the entries naming them are dropped and the slots renumbered instead of a rebuild (a
