@@ -18,8 +18,11 @@ struct FrictionVelocity {
   bool log_floor_bound = false; // E y+ was raised to log_floor
 };
 
-// Friction velocity for speed u at wall distance y (kinematic viscosity nu); `guess`
-// seeds the fixed-point iteration of the log law (4 iterations from a close guess).
+// Friction velocity for speed u at wall distance y (kinematic viscosity nu); `guess` (the
+// cell's value of the step before) seeds two Newton steps on f(ut) = ut ln(E y ut / nu) -
+// kappa u. f is convex and increasing, so Newton never leaves ut > 0; from a guess within
+// 10 % two steps leave ~1e-7 of the root (the four fixed-point steps ut = kappa u / ln(E y ut
+// / nu) used before left ~1e-4, at twice the logarithms).
 inline FrictionVelocity friction_velocity(double u, double y, double nu, double guess) {
   FrictionVelocity r;
   if (!(u > 0) || !(y > 0)) return r;
@@ -29,13 +32,14 @@ inline FrictionVelocity friction_velocity(double u, double y, double nu, double 
     return r;
   }
   double ut = guess > 0 ? guess : 0.05 * u;
-  for (int it = 0; it < 4; ++it) {
+  for (int it = 0; it < 2; ++it) {
     double arg = E * y * ut / nu;
     if (arg < log_floor) {
       arg = log_floor;
       r.log_floor_bound = true;
     }
-    ut = kappa * u / std::log(arg);
+    const double l = std::log(arg);
+    ut -= (ut * l - kappa * u) / (l + 1.0);
   }
   r.u_tau = ut;
   return r;
