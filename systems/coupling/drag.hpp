@@ -23,10 +23,17 @@ inline double particle_reynolds(const GasProperties& gas, double diameter, doubl
 
 // C_D Re of Schiller-Naumann as docs/coupling.md states it: 24 (Re <= 0.5), 24 (1 + 0.15 Re^0.687)
 // (0.5 < Re <= 1000), 0.44 Re (Re > 1000).
+// The three ranges as selects, with Re^0.687 given: it is only read where 0.5 < Re <= 1000
+// (schiller_naumann_uses_power), so a block of particles can take the pow of only those.
+inline bool schiller_naumann_uses_power(double re) {
+  return re > 0.5 && re <= 1000.0;
+}
+inline double schiller_naumann_cd_re_of_power(double re, double power) {
+  return re <= 0.5 ? 24.0 : re <= 1000.0 ? 24.0 * (1.0 + 0.15 * power) : 0.44 * re;
+}
 inline double schiller_naumann_cd_re(double re) {
-  if (re <= 0.5) return 24.0;
-  if (re <= 1000.0) return 24.0 * (1.0 + 0.15 * std::pow(re, 0.687));
-  return 0.44 * re;
+  return schiller_naumann_cd_re_of_power(re, schiller_naumann_uses_power(re) ? std::pow(re, 0.687)
+                                                                             : 0.0);
 }
 
 // Di Felice: C_D Re = (0.63 sqrt(Re) + 4.8)^2 (Dallavalle) and the exponent
@@ -46,19 +53,23 @@ inline double di_felice_chi(double re) {
 // volume fraction eps_g: f_drag = beta (u - v). From f = 1/2 C_D rho_g A |u - v| (u - v),
 // A = pi d^2 / 4, and C_D = (C_D Re) / Re with Re = eps_g rho_g d |u - v| / mu_g:
 // beta = (C_D Re) A mu_g / (2 eps_g d) (times eps^(2 - chi) for Di Felice).
+// A mu_g / (2 eps_g d), A = pi d^2 / 4: beta = (C_D Re) times this.
+inline double drag_per_cd_re(const GasProperties& gas, double diameter, double eps_g) {
+  const double area = 0.25 * std::numbers::pi * diameter * diameter;
+  return area * gas.viscosity / (2.0 * eps_g * diameter);
+}
 inline double drag_coefficient(DragLaw law, const GasProperties& gas, double diameter, double eps_g,
                                double slip_speed) {
   const double re = particle_reynolds(gas, diameter, eps_g, slip_speed);
-  const double area = 0.25 * std::numbers::pi * diameter * diameter;
-  const double stokes_like = area * gas.viscosity / (2.0 * eps_g * diameter);
+  const double stokes_like = drag_per_cd_re(gas, diameter, eps_g);
   if (law == DragLaw::di_felice)
     return di_felice_cd_re(re) * stokes_like * std::pow(eps_g, 2.0 - di_felice_chi(re));
   return schiller_naumann_cd_re(re) * stokes_like;
 }
 
-// The Schiller-Naumann drag coefficients of `count` particles at once: drag_coefficient
-// operation for operation, the law's branches turned into selects, so that all but the pow of
-// 0.5 < Re <= 1000 (a scalar call per particle) vectorises. Bitwise drag_coefficient's result.
+// The Schiller-Naumann drag coefficients of `count` particles at once, with drag_coefficient's
+// own pieces, so that all but the pow of 0.5 < Re <= 1000 (a scalar call per particle)
+// vectorises. Bitwise drag_coefficient's result.
 inline void schiller_naumann_coefficients(const GasProperties& gas, std::size_t count,
                                           const double* diameter, const double* eps_g,
                                           const double* slip_speed, double* beta) {
@@ -69,17 +80,12 @@ inline void schiller_naumann_coefficients(const GasProperties& gas, std::size_t 
     for (std::size_t k = 0; k < m; ++k) {
       const double d = diameter[b + k], eps = eps_g[b + k];
       re[k] = particle_reynolds(gas, d, eps, slip_speed[b + k]);
-      const double area = 0.25 * std::numbers::pi * d * d;
-      stokes_like[k] = area * gas.viscosity / (2.0 * eps * d);
+      stokes_like[k] = drag_per_cd_re(gas, d, eps);
     }
     for (std::size_t k = 0; k < m; ++k)
-      power[k] = re[k] > 0.5 && re[k] <= 1000.0 ? std::pow(re[k], 0.687) : 0.0;
-    for (std::size_t k = 0; k < m; ++k) {
-      const double cd_re = re[k] <= 0.5      ? 24.0
-                           : re[k] <= 1000.0 ? 24.0 * (1.0 + 0.15 * power[k])
-                                             : 0.44 * re[k];
-      beta[b + k] = cd_re * stokes_like[k];
-    }
+      power[k] = schiller_naumann_uses_power(re[k]) ? std::pow(re[k], 0.687) : 0.0;
+    for (std::size_t k = 0; k < m; ++k)
+      beta[b + k] = schiller_naumann_cd_re_of_power(re[k], power[k]) * stokes_like[k];
   }
 }
 
