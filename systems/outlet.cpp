@@ -7,6 +7,21 @@
 namespace elbow {
 namespace {
 
+// The branch-free screen before the exact test: a centre past either open face's plane
+// moved a pipe radius inwards (so rounding can never hide a particle past a face).
+struct OpenFaceScreen {
+  Vec3 outlet_axis, inlet_axis;
+  double outlet_offset, inlet_offset;
+  explicit OpenFaceScreen(const PipeSystem& pipe)
+      : outlet_axis(pipe.outlet_axis), inlet_axis(pipe.inlet_axis),
+        outlet_offset(pipe.outlet_point.dot(pipe.outlet_axis) - pipe.radius),
+        inlet_offset(pipe.inlet_point.dot(pipe.inlet_axis) + pipe.radius) {}
+  bool near_open_face(double x, double y, double z) const {
+    return (x * outlet_axis.x() + y * outlet_axis.y() + z * outlet_axis.z() > outlet_offset) |
+           (x * inlet_axis.x() + y * inlet_axis.y() + z * inlet_axis.z() < inlet_offset);
+  }
+};
+
 // Past the open face at `point` (outward normal `out`), within a pipe diameter of its axis.
 bool beyond_face(const Vec3& x, const Vec3& point, const Vec3& out, double pipe_radius) {
   const Vec3 d = x - point;
@@ -23,38 +38,33 @@ char leaving_reason(const PipeSystem& pipe, const Vec3& x, bool flagged_outside)
   return flagged_outside ? 3 : 0;
 }
 
-void screen_open_faces(const OpenFaceScreen& screen, const ParticleState& state,
-                       const WallContacts& wall_contacts, std::size_t begin, std::size_t end,
-                       char* near) {
-  // Local copies and raw pointers: a char store may alias anything, so without them the
-  // compiler reloads every pointer and constant per particle and the loop stays scalar.
-  const OpenFaceScreen s = screen;
+void leaving_reasons_of_range(const PipeSystem& pipe, const ParticleState& state,
+                              const WallContacts& wall_contacts, std::size_t begin, std::size_t end,
+                              char* reason) {
+  // The screen first: a local copy and raw pointers, since a char store may alias anything
+  // and would otherwise make the compiler reload every pointer per particle (scalar loop).
+  const OpenFaceScreen screen(pipe);
   const double *x = state.position.x.data(), *y = state.position.y.data(),
                *z = state.position.z.data();
   for (std::size_t i = begin; i < end; ++i)
-    near[i - begin] = char(s.near_open_face(x[i], y[i], z[i]));
+    reason[i - begin] = char(screen.near_open_face(x[i], y[i], z[i]));
   const std::uint8_t* flags = wall_contacts.flags.data();
   const std::size_t flagged_end = std::min(end, wall_contacts.particles());
   for (std::size_t i = begin; i < flagged_end; ++i)
-    near[i - begin] |= char((flags[i] & WallContacts::outside_pipe) != 0);
+    reason[i - begin] |= char((flags[i] & WallContacts::outside_pipe) != 0);
+  // Then the exact test for the few it passed.
+  for_each_flagged(reason, 0, end - begin, [&](std::size_t k) {
+    const std::size_t i = begin + k;
+    const bool outside = i < flagged_end && (flags[i] & WallContacts::outside_pipe);
+    reason[k] = leaving_reason(pipe, state.position.get(i), outside);
+  });
 }
 
 std::vector<char> leaving_reasons(const PipeSystem& pipe, const ParallelPolicy& parallel,
                                   const ParticleState& state, const WallContacts& wall_contacts) {
-  const std::size_t n = state.size();
-  // 1 outlet, 2 inlet, 3 escaped. The branch-free screen first; the exact tests only for
-  // the particles it passes.
-  std::vector<char> reason(n, 0);
-  const std::size_t flagged_walls = std::min(n, wall_contacts.particles());
-  const OpenFaceScreen screen(pipe);
-  for_each_range(parallel, n, [&](std::size_t begin, std::size_t end) {
-    char* r = reason.data();
-    screen_open_faces(screen, state, wall_contacts, begin, end, r + begin);
-    for_each_flagged(r, begin, end, [&](std::size_t i) {
-      r[i] = leaving_reason(pipe, state.position.get(i),
-                            i < flagged_walls &&
-                                (wall_contacts.flags[i] & WallContacts::outside_pipe));
-    });
+  std::vector<char> reason(state.size(), 0);
+  for_each_range(parallel, state.size(), [&](std::size_t begin, std::size_t end) {
+    leaving_reasons_of_range(pipe, state, wall_contacts, begin, end, reason.data() + begin);
   });
   return reason;
 }

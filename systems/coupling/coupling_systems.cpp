@@ -219,17 +219,13 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
                           const WallContacts& wall_contacts, ParticleGasState& gs,
                           CouplingAccumulator& acc, CouplingReport& report) {
   if (!walls.pipe || state.size() == 0) return;
-  // The screen of outlet_removal (past either face plane moved a radius inwards, or flagged
-  // outside by the wall contacts), then its exact test for the few that pass: serial and
-  // allocation-free, in slot order.
+  // outlet_removal's reasons (its screen, then the exact test for the few that pass): serial
+  // and allocation-free, in slot order.
   const PipeSystem& pipe = *walls.pipe;
-  const OpenFaceScreen screen(pipe);
-  const std::size_t n = state.size(), flagged = std::min(n, wall_contacts.particles());
+  const std::size_t n = state.size();
   std::int32_t cell[CellStencils::width];
   double weight[CellStencils::width];
   auto pay = [&](std::size_t p) {
-    const bool outside = p < flagged && (wall_contacts.flags[p] & WallContacts::outside_pipe);
-    if (!leaving_reason(pipe, state.position.get(p), outside)) return;
     ++report.leaving_deposits;
     if (!cell_stencil(grid, payment_point(gs, state, p), cell, weight)) {
       ++report.unresolved; // past the grid's fluid cells: nothing to receive it
@@ -248,11 +244,11 @@ void coupling_pay_leaving(const FluidGrid& grid, const Walls& walls, const Parti
     clear_pending(gs, p);
   };
   constexpr std::size_t chunk = 512;
-  char near[chunk];
+  char leaving[chunk];
   for (std::size_t b = 0; b < n; b += chunk) {
     const std::size_t e = std::min(n, b + chunk);
-    screen_open_faces(screen, state, wall_contacts, b, e, near);
-    for_each_flagged(near, 0, e - b, [&](std::size_t k) { pay(b + k); });
+    leaving_reasons_of_range(pipe, state, wall_contacts, b, e, leaving);
+    for_each_flagged(leaving, 0, e - b, [&](std::size_t k) { pay(b + k); });
   }
 }
 
