@@ -59,6 +59,34 @@ TEST_CASE("an earlier run's folder is not overwritten unless --force") {
   CHECK_MESSAGE(r.exit_code == 0, r.output);
 }
 
+TEST_CASE("--force removes the earlier run's outputs first: no stale gas snapshot is left") {
+  // Six gas snapshots, then a shorter run with three into the same folder: the three beyond
+  // its last would be left from the earlier run, as if they were the new run's. A file the
+  // earlier run did not write (a user's note) stays.
+  const std::string scene = test::source_path("tests/scenes/uniform_stream.toml");
+  const std::string out = test::temp_dir("force_stale") + "/run";
+  auto r = test::run_elbow(fmt::format("run '{}' --quiet --out '{}' --set scene.duration=0.005 "
+                                       "--set output.snapshot_interval=0.001",
+                                       scene, out));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  REQUIRE(fs::exists(out + "/gas_00005.h5"));
+  std::ofstream(out + "/notes.txt") << "mine\n";
+  r = test::run_elbow(fmt::format("run '{}' --quiet --force --out '{}' --set scene.duration=0.002 "
+                                  "--set output.snapshot_interval=0.001",
+                                  scene, out));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(fs::exists(out + "/gas_00002.h5"));
+  CHECK_FALSE(fs::exists(out + "/gas_00003.h5"));
+  CHECK_FALSE(fs::exists(out + "/gas_00005.h5"));
+  CHECK(test::read_file(out + "/notes.txt") == "mine\n");
+  // What is left is what the new summary lists, and the note.
+  const auto listed = nlohmann::json::parse(test::read_file(out + "/summary.json"))["files"];
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& f : fs::directory_iterator(out))
+    ++files;
+  CHECK(files == listed.size() + 1);
+}
+
 TEST_CASE(
     "a snapshot file that cannot be written fails the run in one line, and the summary says why") {
   // A folder squatting on the snapshot file's temporary name: HDF5 cannot create it.

@@ -9,6 +9,8 @@ namespace elbow {
 // Makes DIR ready for a run's outputs. Refuses: DIR exists and is not a folder; DIR holds
 // files and neither `force` (overwrite) nor `continuing` (a restart continuing the run
 // whose outputs are there) is set; DIR cannot be created or written (read-only, /proc, ...).
+// With `force` (and not continuing), the files the earlier run's summary.json lists are
+// removed first, so that none is left stale; other files in DIR are left alone.
 void prepare_output_dir(const std::string& dir, bool force, bool continuing);
 
 } // namespace elbow
