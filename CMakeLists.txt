@@ -80,18 +80,20 @@ endforeach()
 # The top layer: what the executable, the tests and the benchmarks link.
 add_library(elbow_engine ALIAS elbow_app)
 
-# `elbow --version`: the git revision, taken when CMake configures ("unknown" outside git).
-execute_process(COMMAND git describe --always --dirty --abbrev=10
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ELBOW_GIT_REVISION
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE ELBOW_GIT_RESULT)
-if(NOT ELBOW_GIT_RESULT EQUAL 0 OR ELBOW_GIT_REVISION STREQUAL "")
-  set(ELBOW_GIT_REVISION "unknown")
-endif()
-set(ELBOW_VERSION_DEFINITIONS ELBOW_VERSION="${PROJECT_VERSION}" ELBOW_GIT_REVISION="${ELBOW_GIT_REVISION}")
+# `elbow --version`: the git revision, taken at every build (cmake/git_revision.cmake writes
+# the header only when the revision changes; "unknown" outside git).
+set(ELBOW_REVISION_HEADER ${CMAKE_BINARY_DIR}/generated/elbow_revision.hpp)
+add_custom_target(elbow_revision
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                          -DOUTPUT=${ELBOW_REVISION_HEADER} -DVERSION=${PROJECT_VERSION}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+                  BYPRODUCTS ${ELBOW_REVISION_HEADER}
+                  COMMENT "git revision for elbow --version")
 
 add_executable(elbow engine/app/main.cpp)
 target_link_libraries(elbow PRIVATE elbow_engine)
-target_compile_definitions(elbow PRIVATE ${ELBOW_VERSION_DEFINITIONS})
+target_include_directories(elbow PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(elbow elbow_revision)
 
 # The files the binary runs with (engine/io/data_files.hpp): staged beside it in the build
 # folder as share/elbow, installed as PREFIX/share/elbow. The binary never reads the source
@@ -129,8 +131,9 @@ file(GLOB ELBOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(elbow_tests ${ELBOW_TEST_SOURCES})
 target_link_libraries(elbow_tests PRIVATE elbow_engine doctest::doctest)
 target_compile_definitions(elbow_tests PRIVATE ELBOW_BINARY="$<TARGET_FILE:elbow>"
-                           ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${ELBOW_VERSION_DEFINITIONS})
-add_dependencies(elbow_tests elbow)
+                           ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(elbow_tests PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(elbow_tests elbow elbow_revision)
 # One ctest entry per test file (doctest filters by source file), so ctest -j runs
 # files concurrently and test-case names may contain any character.
 foreach(src ${ELBOW_TEST_SOURCES})

@@ -4,6 +4,7 @@
 // summary.json's command line, and `elbow new pipe`. Each test runs the command and checks
 // its exit code and the line it prints.
 #include "components/pipe_geometry.hpp"
+#include "elbow_revision.hpp" // generated at build time: ELBOW_VERSION, ELBOW_GIT_REVISION
 #include "engine/run/progress.hpp"
 #include "tests/support.hpp"
 #include <cstdlib>

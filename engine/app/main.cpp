@@ -2,6 +2,7 @@
 // The `elbow` command line: run, check, graph, keys, study, sweep, new (one file per command in
 // engine/app/, docs/design.md, "Layers"). Here: the parse, the thread limit, the dispatch and the
 // exit codes.
+#include "elbow_revision.hpp" // generated at build time: ELBOW_VERSION, ELBOW_GIT_REVISION
 #include "engine/app/cli_support.hpp"
 #include "engine/app/exit_codes.hpp"
 #include "engine/app/keys_command.hpp"
@@ -21,10 +22,6 @@
 namespace {
 
 using namespace elbow;
-
-#ifndef ELBOW_GIT_REVISION
-#define ELBOW_GIT_REVISION "unknown"
-#endif
 
 struct Commands {
   int threads = 0; // --threads of run and study
