@@ -7,6 +7,7 @@
 #include "systems/gas/gas_systems.hpp"
 #include "systems/gas/wall_stress.hpp"
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace elbow {
@@ -197,100 +198,130 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
   const double ih2 = 1.0 / (h * h);
   Vec3Array* cur = &predicted.u_star;
   Vec3Array* nxt = &predicted.scratch;
+  constexpr std::size_t wall_chunk = 512; // faces per batch of wall-stress coefficients
   for (int sub = 0; sub < ndiff; ++sub) {
     const double first = sub == 0 ? 1.0 : 0.0; // sources once over the step
     const GasLimiterCounts lim = gas::deterministic_reduce<GasLimiterCounts>(
         n, GasLimiterCounts{},
         [&](std::size_t b, std::size_t e) {
           GasLimiterCounts lc;
-          for (int a = 0; a < 3; ++a) {
-            const double* phi = cur->component(a);
-            double* out = nxt->component(a);
-            const double* nf = nu_face.component(a);
-            const double* fa = forcing.a.component(a);
-            for (std::size_t c = b; c < e; ++c) {
-              const auto fk = FaceKind(grid.face[a][c]);
-              const std::int32_t m = grid.nb[dir_minus(a)][c];
-              if (!grid.active[a][c]) {
-                // open faces whose centre is in the wall carry no momentum of their own.
-                // Wall-function model: they take their neighbours' momentum (zero-gradient
-                // continuation; resetting them to rest made them a momentum sink: +0.4 q in
-                // the bend). Laminar model: the fluid there is beyond the no-slip point of
-                // the Shortley-Weller walls, so they start from rest. Both then feel the
-                // forcing (a hydrostatic balance stays exact) and the projection.
-                if (fk == FaceKind::interior || fk == FaceKind::outlet) {
-                  double extended = 0;
-                  if (sub != 0)
-                    out[c] = phi[c];
-                  else if (wall_fn && gas::wall_extended_velocity(grid, phi, a, c, extended))
-                    out[c] = extended + 0.5 * dt * fa[c];
-                  else
-                    out[c] = dt * fa[c];
-                } else {
-                  out[c] = phi[c];
-                }
-                continue;
-              }
-              const double pc = phi[c];
-              const double nuc = nf[c];
-              const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
-              double expl = 0, impl = 0;
-              const std::int32_t wl = grid.wall_link[a][c];
-              if (wl < 0) {
-                for (int d = 0; d < 6; ++d) {
-                  const std::int32_t q = grid.nb[d][c];
-                  expl += 0.5 * (nuc + nf[q]) * (phi[q] - pc);
-                }
-                expl *= ih2;
-              } else {
-                gas::WallStress ws;
-                if (wall_fn) {
+          for (int a = 0; a < 3; ++a)
+            for (std::size_t b0 = b; b0 < e; b0 += wall_chunk) {
+              const std::size_t e0 = std::min(e, b0 + wall_chunk);
+              const double* phi = cur->component(a);
+              double* out = nxt->component(a);
+              const double* nf = nu_face.component(a);
+              const double* fa = forcing.a.component(a);
+              const double* tang0 = advecting.tangential[0].component(a);
+              const double* tang1 = advecting.tangential[1].component(a);
+              // The wall-function stress coefficients of the chunk's wall faces first, batched
+              // (wall_law::friction_velocities: the same values as face_wall_stress, face by
+              // face); the loop below takes them in the same order.
+              std::array<double, wall_chunk> speed, y_wall, guess, u_tau, coefficient;
+              std::array<std::uint8_t, wall_chunk> floor_bound, log_law;
+              std::size_t n_wall = 0;
+              if (wall_fn) {
+                for (std::size_t c = b0; c < e0; ++c) {
+                  const std::int32_t wl = grid.wall_link[a][c];
+                  if (!grid.active[a][c] || wl < 0) continue;
                   Vec3 other = Vec3::Zero();
-                  other[(a + 1) % 3] = advecting.tangential[0].component(a)[c];
-                  other[(a + 2) % 3] = advecting.tangential[1].component(a)[c];
-                  ws = gas::face_wall_stress(grid, velocity.u, other, turbulence.u_tau, nu_mol, a,
-                                             c, wl);
-                  if (ws.log_floor_bound) ++lc.log_law_floor;
+                  other[(a + 1) % 3] = tang0[c];
+                  other[(a + 2) % 3] = tang1[c];
+                  speed[n_wall] = gas::face_tangential_speed(grid, velocity.u, other, a, c, wl);
+                  y_wall[n_wall] = grid.walls.normal_distance[wl];
+                  guess[n_wall] = turbulence.u_tau[c];
+                  ++n_wall;
                 }
-                const Vec3 nrm = grid.walls.normal.get(wl);
-                double wall_area = 0; // sum of |n_d| over the wall crossings (area / h^2)
-                for (int d = 0; d < 3; ++d) {
-                  const float thm = grid.walls.theta[dir_minus(d)][wl];
-                  const float thp = grid.walls.theta[dir_plus(d)][wl];
-                  const std::int32_t qm = grid.nb[dir_minus(d)][c], qp = grid.nb[dir_plus(d)][c];
-                  // each side: regular neighbour (theta 0), or the wall at theta h
-                  const double hm = thm > 0 ? thm * h : h, hp = thp > 0 ? thp * h : h;
-                  const double fac = wall_fn ? 1.0 / h : 2.0 / (hm + hp);
-                  double flux = 0, wall_coeff = 0;
-                  if (thp == 0)
-                    flux += 0.5 * (nuc + nf[qp]) * (phi[qp] - pc) / hp;
-                  else if (wall_fn)
-                    wall_area += std::abs(nrm[d]);
-                  else
-                    wall_coeff += nuc / hp; // Shortley-Weller: u = 0 at the crossing
-                  if (thm == 0)
-                    flux += 0.5 * (nuc + nf[qm]) * (phi[qm] - pc) / hm;
-                  else if (wall_fn)
-                    wall_area += std::abs(nrm[d]);
-                  else
-                    wall_coeff += nuc / hm;
-                  expl += fac * flux;
-                  impl += fac * wall_coeff;
-                }
-                if (wall_fn && wall_area > 0) {
-                  // stress along the tangential velocity only: (u_t)_a = u_a (1 - n_a^2) -
-                  // n_a sum_{d != a} u_d n_d; the u_a part implicit
-                  const double cA = ws.coefficient * wall_area * ef;
-                  impl += cA * (1.0 - nrm[a] * nrm[a]);
-                  expl += cA * nrm[a] * (ws.other.dot(nrm));
+                wall_law::friction_velocities(n_wall, speed.data(), y_wall.data(), nu_mol,
+                                              guess.data(), u_tau.data(), floor_bound.data(),
+                                              log_law.data());
+                for (std::size_t k = 0; k < n_wall; ++k) {
+                  coefficient[k] =
+                      gas::wall_stress_coefficient(speed[k], u_tau[k], y_wall[k], nu_mol, h);
+                  lc.log_law_floor += floor_bound[k];
                 }
               }
-              // second half of the forcing, with the diffusion's first sub-step
-              const double inv_e = 1.0 / ef;
-              out[c] =
-                  (pc + dtd * expl * inv_e + first * 0.5 * dt * fa[c]) / (1.0 + dtd * impl * inv_e);
+              std::size_t next_wall = 0;
+              for (std::size_t c = b0; c < e0; ++c) {
+                const auto fk = FaceKind(grid.face[a][c]);
+                const std::int32_t m = grid.nb[dir_minus(a)][c];
+                if (!grid.active[a][c]) {
+                  // open faces whose centre is in the wall carry no momentum of their own.
+                  // Wall-function model: they take their neighbours' momentum (zero-gradient
+                  // continuation; resetting them to rest made them a momentum sink: +0.4 q in
+                  // the bend). Laminar model: the fluid there is beyond the no-slip point of
+                  // the Shortley-Weller walls, so they start from rest. Both then feel the
+                  // forcing (a hydrostatic balance stays exact) and the projection.
+                  if (fk == FaceKind::interior || fk == FaceKind::outlet) {
+                    double extended = 0;
+                    if (sub != 0)
+                      out[c] = phi[c];
+                    else if (wall_fn && gas::wall_extended_velocity(grid, phi, a, c, extended))
+                      out[c] = extended + 0.5 * dt * fa[c];
+                    else
+                      out[c] = dt * fa[c];
+                  } else {
+                    out[c] = phi[c];
+                  }
+                  continue;
+                }
+                const double pc = phi[c];
+                const double nuc = nf[c];
+                const double ef = gas::face_eps(trad, vf.eps_g, std::int32_t(c), m);
+                double expl = 0, impl = 0;
+                const std::int32_t wl = grid.wall_link[a][c];
+                if (wl < 0) {
+                  for (int d = 0; d < 6; ++d) {
+                    const std::int32_t q = grid.nb[d][c];
+                    expl += 0.5 * (nuc + nf[q]) * (phi[q] - pc);
+                  }
+                  expl *= ih2;
+                } else {
+                  gas::WallStress ws; // face_wall_stress's, from the batch above
+                  if (wall_fn) {
+                    ws.other[(a + 1) % 3] = tang0[c];
+                    ws.other[(a + 2) % 3] = tang1[c];
+                    ws.coefficient = coefficient[next_wall++];
+                  }
+                  const Vec3 nrm = grid.walls.normal.get(wl);
+                  double wall_area = 0; // sum of |n_d| over the wall crossings (area / h^2)
+                  for (int d = 0; d < 3; ++d) {
+                    const float thm = grid.walls.theta[dir_minus(d)][wl];
+                    const float thp = grid.walls.theta[dir_plus(d)][wl];
+                    const std::int32_t qm = grid.nb[dir_minus(d)][c], qp = grid.nb[dir_plus(d)][c];
+                    // each side: regular neighbour (theta 0), or the wall at theta h
+                    const double hm = thm > 0 ? thm * h : h, hp = thp > 0 ? thp * h : h;
+                    const double fac = wall_fn ? 1.0 / h : 2.0 / (hm + hp);
+                    double flux = 0, wall_coeff = 0;
+                    if (thp == 0)
+                      flux += 0.5 * (nuc + nf[qp]) * (phi[qp] - pc) / hp;
+                    else if (wall_fn)
+                      wall_area += std::abs(nrm[d]);
+                    else
+                      wall_coeff += nuc / hp; // Shortley-Weller: u = 0 at the crossing
+                    if (thm == 0)
+                      flux += 0.5 * (nuc + nf[qm]) * (phi[qm] - pc) / hm;
+                    else if (wall_fn)
+                      wall_area += std::abs(nrm[d]);
+                    else
+                      wall_coeff += nuc / hm;
+                    expl += fac * flux;
+                    impl += fac * wall_coeff;
+                  }
+                  if (wall_fn && wall_area > 0) {
+                    // stress along the tangential velocity only: (u_t)_a = u_a (1 - n_a^2) -
+                    // n_a sum_{d != a} u_d n_d; the u_a part implicit
+                    const double cA = ws.coefficient * wall_area * ef;
+                    impl += cA * (1.0 - nrm[a] * nrm[a]);
+                    expl += cA * nrm[a] * (ws.other.dot(nrm));
+                  }
+                }
+                // second half of the forcing, with the diffusion's first sub-step
+                const double inv_e = 1.0 / ef;
+                out[c] = (pc + dtd * expl * inv_e + first * 0.5 * dt * fa[c]) /
+                         (1.0 + dtd * impl * inv_e);
+              }
             }
-          }
           return lc;
         },
         [](GasLimiterCounts x, const GasLimiterCounts& y) { return x += y; });

@@ -10,6 +10,7 @@
 #include "systems/gas/strain_rate.hpp"
 #include "systems/gas/wall_function.hpp"
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace elbow {
@@ -40,39 +41,56 @@ void gas_turbulence(const FluidGrid& grid, const GasSolverSettings& s, const Gas
   const bool k_eps = s.turbulence == TurbulenceModel::k_epsilon;
   const double* k = k_eps ? energy.k.data() : nullptr;
   const double* eps = k_eps ? dissipation.epsilon.data() : nullptr;
+  constexpr std::size_t chunk = 512; // cells per batch of wall friction velocities
   report.limiters = gas::deterministic_reduce<GasLimiterCounts>(
       nf, GasLimiterCounts{},
       [&](std::size_t b, std::size_t e) {
         GasLimiterCounts lim;
-        for (std::size_t c = b; c < e; ++c) {
-          const double y = grid.wall_distance[c];
-          double nt;
-          if (grid.near_wall[c]) {
-            // friction velocity and van Driest damping only in the wall cells: one cell
-            // further out y+ > 100 on the bend grids and the damping is 1 to 1e-3
-            const double speed =
-                std::sqrt(uc.x[c] * uc.x[c] + uc.y[c] * uc.y[c] + uc.z[c] * uc.z[c]);
-            const double y_law = std::max(y, kWallDistanceFloor * h);
-            if (y_law > y) ++lim.wall_distance_floor;
-            const wall_law::FrictionVelocity fv =
-                wall_law::friction_velocity(speed, y_law, nu, u_tau[c]);
-            if (fv.log_floor_bound) ++lim.log_law_floor;
-            const double damp = 1.0 - std::exp(-y * fv.u_tau / (nu * kAplus));
-            u_tau[c] = fv.u_tau;
-            nt = wall_law::kappa * fv.u_tau * y_law * damp * damp;
-          } else if (k_eps) {
-            u_tau[c] = 0;
-            nt = k_epsilon::eddy_viscosity(k[c], eps[c]);
-          } else {
-            u_tau[c] = 0;
-            const double lm = gas::nikuradse_mixing_length(y, R);
-            nt = lm * lm * std::sqrt(gas::strain_rate_squared(grid, velocity.u, uc, c));
+        for (std::size_t b0 = b; b0 < e; b0 += chunk) {
+          const std::size_t e0 = std::min(e, b0 + chunk);
+          // The wall cells' friction velocities first, batched (wall_law::friction_velocities:
+          // friction_velocity's values, cell by cell); the loop below takes them in order.
+          std::array<double, chunk> speed, y_law, guess, wall_u_tau;
+          std::array<std::uint8_t, chunk> floor_bound, log_law;
+          std::size_t n_wall = 0;
+          for (std::size_t c = b0; c < e0; ++c) {
+            if (!grid.near_wall[c]) continue;
+            const double y = grid.wall_distance[c];
+            speed[n_wall] = std::sqrt(uc.x[c] * uc.x[c] + uc.y[c] * uc.y[c] + uc.z[c] * uc.z[c]);
+            y_law[n_wall] = std::max(y, kWallDistanceFloor * h);
+            if (y_law[n_wall] > y) ++lim.wall_distance_floor;
+            guess[n_wall] = u_tau[c];
+            ++n_wall;
           }
-          if (nt > nu_t_max) {
-            nt = nu_t_max;
-            ++lim.nu_t_cap;
+          wall_law::friction_velocities(n_wall, speed.data(), y_law.data(), nu, guess.data(),
+                                        wall_u_tau.data(), floor_bound.data(), log_law.data());
+          std::size_t next_wall = 0;
+          for (std::size_t c = b0; c < e0; ++c) {
+            const double y = grid.wall_distance[c];
+            double nt;
+            if (grid.near_wall[c]) {
+              // friction velocity and van Driest damping only in the wall cells: one cell
+              // further out y+ > 100 on the bend grids and the damping is 1 to 1e-3
+              const std::size_t k = next_wall++;
+              lim.log_law_floor += floor_bound[k];
+              const double ut = wall_u_tau[k];
+              const double damp = 1.0 - std::exp(-y * ut / (nu * kAplus));
+              u_tau[c] = ut;
+              nt = wall_law::kappa * ut * y_law[k] * damp * damp;
+            } else if (k_eps) {
+              u_tau[c] = 0;
+              nt = k_epsilon::eddy_viscosity(k[c], eps[c]);
+            } else {
+              u_tau[c] = 0;
+              const double lm = gas::nikuradse_mixing_length(y, R);
+              nt = lm * lm * std::sqrt(gas::strain_rate_squared(grid, velocity.u, uc, c));
+            }
+            if (nt > nu_t_max) {
+              nt = nu_t_max;
+              ++lim.nu_t_cap;
+            }
+            nu_t[c] = nt;
           }
-          nu_t[c] = nt;
         }
         return lim;
       },

@@ -5,6 +5,8 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 namespace elbow::wall_law {
 
@@ -43,6 +45,36 @@ inline FrictionVelocity friction_velocity(double u, double y, double nu, double 
   }
   r.u_tau = ut;
   return r;
+}
+
+// friction_velocity for n independent walls, the same values bit for bit (the scalar twin
+// above is the reference; tests/test_wall_function.cpp compares them). Stage by stage over
+// the batch, so that the core overlaps the walls' square roots, divisions and logarithms:
+// one wall at a time, each waited for its own chain (~60 ns a face on the 5 mm H-V grid).
+// floor_bound[k] = 1 where E y+ was raised to log_floor. `turbulent` is scratch of n bytes.
+inline void friction_velocities(std::size_t n, const double* u, const double* y, double nu,
+                                const double* guess, double* u_tau, std::uint8_t* floor_bound,
+                                std::uint8_t* turbulent) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool valid = u[k] > 0 && y[k] > 0;
+    const double ut_lam = valid ? std::sqrt(nu * u[k] / y[k]) : 0.0;
+    const bool log_law = valid && !(y[k] * ut_lam / nu < yplus_lam);
+    turbulent[k] = log_law;
+    floor_bound[k] = 0;
+    u_tau[k] = log_law ? (guess[k] > 0 ? guess[k] : 0.05 * u[k]) : ut_lam;
+  }
+  for (int it = 0; it < 2; ++it)
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!turbulent[k]) continue;
+      const double ut = u_tau[k];
+      double arg = E * y[k] * ut / nu;
+      if (arg < log_floor) {
+        arg = log_floor;
+        floor_bound[k] = 1;
+      }
+      const double l = std::log(arg);
+      u_tau[k] = ut - (ut * l - kappa * u[k]) / (l + 1.0);
+    }
 }
 
 // u_tau from the speed u at wall distance y, converged: Newton on u_tau ln(E y u_tau/nu) =

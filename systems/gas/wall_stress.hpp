@@ -19,20 +19,32 @@ struct WallStress {
   bool log_floor_bound = false;
 };
 
-// `other`: the face velocity's two tangential-axis components (the advecting velocity).
+// The face velocity's speed along the wall: U = (other with U_a = u_a at the face), less its
+// part along the wall normal. `other`: the face velocity's two tangential-axis components
+// (the advecting velocity).
+inline double face_tangential_speed(const FluidGrid& grid, const Vec3Array& u, const Vec3& other,
+                                    int a, std::size_t c, std::int32_t wl) {
+  Vec3 U = other;
+  U[a] = u.component(a)[c];
+  const Vec3 nrm = grid.walls.normal.get(wl);
+  return (U - U.dot(nrm) * nrm).norm();
+}
+
+// c = u_tau^2 / (|u_t| h), or the viscous nu / (y h) where the face is at rest.
+inline double wall_stress_coefficient(double speed, double u_tau, double y, double nu, double h) {
+  return speed > 0 ? u_tau * u_tau / (speed * h) : nu / (y * h);
+}
+
 inline WallStress face_wall_stress(const FluidGrid& grid, const Vec3Array& u, const Vec3& other,
                                    const std::vector<double>& u_tau, double nu, int a,
                                    std::size_t c, std::int32_t wl) {
   WallStress ws;
   ws.other = other;
-  Vec3 U = ws.other;
-  U[a] = u.component(a)[c];
-  const Vec3 nrm = grid.walls.normal.get(wl);
-  const double speed = (U - U.dot(nrm) * nrm).norm();
+  const double speed = face_tangential_speed(grid, u, other, a, c, wl);
   const double y = grid.walls.normal_distance[wl];
   const wall_law::FrictionVelocity fv = wall_law::friction_velocity(speed, y, nu, u_tau[c]);
   ws.log_floor_bound = fv.log_floor_bound;
-  ws.coefficient = speed > 0 ? fv.u_tau * fv.u_tau / (speed * grid.h) : nu / (y * grid.h);
+  ws.coefficient = wall_stress_coefficient(speed, fv.u_tau, y, nu, grid.h);
   return ws;
 }
 
