@@ -12,9 +12,11 @@
 #include "systems/gas/wall_function.hpp"
 #include "systems/gas/wall_model.hpp"
 #include <cmath>
+#include <cstring>
 #include <doctest/doctest.h>
 #include <hdf5.h>
 #include <numbers>
+#include <random>
 
 using namespace elbow;
 
@@ -187,6 +189,58 @@ TEST_CASE("near wall: 3 D past the H-V bend the gas a particle sees follows the 
   CHECK(ut_hi / ut_lo > 1.2); // a skewed flow: the check is not a uniform one
   CHECK(lo > 0.9);
   CHECK(hi < 1.1);
+}
+
+TEST_CASE("near wall: the batched gas states are gas_state_at's, bit for bit, in the bend's own "
+          "flow") {
+  // The coupling refresh evaluates particles gas_state_batch at a time, the wall layer's
+  // law-of-the-wall inversions side by side (gas_states_at). On the shortened H-V bend's
+  // developed flow, 4,000 random points in the pipe (about half within the 7.5 mm wall
+  // layer), in batches of 1, 7 and 64: every field of every point and the counts equal.
+  const PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.3);
+  GasSolverSettings s;
+  s.inlet_velocity = 11.9;
+  s.inlet_profile = InletProfile::developed;
+  GasRig gas(pipe, s);
+  gas.steps(300);
+  const FluidGrid& g = gas.grid();
+  const double nu = s.viscosity / s.density;
+  Vec3Array grad_p;
+  face_pressure_gradient(g, gas.pressure().p, grad_p);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> bx(-0.01, 0.18), by(-kR, kR), bz(-kR, 0.36);
+  std::vector<Vec3> x;
+  while (x.size() < 4000) {
+    const Vec3 p(bx(rng), by(rng), bz(rng));
+    if (pipe_signed_distance(pipe, p) < 0) x.push_back(p);
+  }
+  InterpolationReport one;
+  std::vector<GasAtPoint> scalar;
+  for (const Vec3& p : x)
+    scalar.push_back(gas_state_at(g, pipe, gas.velocity().u, grad_p, nu, p, one));
+  auto same = [](const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (std::size_t batch : {std::size_t(1), std::size_t(7), gas_state_batch}) {
+    InterpolationReport many;
+    std::vector<GasAtPoint> batched(x.size());
+    for (std::size_t k = 0; k < x.size(); k += batch)
+      gas_states_at(g, pipe, gas.velocity().u, grad_p, nu, x.data() + k,
+                    std::min(batch, x.size() - k), batched.data() + k, many);
+    int mismatched = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const GasAtPoint &a = scalar[k], &b = batched[k];
+      if (!same(a.velocity, b.velocity) || !same(a.grad_p, b.grad_p) ||
+          std::memcmp(&a.wall_distance, &b.wall_distance, sizeof(double)) != 0 ||
+          !same(a.wall_normal, b.wall_normal))
+        ++mismatched;
+    }
+    CHECK(mismatched == 0);
+    CHECK(many.wall_function == one.wall_function);
+    CHECK(many.no_friction_velocity == one.no_friction_velocity);
+    CHECK(many.no_fluid_face == one.no_fluid_face);
+  }
+  MESSAGE(one.wall_function << " of " << x.size() << " points in the wall layer");
+  CHECK(one.wall_function > 1000);            // the batched inversion is exercised
+  CHECK(one.wall_function < x.size() - 1000); // and the points beyond the layer
 }
 
 TEST_CASE("near wall: tracers 1-4 mm from the wall move with the wall-law gas in every leg") {

@@ -74,6 +74,38 @@ TEST_CASE("wall function: the batched friction velocities are the scalar's, bit 
   CHECK(floored >= 1); // and the floor
 }
 
+TEST_CASE("wall function: the batched converged friction velocities are the scalar's, bit for "
+          "bit") {
+  // The coupling's wall layer (docs/coupling.md): speeds 0.01-25 m/s at its reference distance
+  // (1.5 cells, 7.5 mm) and closer, so that the iteration counts differ from point to point,
+  // with the sublayer and the invalid inputs mixed in.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> speed(0.01, 25.0), dist(1e-6, 7.5e-3);
+  std::vector<double> u, y;
+  for (int k = 0; k < 3000; ++k) {
+    u.push_back(speed(rng));
+    y.push_back(dist(rng));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (double bad : {0.0, -1.0, nan}) {
+    u.push_back(bad), y.push_back(5e-3);
+    u.push_back(10.0), y.push_back(bad);
+  }
+  const std::size_t n = u.size();
+  std::vector<double> u_tau(n);
+  std::vector<std::uint8_t> scratch(n);
+  wall_law::converged_friction_velocities(n, u.data(), y.data(), nu_air, u_tau.data(),
+                                          scratch.data());
+  int mismatched = 0, laminar = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!same_bits(wall_law::converged_friction_velocity(u[k], y[k], nu_air), u_tau[k]))
+      ++mismatched;
+    laminar += u[k] > 0 && y[k] > 0 && y[k] * u_tau[k] / nu_air < wall_law::yplus_lam;
+  }
+  CHECK(mismatched == 0);
+  CHECK(laminar > 10);
+}
+
 TEST_CASE("wall function: two Newton steps from a guess within 10 % land on the log law's root") {
   // The header's claim (~1e-7 of the root): against bisection, 1e-6 relative leaves an order
   // of margin; 5-25 m/s at 1-5 mm is the bend scenes' first-cell range (y+ ~25-2000).

@@ -129,19 +129,32 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
         NearWallSeen local;
         std::int32_t cell[CellStencils::width];
         double weight[CellStencils::width];
-        for (std::size_t p = b; p < e; ++p) {
-          if (!all && gs.evaluated[p]) continue;
-          const Vec3 x = state.position.get(p);
-          const GasAtPoint at = gas_state_at(grid, *walls.pipe, field.u, field.grad_p, nu, x, c);
-          gs.gas_velocity.set(p, at.velocity);
-          if (sample && at.wall_distance > 0.0)
-            count_near_wall_seen(grid, field.uc, nu, x, at, local);
-          gs.pressure_force.set(p, pressure_gradient_force(props.radius[p], at.grad_p));
-          double eps = 1.0;
-          if (traditional && cell_stencil(grid, x, cell, weight))
-            eps = eps_at(grid, cell, weight, field.eps_g);
-          gs.eps_g[p] = eps;
-          gs.evaluated[p] = 1;
+        // the particles to evaluate, gas_state_batch at a time (gas_states_at)
+        std::size_t selected[gas_state_batch];
+        Vec3 x_of[gas_state_batch];
+        GasAtPoint at_of[gas_state_batch];
+        for (std::size_t p = b; p < e;) {
+          std::size_t m = 0;
+          for (; p < e && m < gas_state_batch; ++p) {
+            if (!all && gs.evaluated[p]) continue;
+            selected[m] = p;
+            x_of[m++] = state.position.get(p);
+          }
+          gas_states_at(grid, *walls.pipe, field.u, field.grad_p, nu, x_of, m, at_of, c);
+          for (std::size_t k = 0; k < m; ++k) {
+            const std::size_t q = selected[k];
+            const Vec3& x = x_of[k];
+            const GasAtPoint& at = at_of[k];
+            gs.gas_velocity.set(q, at.velocity);
+            if (sample && at.wall_distance > 0.0)
+              count_near_wall_seen(grid, field.uc, nu, x, at, local);
+            gs.pressure_force.set(q, pressure_gradient_force(props.radius[q], at.grad_p));
+            double eps = 1.0;
+            if (traditional && cell_stencil(grid, x, cell, weight))
+              eps = eps_at(grid, cell, weight, field.eps_g);
+            gs.eps_g[q] = eps;
+            gs.evaluated[q] = 1;
+          }
         }
         wall.fetch_add(c.wall_function, std::memory_order_relaxed);
         no_tau.fetch_add(c.no_friction_velocity, std::memory_order_relaxed);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 namespace elbow {
 namespace {
@@ -177,6 +178,14 @@ bool interpolate_face_component(const FluidGrid& g, int a, const std::vector<dou
 }
 
 namespace {
+// A point in the wall layer whose velocity waits for the law of the wall: its distance y, its
+// wall normal n, and the reference velocity's wall-normal part, wall-parallel part and speed.
+struct WallLayerPoint {
+  bool pending = false;
+  double y = 0, normal_part = 0, speed = 0;
+  Vec3 n = Vec3::Zero(), along = Vec3::Zero();
+};
+
 // The gas velocity at x and, when `second` is given, a second face field from the same block
 // of cell lookups. Within y_ref = 1.5 h of the wall (docs/coupling.md, "The wall layer") the
 // velocity is the law of the wall at the particle's own distance y: the resolved velocity
@@ -184,9 +193,12 @@ namespace {
 // its own normal, gives u_tau (the law inverted at y_ref, as the gas's wall shear) and the
 // wall-parallel direction; the wall-normal part is v_ref's scaled by y / y_ref. At y = y_ref
 // this is v_ref itself, so the profile meets the interpolated field without a jump.
-Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
-                     const Vec3Array* second, double nu, const Vec3& x, Vec3* second_out,
-                     InterpolationReport& counts, GasAtPoint* wall_out = nullptr) {
+// This part stops before the law's inversion: where the law applies, `layer` is pending and
+// wall_layer_velocity gives the velocity from u_tau.
+Vec3 gas_velocity_before_law(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                             const Vec3Array* second, const Vec3& x, Vec3* second_out,
+                             InterpolationReport& counts, GasAtPoint* wall_out,
+                             WallLayerPoint& layer) {
   CellBlock block;
   gather_block(g, x, block);
   Vec3 v = second ? interpolate_face_fields<true>(g, u, second, x, block, second_out,
@@ -222,10 +234,27 @@ Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array
     ++counts.no_friction_velocity; // keeps the interpolated velocity
     return v;
   }
-  const double u_tau = wall_law::converged_friction_velocity(speed, y_ref, nu);
-  v = (y / y_ref) * normal_part * n + (wall_law_speed(y, u_tau, nu) / speed) * along;
-  ++counts.wall_function;
+  layer = WallLayerPoint{true, y, normal_part, speed, n, along};
   return v;
+}
+
+// The law of the wall at the point's own distance, for the u_tau inverted at y_ref.
+Vec3 wall_layer_velocity(const WallLayerPoint& layer, double y_ref, double u_tau, double nu) {
+  return (layer.y / y_ref) * layer.normal_part * layer.n +
+         (wall_law_speed(layer.y, u_tau, nu) / layer.speed) * layer.along;
+}
+
+Vec3 gas_velocity_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                     const Vec3Array* second, double nu, const Vec3& x, Vec3* second_out,
+                     InterpolationReport& counts, GasAtPoint* wall_out = nullptr) {
+  WallLayerPoint layer;
+  const Vec3 v =
+      gas_velocity_before_law(g, pipe, u, second, x, second_out, counts, wall_out, layer);
+  if (!layer.pending) return v;
+  const double y_ref = wall_model::reference_distance(g);
+  const double u_tau = wall_law::converged_friction_velocity(layer.speed, y_ref, nu);
+  ++counts.wall_function;
+  return wall_layer_velocity(layer, y_ref, u_tau, nu);
 }
 
 // The gas velocity at each particle and, when `second` is given, a second face field.
@@ -258,6 +287,34 @@ GasAtPoint gas_state_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Ar
   GasAtPoint out;
   out.velocity = gas_velocity_at(g, pipe, u, &face_grad_p, nu, x, &out.grad_p, counts, &out);
   return out;
+}
+
+void gas_states_at(const FluidGrid& g, const PipeSystem& pipe, const Vec3Array& u,
+                   const Vec3Array& face_grad_p, double nu, const Vec3* x, std::size_t count,
+                   GasAtPoint* out, InterpolationReport& counts) {
+  if (count > gas_state_batch) throw std::invalid_argument("gas_states_at: batch too large");
+  WallLayerPoint layer[gas_state_batch];
+  std::size_t pending[gas_state_batch];
+  double speed[gas_state_batch], y_ref_of[gas_state_batch], u_tau[gas_state_batch];
+  std::uint8_t running[gas_state_batch];
+  const double y_ref = wall_model::reference_distance(g);
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    out[k] = GasAtPoint{};
+    out[k].velocity = gas_velocity_before_law(g, pipe, u, &face_grad_p, x[k], &out[k].grad_p,
+                                              counts, &out[k], layer[k]);
+    if (!layer[k].pending) continue;
+    pending[m] = k;
+    speed[m] = layer[k].speed;
+    y_ref_of[m] = y_ref;
+    ++m;
+  }
+  wall_law::converged_friction_velocities(m, speed, y_ref_of, nu, u_tau, running);
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t k = pending[j];
+    out[k].velocity = wall_layer_velocity(layer[k], y_ref, u_tau[j], nu);
+    ++counts.wall_function;
+  }
 }
 
 InterpolationReport interpolate_gas_velocity(const FluidGrid& g, const PipeSystem& pipe,

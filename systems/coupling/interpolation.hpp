@@ -10,6 +10,7 @@
 #include "components/fluid_grid.hpp"
 #include "components/pipe_geometry.hpp"
 #include "components/vec3.hpp"
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +38,14 @@ struct GasAtPoint {
 GasAtPoint gas_state_at(const FluidGrid& grid, const PipeSystem& pipe, const Vec3Array& u,
                         const Vec3Array& face_grad_p, double kinematic_viscosity, const Vec3& x,
                         InterpolationReport& counts);
+
+// gas_state_at at `count` points at once (at most gas_state_batch), the same values bit for
+// bit: the near-wall points' law-of-the-wall inversions (a chain of logarithms each) run side
+// by side instead of one after the other (tests/test_near_wall.cpp).
+inline constexpr std::size_t gas_state_batch = 64;
+void gas_states_at(const FluidGrid& grid, const PipeSystem& pipe, const Vec3Array& u,
+                   const Vec3Array& face_grad_p, double kinematic_viscosity, const Vec3* x,
+                   std::size_t count, GasAtPoint* out, InterpolationReport& counts);
 
 // Component a of a face field (values on the cells' minus faces normal to a) at x: the
 // kernel-weighted mean over the usable faces, sum w_f u_f / sum w_f. False when no usable

@@ -100,6 +100,36 @@ inline double converged_friction_velocity(double u, double y, double nu) {
   return ut;
 }
 
+// converged_friction_velocity for n independent points, the same values bit for bit (each
+// point runs its own Newton sequence and stops at its own convergence), the points' steps
+// side by side. `running` is scratch of n bytes.
+inline void converged_friction_velocities(std::size_t n, const double* u, const double* y,
+                                          double nu, double* u_tau, std::uint8_t* running) {
+  std::size_t left = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    running[k] = 0;
+    u_tau[k] = 0.0;
+    if (!(u[k] > 0) || !(y[k] > 0)) continue;
+    const double ut_lam = std::sqrt(nu * u[k] / y[k]);
+    u_tau[k] = ut_lam;
+    if (y[k] * ut_lam / nu < yplus_lam) continue;
+    running[k] = 1;
+    ++left;
+  }
+  for (int it = 0; it < 40 && left > 0; ++it)
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!running[k]) continue;
+      const double ut = u_tau[k];
+      const double l = std::log(E * y[k] * ut / nu);
+      const double next = ut - (ut * l - kappa * u[k]) / (l + 1.0);
+      u_tau[k] = next;
+      if (std::abs(next - ut) <= 1e-14 * ut) {
+        running[k] = 0;
+        --left;
+      }
+    }
+}
+
 // Mean-flow speed at wall distance y for friction velocity u_tau (the profile itself).
 inline double speed_at(double y, double u_tau, double nu) {
   if (!(u_tau > 0) || !(y > 0)) return 0.0;
