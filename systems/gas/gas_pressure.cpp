@@ -273,11 +273,15 @@ void vcycle(PressureSolverState& st, std::size_t l) {
     jacobi(L, false);
 }
 
-void precondition(PressureSolverState& st, const std::vector<double>& r, std::vector<double>& z) {
+// z = M^-1 r by one V-cycle. r is lent to level 0 as its right-hand side (the cycle only reads
+// it there) and z takes level 0's solution by a swap: no copies. Level 0's x may hold anything
+// before a cycle: its first sweep starts from zero.
+void precondition(PressureSolverState& st, std::vector<double>& r, std::vector<double>& z) {
   PoissonLevel& L = st.levels[0];
-  L.b = r; // copy (same size)
+  L.b.swap(r);
   vcycle(st, 0);
-  z = L.x;
+  L.b.swap(r);
+  z.swap(L.x);
 }
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
