@@ -68,6 +68,25 @@ const DevelopedPipe& developed_pipe() {
   return p;
 }
 
+// The shortened H-V bend (0.1 m in, 0.3 m out) at 11.9 m/s from a developed inlet, run 0.25 s.
+struct DevelopedBend {
+  GasSolverSettings s;
+  PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.3);
+  std::unique_ptr<GasRig> rig;
+  DevelopedBend() {
+    s.inlet_velocity = 11.9;
+    s.inlet_profile = InletProfile::developed;
+    rig = std::make_unique<GasRig>(pipe, s);
+    rig->steps(500);
+  }
+  double nu() const { return s.viscosity / s.density; }
+};
+
+const DevelopedBend& developed_bend() {
+  static const DevelopedBend b; // one developed bend flow for the cases of this file
+  return b;
+}
+
 } // namespace
 
 TEST_CASE("near wall: the gas a particle sees in a developed straight pipe follows the law of "
@@ -154,15 +173,11 @@ TEST_CASE("near wall: 3 D past the H-V bend the gas a particle sees follows the 
   // velocity 1.5 h off the wall at the same wall point). 10 %: the two interpolants (face
   // B-splines for the particle, trilinear cell centres for the reference) differ by up to
   // ~5 % in the bend's sheared flow.
-  const PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.3);
-  GasSolverSettings s;
-  s.inlet_velocity = 11.9;
-  s.inlet_profile = InletProfile::developed;
-  GasRig gas(pipe, s);
-  gas.steps(500);
-  const FluidGrid& g = gas.grid();
-  const double nu = s.viscosity / s.density;
-  const auto& uc = gas.world().get<GasCellVelocity>().uc;
+  const DevelopedBend& bend = developed_bend();
+  const PipeSystem& pipe = bend.pipe;
+  const FluidGrid& g = bend.rig->grid();
+  const double nu = bend.nu();
+  const auto& uc = bend.rig->world().get<GasCellVelocity>().uc;
   const double xa = 0.15, z = 0.05 + 3 * kD; // outlet leg axis x = 0.15, flow +z
   double lo = 1e9, hi = 0, ut_lo = 1e9, ut_hi = 0;
   for (double y : {0.0014, 0.002, 0.003}) {
@@ -172,7 +187,8 @@ TEST_CASE("near wall: 3 D past the H-V bend the gas a particle sees follows the 
       x.push_back(Vec3(xa + (kR - y) * std::cos(th), (kR - y) * std::sin(th), z));
     }
     Vec3Array v;
-    const InterpolationReport rep = interpolate_gas_velocity(g, pipe, gas.velocity().u, nu, x, v);
+    const InterpolationReport rep =
+        interpolate_gas_velocity(g, pipe, bend.rig->velocity().u, nu, x, v);
     CHECK(rep.wall_function == x.size());
     for (std::size_t k = 0; k < x.size(); ++k) {
       const WallSample w = wall_sample(g, pipe, uc, nu, x.get(k), v.get(k), 0, 1);
@@ -197,14 +213,9 @@ TEST_CASE("near wall: the batched gas states are gas_state_at's, bit for bit, in
   // law-of-the-wall inversions side by side (gas_states_at). On the shortened H-V bend's
   // developed flow, 4,000 random points in the pipe (about half within the 7.5 mm wall
   // layer), in batches of 1, 7 and 64: every field of every point and the counts equal.
-  const PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.3);
-  GasSolverSettings s;
-  s.inlet_velocity = 11.9;
-  s.inlet_profile = InletProfile::developed;
-  GasRig gas(pipe, s);
-  gas.steps(300);
+  const DevelopedBend& bend = developed_bend();
+  const GasRig& gas = *bend.rig;
   const FluidGrid& g = gas.grid();
-  const double nu = s.viscosity / s.density;
   Vec3Array grad_p;
   face_pressure_gradient(g, gas.pressure().p, grad_p);
   std::mt19937_64 rng(5);
@@ -212,18 +223,18 @@ TEST_CASE("near wall: the batched gas states are gas_state_at's, bit for bit, in
   std::vector<Vec3> x;
   while (x.size() < 4000) {
     const Vec3 p(bx(rng), by(rng), bz(rng));
-    if (pipe_signed_distance(pipe, p) < 0) x.push_back(p);
+    if (pipe_signed_distance(bend.pipe, p) < 0) x.push_back(p);
   }
   InterpolationReport one;
   std::vector<GasAtPoint> scalar;
   for (const Vec3& p : x)
-    scalar.push_back(gas_state_at(g, pipe, gas.velocity().u, grad_p, nu, p, one));
+    scalar.push_back(gas_state_at(g, bend.pipe, gas.velocity().u, grad_p, bend.nu(), p, one));
   auto same = [](const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
   for (std::size_t batch : {std::size_t(1), std::size_t(7), gas_state_batch}) {
     InterpolationReport many;
     std::vector<GasAtPoint> batched(x.size());
     for (std::size_t k = 0; k < x.size(); k += batch)
-      gas_states_at(g, pipe, gas.velocity().u, grad_p, nu, x.data() + k,
+      gas_states_at(g, bend.pipe, gas.velocity().u, grad_p, bend.nu(), x.data() + k,
                     std::min(batch, x.size() - k), batched.data() + k, many);
     int mismatched = 0;
     for (std::size_t k = 0; k < x.size(); ++k) {
