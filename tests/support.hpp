@@ -2,6 +2,7 @@
 // Helpers shared by the tests: scene paths, temporary directories, running the CLI.
 #pragma once
 #include "components/fluid_grid.hpp"
+#include "components/gas_settings.hpp"
 #include "components/pipe_geometry.hpp"
 #include "engine/scene/params.hpp"
 #include <string>
@@ -19,6 +20,15 @@ inline PipeSystem straight_pipe(double diameter, double length) {
   s.kind = PipeSegmentSpec::Kind::straight;
   s.length = length;
   return build_pipe(diameter, Vec3(0, 0, 0), Vec3(1, 0, 0), {s}, 0);
+}
+
+// The bend tests' gas: the paper's 11.9 m/s from a developed inlet, the other settings the
+// defaults (mixing length, 5 mm cells, 5e-4 s).
+inline GasSolverSettings developed_inlet_gas() {
+  GasSolverSettings s;
+  s.inlet_velocity = 11.9;
+  s.inlet_profile = InletProfile::developed;
+  return s;
 }
 
 // The 1/7 power law of a developed pipe flow of bulk velocity U in a pipe of radius R along x

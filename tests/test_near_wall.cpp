@@ -70,12 +70,10 @@ const DevelopedPipe& developed_pipe() {
 
 // The shortened H-V bend (0.1 m in, 0.3 m out) at 11.9 m/s from a developed inlet, run 0.25 s.
 struct DevelopedBend {
-  GasSolverSettings s;
+  GasSolverSettings s = test::developed_inlet_gas();
   PipeSystem pipe = build_single_bend_pipe(kD, 0.1, 0.05, 0.3);
   std::unique_ptr<GasRig> rig;
   DevelopedBend() {
-    s.inlet_velocity = 11.9;
-    s.inlet_profile = InletProfile::developed;
     rig = std::make_unique<GasRig>(pipe, s);
     rig->steps(500);
   }

@@ -2,7 +2,11 @@
 // The law of the wall's friction velocity (systems/gas/wall_function.hpp, docs/gas.md): the
 // batched kernel the predictor uses against its scalar twin, bit for bit, and the scalar's
 // two Newton steps against an independent root of the log law.
+#include "components/pipe_geometry.hpp"
+#include "engine/core/gas_stage.hpp"
+#include "support.hpp"
 #include "systems/gas/wall_function.hpp"
+#include "systems/gas/wall_stress.hpp"
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -120,4 +124,42 @@ TEST_CASE("wall function: two Newton steps from a guess within 10 % land on the 
         CHECK(std::abs(wall_law::converged_friction_velocity(u, y, nu_air) - root) <= 1e-12 * root);
       }
   CHECK(worst < 1e-6);
+}
+
+TEST_CASE("wall function: the predictor's batched wall-stress coefficients are face_wall_stress's, "
+          "bit for bit, on the solver's own flow") {
+  // The shortened H-V bend (0.1 m in, 0.3 m out) after 0.1 s from a developed inlet: every wall
+  // face of every component, chunk by chunk as the predictor takes them.
+  const PipeSystem pipe = build_single_bend_pipe(0.05, 0.1, 0.05, 0.3);
+  const GasSolverSettings s = test::developed_inlet_gas();
+  GasRig gas(pipe, s);
+  gas.steps(200);
+  const FluidGrid& g = gas.grid();
+  const auto& tangential = gas.world().get<GasAdvectingVelocity>().tangential;
+  const std::vector<double>& u_tau = gas.turbulence().u_tau;
+  const double nu = s.viscosity / s.density;
+  std::size_t faces = 0, mismatched = 0;
+  std::uint64_t floored = 0, floored_scalar = 0;
+  double coefficient[gas::wall_stress_batch];
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t b = 0; b < g.n_cells; b += gas::wall_stress_batch) {
+      const std::size_t e = std::min(g.n_cells, b + gas::wall_stress_batch);
+      const std::size_t n = gas::face_wall_stress_coefficients(
+          g, gas.velocity().u, tangential, u_tau, nu, a, b, e, coefficient, floored);
+      std::size_t k = 0;
+      for (std::size_t c = b; c < e; ++c) {
+        const std::int32_t wl = g.wall_link[a][c];
+        if (!g.active[a][c] || wl < 0) continue;
+        const gas::WallStress ws = gas::face_wall_stress(
+            g, gas.velocity().u, gas::face_other_velocity(tangential, a, c), u_tau, nu, a, c, wl);
+        floored_scalar += ws.log_floor_bound;
+        if (k >= n || !same_bits(ws.coefficient, coefficient[k])) ++mismatched;
+        ++k;
+      }
+      if (k != n) ++mismatched;
+      faces += k;
+    }
+  CHECK(mismatched == 0);
+  CHECK(floored == floored_scalar);
+  CHECK(faces > 5000); // the bend's wall faces, all three components
 }

@@ -198,7 +198,6 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
   const double ih2 = 1.0 / (h * h);
   Vec3Array* cur = &predicted.u_star;
   Vec3Array* nxt = &predicted.scratch;
-  constexpr std::size_t wall_chunk = 512; // faces per batch of wall-stress coefficients
   for (int sub = 0; sub < ndiff; ++sub) {
     const double first = sub == 0 ? 1.0 : 0.0; // sources once over the step
     const GasLimiterCounts lim = gas::deterministic_reduce<GasLimiterCounts>(
@@ -206,41 +205,19 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
         [&](std::size_t b, std::size_t e) {
           GasLimiterCounts lc;
           for (int a = 0; a < 3; ++a)
-            for (std::size_t b0 = b; b0 < e; b0 += wall_chunk) {
-              const std::size_t e0 = std::min(e, b0 + wall_chunk);
+            for (std::size_t b0 = b; b0 < e; b0 += gas::wall_stress_batch) {
+              const std::size_t e0 = std::min(e, b0 + gas::wall_stress_batch);
               const double* phi = cur->component(a);
               double* out = nxt->component(a);
               const double* nf = nu_face.component(a);
               const double* fa = forcing.a.component(a);
-              const double* tang0 = advecting.tangential[0].component(a);
-              const double* tang1 = advecting.tangential[1].component(a);
-              // The wall-function stress coefficients of the chunk's wall faces first, batched
-              // (wall_law::friction_velocities: the same values as face_wall_stress, face by
-              // face); the loop below takes them in the same order.
-              std::array<double, wall_chunk> speed, y_wall, guess, u_tau, coefficient;
-              std::array<std::uint8_t, wall_chunk> floor_bound, log_law;
-              std::size_t n_wall = 0;
-              if (wall_fn) {
-                for (std::size_t c = b0; c < e0; ++c) {
-                  const std::int32_t wl = grid.wall_link[a][c];
-                  if (!grid.active[a][c] || wl < 0) continue;
-                  Vec3 other = Vec3::Zero();
-                  other[(a + 1) % 3] = tang0[c];
-                  other[(a + 2) % 3] = tang1[c];
-                  speed[n_wall] = gas::face_tangential_speed(grid, velocity.u, other, a, c, wl);
-                  y_wall[n_wall] = grid.walls.normal_distance[wl];
-                  guess[n_wall] = turbulence.u_tau[c];
-                  ++n_wall;
-                }
-                wall_law::friction_velocities(n_wall, speed.data(), y_wall.data(), nu_mol,
-                                              guess.data(), u_tau.data(), floor_bound.data(),
-                                              log_law.data());
-                for (std::size_t k = 0; k < n_wall; ++k) {
-                  coefficient[k] =
-                      gas::wall_stress_coefficient(speed[k], u_tau[k], y_wall[k], nu_mol, h);
-                  lc.log_law_floor += floor_bound[k];
-                }
-              }
+              // The wall-function stress coefficients of the chunk's wall faces first, the law
+              // inverted for all of them together; the loop below takes them in cell order.
+              std::array<double, gas::wall_stress_batch> coefficient;
+              if (wall_fn)
+                gas::face_wall_stress_coefficients(grid, velocity.u, advecting.tangential,
+                                                   turbulence.u_tau, nu_mol, a, b0, e0,
+                                                   coefficient.data(), lc.log_law_floor);
               std::size_t next_wall = 0;
               for (std::size_t c = b0; c < e0; ++c) {
                 const auto fk = FaceKind(grid.face[a][c]);
@@ -279,8 +256,7 @@ void gas_diffusion_sources(const FluidGrid& grid, const GasSolverSettings& s,
                 } else {
                   gas::WallStress ws; // face_wall_stress's, from the batch above
                   if (wall_fn) {
-                    ws.other[(a + 1) % 3] = tang0[c];
-                    ws.other[(a + 2) % 3] = tang1[c];
+                    ws.other = gas::face_other_velocity(advecting.tangential, a, c);
                     ws.coefficient = coefficient[next_wall++];
                   }
                   const Vec3 nrm = grid.walls.normal.get(wl);
