@@ -172,6 +172,60 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
   report.no_fluid_face += missing.load();
 }
 
+namespace {
+
+// The columns fluid_force reads and writes for one range of particles, as plain restrict
+// pointers so that its loops vectorise (the gathers of Vec3Array::get did not).
+struct FluidForceColumns {
+  const double* __restrict ux, * __restrict uy, * __restrict uz; // gas velocity at the particle
+  const double* __restrict vx, * __restrict vy, * __restrict vz; // particle velocity
+  const double* __restrict x, * __restrict y, * __restrict z;    // position
+  const double* __restrict fbx, * __restrict fby, * __restrict fbz, * __restrict radius, * __restrict eps_g;
+  double* __restrict fx, * __restrict fy, * __restrict fz; // FluidForces::force
+  double* __restrict sx, * __restrict sy, * __restrict sz; // pending_force
+  double* __restrict px, * __restrict py, * __restrict pz; // pending_position
+  double* __restrict beta_sum, * __restrict steps;         // pending_beta, pending_steps
+};
+
+// fluid_force's work on particles [b, b + m), m <= block: the slips and their speeds, the
+// drag coefficients, then the forces and the interval's sums. The same operations in the
+// same order as drag_force and split_gas_force (Vec3's norm is (x^2 + y^2) + z^2).
+template <bool DepositPressureForce>
+void fluid_force_block(const CouplingSettings& settings, const FluidForceColumns& c, std::size_t b,
+                       std::size_t m) {
+  constexpr std::size_t block = 256;
+  double diameter[block], speed[block], beta_of[block], slip_x[block], slip_y[block], slip_z[block];
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t p = b + k;
+    const double dx = c.ux[p] - c.vx[p], dy = c.uy[p] - c.vy[p], dz = c.uz[p] - c.vz[p];
+    slip_x[k] = dx, slip_y[k] = dy, slip_z[k] = dz;
+    diameter[k] = 2.0 * c.radius[p];
+    speed[k] = std::sqrt((dx * dx + dy * dy) + dz * dz);
+  }
+  if (settings.drag_law == DragLaw::schiller_naumann)
+    schiller_naumann_coefficients(settings.gas, m, diameter, c.eps_g + b, speed, beta_of);
+  else
+    for (std::size_t k = 0; k < m; ++k)
+      beta_of[k] =
+          drag_coefficient(settings.drag_law, settings.gas, diameter[k], c.eps_g[b + k], speed[k]);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t p = b + k;
+    const double beta = beta_of[k];
+    const double dx = beta * slip_x[k], dy = beta * slip_y[k], dz = beta * slip_z[k];
+    const double ox = dx + c.fbx[p], oy = dy + c.fby[p], oz = dz + c.fbz[p];
+    c.fx[p] = ox, c.fy[p] = oy, c.fz[p] = oz; // drag + f_B on the particle
+    // owed to the gas: drag + f_B (simplified) or the drag alone (traditional)
+    c.sx[p] += DepositPressureForce ? ox : dx;
+    c.sy[p] += DepositPressureForce ? oy : dy;
+    c.sz[p] += DepositPressureForce ? oz : dz;
+    c.beta_sum[p] += beta;
+    c.px[p] += c.x[p], c.py[p] += c.y[p], c.pz[p] += c.z[p];
+    c.steps[p] += 1.0;
+  }
+}
+
+} // namespace
+
 void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
                  const ParticleState& state, const ParticleProperties& props, ParticleGasState& gs,
                  FluidForces& fluid, CouplingAccumulator& acc) {
@@ -179,42 +233,31 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
   if (fluid.force.size() != n) fluid.reset(n);
-  const bool schiller_naumann = settings.drag_law == DragLaw::schiller_naumann;
+  const FluidForceColumns columns{gs.gas_velocity.x.data(),     gs.gas_velocity.y.data(),
+                                  gs.gas_velocity.z.data(),     state.velocity.x.data(),
+                                  state.velocity.y.data(),      state.velocity.z.data(),
+                                  state.position.x.data(),      state.position.y.data(),
+                                  state.position.z.data(),      gs.pressure_force.x.data(),
+                                  gs.pressure_force.y.data(),   gs.pressure_force.z.data(),
+                                  props.radius.data(),          gs.eps_g.data(),
+                                  fluid.force.x.data(),         fluid.force.y.data(),
+                                  fluid.force.z.data(),         gs.pending_force.x.data(),
+                                  gs.pending_force.y.data(),    gs.pending_force.z.data(),
+                                  gs.pending_position.x.data(), gs.pending_position.y.data(),
+                                  gs.pending_position.z.data(), gs.pending_beta.data(),
+                                  gs.pending_steps.data()};
+  const bool simplified = settings.model != GasModel::traditional; // split_gas_force's split
   for_each_range(
       dem.parallel, n,
       [&](std::size_t b, std::size_t e) {
-        // The drag coefficients of the range first (Schiller-Naumann: over blocks, so that all
-        // but its pow vectorises; docs/coupling.md), then the forces.
+        // Over blocks, so that all but Schiller-Naumann's pow vectorises (docs/coupling.md).
         constexpr std::size_t block = 256;
-        double diameter[block], speed[block], beta_of[block], slip_x[block], slip_y[block],
-            slip_z[block];
         for (std::size_t b0 = b; b0 < e; b0 += block) {
           const std::size_t m = std::min(block, e - b0);
-          for (std::size_t k = 0; k < m; ++k) {
-            const Vec3 slip = gs.gas_velocity.get(b0 + k) - state.velocity.get(b0 + k);
-            slip_x[k] = slip.x(), slip_y[k] = slip.y(), slip_z[k] = slip.z();
-            diameter[k] = 2.0 * props.radius[b0 + k];
-            speed[k] = slip.norm();
-          }
-          if (schiller_naumann)
-            schiller_naumann_coefficients(settings.gas, m, diameter, gs.eps_g.data() + b0, speed,
-                                          beta_of);
+          if (simplified)
+            fluid_force_block<true>(settings, columns, b0, m);
           else
-            for (std::size_t k = 0; k < m; ++k)
-              beta_of[k] = drag_coefficient(settings.drag_law, settings.gas, diameter[k],
-                                            gs.eps_g[b0 + k], speed[k]);
-          for (std::size_t k = 0; k < m; ++k) {
-            const std::size_t p = b0 + k;
-            const Vec3 slip(slip_x[k], slip_y[k], slip_z[k]);
-            const double beta = beta_of[k];
-            const Vec3 drag = beta * slip;
-            const GasForceSplit f = split_gas_force(settings.model, drag, gs.pressure_force.get(p));
-            fluid.force.set(p, f.on_particle);
-            gs.pending_force.set(p, gs.pending_force.get(p) + f.deposited);
-            gs.pending_beta[p] += beta;
-            gs.pending_position.set(p, gs.pending_position.get(p) + state.position.get(p));
-            gs.pending_steps[p] += 1.0;
-          }
+            fluid_force_block<false>(settings, columns, b0, m);
         }
       },
       1, LoopCost::compute);                          // the drag law (pow, sqrt) per particle
