@@ -187,41 +187,68 @@ struct FluidForceColumns {
   double* __restrict beta_sum, * __restrict steps;         // pending_beta, pending_steps
 };
 
+// One axis of the forces on m particles: on the particle drag + f_B, owed to the gas drag
+// + f_B (Deposit: the simplified model) or the drag alone (traditional), as split_gas_force.
+// Restrict parameters (not struct members, which GCC does not treat as restrict) so that the
+// loop vectorises.
+template <bool Deposit>
+void force_axis(std::size_t m, const double* __restrict beta, const double* __restrict slip,
+                const double* __restrict f_b, double* __restrict on_particle,
+                double* __restrict owed) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const double drag = beta[k] * slip[k], felt = drag + f_b[k];
+    on_particle[k] = felt;
+    owed[k] += Deposit ? felt : drag;
+  }
+}
+
+void slip_axis(std::size_t m, const double* __restrict gas, const double* __restrict particle,
+               double* __restrict slip) {
+  for (std::size_t k = 0; k < m; ++k)
+    slip[k] = gas[k] - particle[k];
+}
+
+// |u - v| as Vec3::norm gives it, (x^2 + y^2) + z^2 under the root.
+void slip_speeds(std::size_t m, const double* __restrict x, const double* __restrict y,
+                 const double* __restrict z, double* __restrict speed) {
+  for (std::size_t k = 0; k < m; ++k)
+    speed[k] = std::sqrt((x[k] * x[k] + y[k] * y[k]) + z[k] * z[k]);
+}
+
+void add_to(std::size_t m, const double* __restrict value, double* __restrict sum) {
+  for (std::size_t k = 0; k < m; ++k)
+    sum[k] += value[k];
+}
+
 // fluid_force's work on particles [b, b + m), m <= block: the slips and their speeds, the
-// drag coefficients, then the forces and the interval's sums. The same operations in the
-// same order as drag_force and split_gas_force (Vec3's norm is (x^2 + y^2) + z^2).
-template <bool DepositPressureForce>
+// drag coefficients, then the forces and the interval's sums, a short loop each. The same
+// operations in the same order as drag_force and split_gas_force.
+template <bool Deposit>
 void fluid_force_block(const CouplingSettings& settings, const FluidForceColumns& c, std::size_t b,
                        std::size_t m) {
   constexpr std::size_t block = 256;
   double diameter[block], speed[block], beta_of[block], slip_x[block], slip_y[block], slip_z[block];
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t p = b + k;
-    const double dx = c.ux[p] - c.vx[p], dy = c.uy[p] - c.vy[p], dz = c.uz[p] - c.vz[p];
-    slip_x[k] = dx, slip_y[k] = dy, slip_z[k] = dz;
-    diameter[k] = 2.0 * c.radius[p];
-    speed[k] = std::sqrt((dx * dx + dy * dy) + dz * dz);
-  }
+  slip_axis(m, c.ux + b, c.vx + b, slip_x);
+  slip_axis(m, c.uy + b, c.vy + b, slip_y);
+  slip_axis(m, c.uz + b, c.vz + b, slip_z);
+  slip_speeds(m, slip_x, slip_y, slip_z, speed);
+  for (std::size_t k = 0; k < m; ++k)
+    diameter[k] = 2.0 * c.radius[b + k];
   if (settings.drag_law == DragLaw::schiller_naumann)
     schiller_naumann_coefficients(settings.gas, m, diameter, c.eps_g + b, speed, beta_of);
   else
     for (std::size_t k = 0; k < m; ++k)
       beta_of[k] =
           drag_coefficient(settings.drag_law, settings.gas, diameter[k], c.eps_g[b + k], speed[k]);
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t p = b + k;
-    const double beta = beta_of[k];
-    const double dx = beta * slip_x[k], dy = beta * slip_y[k], dz = beta * slip_z[k];
-    const double ox = dx + c.fbx[p], oy = dy + c.fby[p], oz = dz + c.fbz[p];
-    c.fx[p] = ox, c.fy[p] = oy, c.fz[p] = oz; // drag + f_B on the particle
-    // owed to the gas: drag + f_B (simplified) or the drag alone (traditional)
-    c.sx[p] += DepositPressureForce ? ox : dx;
-    c.sy[p] += DepositPressureForce ? oy : dy;
-    c.sz[p] += DepositPressureForce ? oz : dz;
-    c.beta_sum[p] += beta;
-    c.px[p] += c.x[p], c.py[p] += c.y[p], c.pz[p] += c.z[p];
-    c.steps[p] += 1.0;
-  }
+  force_axis<Deposit>(m, beta_of, slip_x, c.fbx + b, c.fx + b, c.sx + b);
+  force_axis<Deposit>(m, beta_of, slip_y, c.fby + b, c.fy + b, c.sy + b);
+  force_axis<Deposit>(m, beta_of, slip_z, c.fbz + b, c.fz + b, c.sz + b);
+  add_to(m, beta_of, c.beta_sum + b);
+  add_to(m, c.x + b, c.px + b);
+  add_to(m, c.y + b, c.py + b);
+  add_to(m, c.z + b, c.pz + b);
+  for (std::size_t k = 0; k < m; ++k)
+    c.steps[b + k] += 1.0;
 }
 
 } // namespace
