@@ -174,23 +174,22 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
 
 namespace {
 
-// The columns fluid_force reads and writes for one range of particles, as plain restrict
-// pointers so that its loops vectorise (the gathers of Vec3Array::get did not).
+// The columns fluid_force reads and writes for one range of particles (the loops over them
+// take restrict parameters: GCC does not treat restrict struct members as restrict).
 struct FluidForceColumns {
-  const double* __restrict ux, * __restrict uy, * __restrict uz; // gas velocity at the particle
-  const double* __restrict vx, * __restrict vy, * __restrict vz; // particle velocity
-  const double* __restrict x, * __restrict y, * __restrict z;    // position
-  const double* __restrict fbx, * __restrict fby, * __restrict fbz, * __restrict radius, * __restrict eps_g;
-  double* __restrict fx, * __restrict fy, * __restrict fz; // FluidForces::force
-  double* __restrict sx, * __restrict sy, * __restrict sz; // pending_force
-  double* __restrict px, * __restrict py, * __restrict pz; // pending_position
-  double* __restrict beta_sum, * __restrict steps;         // pending_beta, pending_steps
+  const double *ux, *uy, *uz;    // gas velocity at the particle
+  const double *vx, *vy, *vz;    // particle velocity
+  const double *x, *y, *z;       // position
+  const double *fbx, *fby, *fbz; // pressure-gradient force f_B
+  const double *radius, *eps_g;
+  double *fx, *fy, *fz;     // FluidForces::force
+  double *sx, *sy, *sz;     // pending_force
+  double *px, *py, *pz;     // pending_position
+  double *beta_sum, *steps; // pending_beta, pending_steps
 };
 
 // One axis of the forces on m particles: on the particle drag + f_B, owed to the gas drag
 // + f_B (Deposit: the simplified model) or the drag alone (traditional), as split_gas_force.
-// Restrict parameters (not struct members, which GCC does not treat as restrict) so that the
-// loop vectorises.
 template <bool Deposit>
 void force_axis(std::size_t m, const double* __restrict beta, const double* __restrict slip,
                 const double* __restrict f_b, double* __restrict on_particle,
