@@ -83,24 +83,43 @@ void deposit_gas_fraction(const FluidGrid& grid, const CouplingSettings& setting
   report.min_eps_g = std::min(report.min_eps_g, r.min_unclamped);
 }
 
-// The near-wall diagnostic of one evaluation (components/coupling.hpp, NearWallSeen): the
-// seen wall-parallel speed over the wall law at the particle's wall distance with the gas
-// wall model's u_tau at the particle's own wall point. Integer counts: any thread order.
-void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu, const Vec3& x,
-                          const GasAtPoint& at, NearWallSeen& out) {
-  const double y = at.wall_distance;
-  const Vec3& n = at.wall_normal;
-  const double u_tau = wall_model::gas_friction_velocity(grid, uc, x - y * n, n, nu);
-  const double law = wall_law::speed_at(y, u_tau, nu);
-  if (!(law > 0.0)) {
-    ++out.no_reference;
-    return;
+// The near-wall diagnostic of a batch of evaluations (components/coupling.hpp, NearWallSeen):
+// each near-wall point's seen wall-parallel speed over the wall law at its wall distance,
+// with the gas wall model's u_tau at the point's own wall point (wall_model::
+// gas_friction_velocity's steps, the law inverted for the batch at once: bitwise the scalar
+// inversion, tests/test_wall_function.cpp). Integer counts: any thread order.
+void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu, const Vec3* x,
+                          const GasAtPoint* at, std::size_t count, NearWallSeen& out) {
+  const double y_ref = wall_model::reference_distance(grid);
+  std::size_t near[gas_state_batch], m = 0;
+  double speed[gas_state_batch], y_ref_of[gas_state_batch], u_tau[gas_state_batch];
+  std::uint8_t running[gas_state_batch];
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!(at[k].wall_distance > 0.0)) continue;
+    const Vec3& n = at[k].wall_normal;
+    const Vec3 foot = x[k] - at[k].wall_distance * n;
+    Vec3 v;
+    // no usable reference velocity: u_tau = 0, as gas_friction_velocity gives
+    speed[m] = wall_model::reference_velocity(grid, uc, foot + y_ref * n, v)
+                   ? (v - v.dot(n) * n).norm()
+                   : 0.0;
+    y_ref_of[m] = y_ref;
+    near[m++] = k;
   }
-  const Vec3 v = at.velocity;
-  const double ratio = (v - v.dot(n) * n).norm() / law;
-  const std::size_t bin =
-      std::min<std::size_t>(NearWallSeen::bins - 1, std::size_t(ratio / NearWallSeen::bin_width));
-  ++out.ratio[bin];
+  wall_law::converged_friction_velocities(m, speed, y_ref_of, nu, u_tau, running);
+  for (std::size_t j = 0; j < m; ++j) {
+    const GasAtPoint& a = at[near[j]];
+    const double law = wall_law::speed_at(a.wall_distance, u_tau[j], nu);
+    if (!(law > 0.0)) {
+      ++out.no_reference;
+      continue;
+    }
+    const Vec3& n = a.wall_normal;
+    const double ratio = (a.velocity - a.velocity.dot(n) * n).norm() / law;
+    const std::size_t bin =
+        std::min<std::size_t>(NearWallSeen::bins - 1, std::size_t(ratio / NearWallSeen::bin_width));
+    ++out.ratio[bin];
+  }
 }
 
 } // namespace
@@ -141,13 +160,12 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
             x_of[m++] = state.position.get(p);
           }
           gas_states_at(grid, *walls.pipe, field.u, field.grad_p, nu, x_of, m, at_of, c);
+          if (sample) count_near_wall_seen(grid, field.uc, nu, x_of, at_of, m, local);
           for (std::size_t k = 0; k < m; ++k) {
             const std::size_t q = selected[k];
             const Vec3& x = x_of[k];
             const GasAtPoint& at = at_of[k];
             gs.gas_velocity.set(q, at.velocity);
-            if (sample && at.wall_distance > 0.0)
-              count_near_wall_seen(grid, field.uc, nu, x, at, local);
             gs.pressure_force.set(q, pressure_gradient_force(props.radius[q], at.grad_p));
             double eps = 1.0;
             if (traditional && cell_stencil(grid, x, cell, weight))
