@@ -2,7 +2,9 @@
 // Gas-particle force laws (systems/coupling/drag.hpp) against independent numbers: the
 // drag coefficients by hand, the terminal velocity of a falling sphere found by bisection
 // on the closed-form law and reached by integrating the particle ODE with the library's
-// drag function, and the start-up of a particle at rest in a uniform stream.
+// drag function, and the start-up of a particle at rest in a uniform stream; fluid_force's
+// block loops against the scalar laws, bit for bit.
+#include "systems/coupling/coupling_systems.hpp"
 #include "systems/coupling/drag.hpp"
 #include <cmath>
 #include <cstring>
@@ -210,4 +212,68 @@ TEST_CASE("model A bookkeeping: the particle feels drag + f_B, S gets drag (trad
   CHECK(s.on_particle == drag + f_b);
   CHECK(t.deposited == drag);
   CHECK(s.deposited == drag + f_b);
+}
+
+TEST_CASE("fluid_force gives each particle drag_force and split_gas_force's values bit for bit") {
+  // fluid_force runs its loops per column over blocks of 256 (systems/coupling/
+  // coupling_systems.cpp); this checks it against the scalar laws particle by particle, for
+  // both laws and both models, over 700 particles (a partial last block) with slips in every
+  // Schiller-Naumann range and pending sums already under way.
+  for (const DragLaw law : {DragLaw::schiller_naumann, DragLaw::di_felice})
+    for (const GasModel model : {GasModel::simplified, GasModel::traditional}) {
+      CouplingSettings settings;
+      settings.drag_law = law;
+      settings.model = model;
+      settings.gas = air;
+      DemSettings dem;
+      dem.parallel.serial_below = 0; // the parallel path, in ranges of 64
+      dem.parallel.grain = 64;
+      const std::size_t n = 700;
+      ParticleState state;
+      ParticleProperties props;
+      ParticleGasState gs;
+      std::uint64_t seed = 12345;
+      auto uniform = [&seed](double lo, double hi) { // a small LCG: any spread will do
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        return lo + (hi - lo) * double(seed >> 11) * 0x1.0p-53;
+      };
+      auto vec = [&](double s) { return Vec3(uniform(-s, s), uniform(-s, s), uniform(-s, s)); };
+      for (std::size_t p = 0; p < n; ++p) {
+        append_particle(state, props, p, vec(0.5), vec(8.0), vec(50.0), uniform(1e-4, 3e-3), rho_p,
+                        0);
+        // slip speeds from ~1e-4 to ~20 m/s: Re from below 0.5 to above 1000
+        const double scale = std::pow(10.0, uniform(-4.0, 1.3));
+        gs.gas_velocity.push_back(state.velocity.get(p) + vec(scale));
+        gs.pressure_force.push_back(vec(1e-6));
+        gs.eps_g.push_back(model == GasModel::traditional ? uniform(0.4, 1.0) : 1.0);
+        gs.pending_force.push_back(vec(1e-4));
+        gs.pending_beta.push_back(uniform(0.0, 1e-4));
+        gs.pending_position.push_back(vec(3.0));
+        gs.pending_steps.push_back(double(p % 7));
+        gs.evaluated.push_back(1);
+      }
+      const ParticleGasState before = gs;
+      FluidForces fluid;
+      CouplingAccumulator acc;
+      fluid_force(settings, dem, state, props, gs, fluid, acc);
+      Vec3 felt = Vec3::Zero(), felt_drag = Vec3::Zero();
+      for (std::size_t p = 0; p < n; ++p) {
+        const Vec3 slip = before.gas_velocity.get(p) - state.velocity.get(p);
+        const double beta =
+            drag_coefficient(law, air, 2.0 * props.radius[p], before.eps_g[p], slip.norm());
+        const GasForceSplit f = split_gas_force(
+            model, drag_force(law, air, 2.0 * props.radius[p], before.eps_g[p], slip),
+            before.pressure_force.get(p));
+        REQUIRE(fluid.force.get(p) == f.on_particle);
+        REQUIRE(gs.pending_force.get(p) == before.pending_force.get(p) + f.deposited);
+        REQUIRE(gs.pending_beta[p] == before.pending_beta[p] + beta);
+        REQUIRE(gs.pending_position.get(p) ==
+                before.pending_position.get(p) + state.position.get(p));
+        REQUIRE(gs.pending_steps[p] == before.pending_steps[p] + 1.0);
+        felt += f.on_particle;
+        felt_drag += f.on_particle - before.pressure_force.get(p);
+      }
+      CHECK(acc.felt == felt);
+      CHECK(acc.felt_drag == felt_drag);
+    }
 }
