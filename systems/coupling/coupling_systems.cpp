@@ -86,7 +86,7 @@ void deposit_gas_fraction(const FluidGrid& grid, const CouplingSettings& setting
 // The near-wall diagnostic of a batch of evaluations (components/coupling.hpp, NearWallSeen):
 // each near-wall point's seen wall-parallel speed over the wall law at its wall distance,
 // with the gas wall model's u_tau at the point's own wall point (wall_model::
-// gas_friction_velocity's steps, the law inverted for the batch at once: bitwise the scalar
+// gas_friction_velocity, with the law inverted for the batch at once: bitwise the scalar
 // inversion, tests/test_wall_function.cpp). Integer counts: any thread order.
 void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu, const Vec3* x,
                           const GasAtPoint* at, std::size_t count, NearWallSeen& out) {
@@ -97,12 +97,7 @@ void count_near_wall_seen(const FluidGrid& grid, const Vec3Array& uc, double nu,
   for (std::size_t k = 0; k < count; ++k) {
     if (!(at[k].wall_distance > 0.0)) continue;
     const Vec3& n = at[k].wall_normal;
-    const Vec3 foot = x[k] - at[k].wall_distance * n;
-    Vec3 v;
-    // no usable reference velocity: u_tau = 0, as gas_friction_velocity gives
-    speed[m] = wall_model::reference_velocity(grid, uc, foot + y_ref * n, v)
-                   ? (v - v.dot(n) * n).norm()
-                   : 0.0;
+    speed[m] = wall_model::reference_tangential_speed(grid, uc, x[k] - at[k].wall_distance * n, n);
     y_ref_of[m] = y_ref;
     near[m++] = k;
   }
@@ -277,19 +272,31 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
   if (fluid.force.size() != n) fluid.reset(n);
-  const FluidForceColumns columns{gs.gas_velocity.x.data(),     gs.gas_velocity.y.data(),
-                                  gs.gas_velocity.z.data(),     state.velocity.x.data(),
-                                  state.velocity.y.data(),      state.velocity.z.data(),
-                                  state.position.x.data(),      state.position.y.data(),
-                                  state.position.z.data(),      gs.pressure_force.x.data(),
-                                  gs.pressure_force.y.data(),   gs.pressure_force.z.data(),
-                                  props.radius.data(),          gs.eps_g.data(),
-                                  fluid.force.x.data(),         fluid.force.y.data(),
-                                  fluid.force.z.data(),         gs.pending_force.x.data(),
-                                  gs.pending_force.y.data(),    gs.pending_force.z.data(),
-                                  gs.pending_position.x.data(), gs.pending_position.y.data(),
-                                  gs.pending_position.z.data(), gs.pending_beta.data(),
-                                  gs.pending_steps.data()};
+  const FluidForceColumns columns{.ux = gs.gas_velocity.x.data(),
+                                  .uy = gs.gas_velocity.y.data(),
+                                  .uz = gs.gas_velocity.z.data(),
+                                  .vx = state.velocity.x.data(),
+                                  .vy = state.velocity.y.data(),
+                                  .vz = state.velocity.z.data(),
+                                  .x = state.position.x.data(),
+                                  .y = state.position.y.data(),
+                                  .z = state.position.z.data(),
+                                  .fbx = gs.pressure_force.x.data(),
+                                  .fby = gs.pressure_force.y.data(),
+                                  .fbz = gs.pressure_force.z.data(),
+                                  .radius = props.radius.data(),
+                                  .eps_g = gs.eps_g.data(),
+                                  .fx = fluid.force.x.data(),
+                                  .fy = fluid.force.y.data(),
+                                  .fz = fluid.force.z.data(),
+                                  .sx = gs.pending_force.x.data(),
+                                  .sy = gs.pending_force.y.data(),
+                                  .sz = gs.pending_force.z.data(),
+                                  .px = gs.pending_position.x.data(),
+                                  .py = gs.pending_position.y.data(),
+                                  .pz = gs.pending_position.z.data(),
+                                  .beta_sum = gs.pending_beta.data(),
+                                  .steps = gs.pending_steps.data()};
   const bool simplified = settings.model != GasModel::traditional; // split_gas_force's split
   for_each_range(
       dem.parallel, n,

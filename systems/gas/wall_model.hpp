@@ -64,15 +64,22 @@ inline bool reference_velocity(const FluidGrid& g, const Vec3Array& uc, const Ve
   return true;
 }
 
+// The speed of the tangential part of the reference velocity at foot + y_ref n (foot a wall
+// point, n its unit normal into the fluid); 0 when no cell carries the reference velocity.
+inline double reference_tangential_speed(const FluidGrid& g, const Vec3Array& uc, const Vec3& foot,
+                                         const Vec3& n) {
+  Vec3 v;
+  if (!reference_velocity(g, uc, foot + reference_distance(g) * n, v)) return 0.0;
+  return (v - v.dot(n) * n).norm();
+}
+
 // u_tau of the gas at the wall point `foot` with unit normal n (into the fluid): the
-// tangential part of the reference velocity at foot + y_ref n, through the law of the wall.
-// 0 when no cell carries the reference velocity.
+// reference tangential speed through the law of the wall (0 without a reference velocity:
+// the law gives 0 at zero speed).
 inline double gas_friction_velocity(const FluidGrid& g, const Vec3Array& uc, const Vec3& foot,
                                     const Vec3& n, double nu) {
-  const double y_ref = reference_distance(g);
-  Vec3 v;
-  if (!reference_velocity(g, uc, foot + y_ref * n, v)) return 0.0;
-  return wall_law::converged_friction_velocity((v - v.dot(n) * n).norm(), y_ref, nu);
+  return wall_law::converged_friction_velocity(reference_tangential_speed(g, uc, foot, n),
+                                               reference_distance(g), nu);
 }
 
 } // namespace elbow::wall_model
