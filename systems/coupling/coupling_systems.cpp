@@ -187,20 +187,6 @@ void coupling_refresh(const FluidGrid& grid, const Walls& walls, const CouplingS
 
 namespace {
 
-// The columns fluid_force reads and writes for one range of particles (the loops over them
-// take restrict parameters: GCC does not treat restrict struct members as restrict).
-struct FluidForceColumns {
-  const double *ux, *uy, *uz;    // gas velocity at the particle
-  const double *vx, *vy, *vz;    // particle velocity
-  const double *x, *y, *z;       // position
-  const double *fbx, *fby, *fbz; // pressure-gradient force f_B
-  const double *radius, *eps_g;
-  double *fx, *fy, *fz;     // FluidForces::force
-  double *sx, *sy, *sz;     // pending_force
-  double *px, *py, *pz;     // pending_position
-  double *beta_sum, *steps; // pending_beta, pending_steps
-};
-
 // One axis of the forces on m particles: on the particle drag + f_B, owed to the gas drag
 // + f_B (Deposit: the simplified model) or the drag alone (traditional), as split_gas_force.
 template <bool Deposit>
@@ -233,34 +219,34 @@ void add_to(std::size_t m, const double* __restrict value, double* __restrict su
 }
 
 // fluid_force's work on particles [b, b + m), m <= block: the slips and their speeds, the
-// drag coefficients, then the forces and the interval's sums, a short loop each. The same
+// drag coefficients, then the forces and the interval's sums, a short loop per column over
+// restrict parameters (GCC keeps loops over Vec3Array::get and set scalar). The same
 // operations in the same order as drag_force and split_gas_force.
 template <bool Deposit>
-void fluid_force_block(const CouplingSettings& settings, const FluidForceColumns& c, std::size_t b,
-                       std::size_t m) {
+void fluid_force_block(const CouplingSettings& settings, const ParticleState& state,
+                       const ParticleProperties& props, ParticleGasState& gs, FluidForces& fluid,
+                       std::size_t b, std::size_t m) {
   constexpr std::size_t block = 256;
-  double diameter[block], speed[block], beta_of[block], slip_x[block], slip_y[block], slip_z[block];
-  slip_axis(m, c.ux + b, c.vx + b, slip_x);
-  slip_axis(m, c.uy + b, c.vy + b, slip_y);
-  slip_axis(m, c.uz + b, c.vz + b, slip_z);
-  slip_speeds(m, slip_x, slip_y, slip_z, speed);
+  double diameter[block], speed[block], beta_of[block], slip[3][block];
+  for (int a = 0; a < 3; ++a)
+    slip_axis(m, gs.gas_velocity.component(a) + b, state.velocity.component(a) + b, slip[a]);
+  slip_speeds(m, slip[0], slip[1], slip[2], speed);
   for (std::size_t k = 0; k < m; ++k)
-    diameter[k] = 2.0 * c.radius[b + k];
+    diameter[k] = 2.0 * props.radius[b + k];
   if (settings.drag_law == DragLaw::schiller_naumann)
-    schiller_naumann_coefficients(settings.gas, m, diameter, c.eps_g + b, speed, beta_of);
+    schiller_naumann_coefficients(settings.gas, m, diameter, gs.eps_g.data() + b, speed, beta_of);
   else
     for (std::size_t k = 0; k < m; ++k)
       beta_of[k] =
-          drag_coefficient(settings.drag_law, settings.gas, diameter[k], c.eps_g[b + k], speed[k]);
-  force_axis<Deposit>(m, beta_of, slip_x, c.fbx + b, c.fx + b, c.sx + b);
-  force_axis<Deposit>(m, beta_of, slip_y, c.fby + b, c.fy + b, c.sy + b);
-  force_axis<Deposit>(m, beta_of, slip_z, c.fbz + b, c.fz + b, c.sz + b);
-  add_to(m, beta_of, c.beta_sum + b);
-  add_to(m, c.x + b, c.px + b);
-  add_to(m, c.y + b, c.py + b);
-  add_to(m, c.z + b, c.pz + b);
+          drag_coefficient(settings.drag_law, settings.gas, diameter[k], gs.eps_g[b + k], speed[k]);
+  for (int a = 0; a < 3; ++a) {
+    force_axis<Deposit>(m, beta_of, slip[a], gs.pressure_force.component(a) + b,
+                        fluid.force.component(a) + b, gs.pending_force.component(a) + b);
+    add_to(m, state.position.component(a) + b, gs.pending_position.component(a) + b);
+  }
+  add_to(m, beta_of, gs.pending_beta.data() + b);
   for (std::size_t k = 0; k < m; ++k)
-    c.steps[b + k] += 1.0;
+    gs.pending_steps[b + k] += 1.0;
 }
 
 } // namespace
@@ -272,31 +258,6 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
   // The registry keeps FluidForces one row per particle, torque zero (the gas exerts none
   // on a sphere here): only the force is written.
   if (fluid.force.size() != n) fluid.reset(n);
-  const FluidForceColumns columns{.ux = gs.gas_velocity.x.data(),
-                                  .uy = gs.gas_velocity.y.data(),
-                                  .uz = gs.gas_velocity.z.data(),
-                                  .vx = state.velocity.x.data(),
-                                  .vy = state.velocity.y.data(),
-                                  .vz = state.velocity.z.data(),
-                                  .x = state.position.x.data(),
-                                  .y = state.position.y.data(),
-                                  .z = state.position.z.data(),
-                                  .fbx = gs.pressure_force.x.data(),
-                                  .fby = gs.pressure_force.y.data(),
-                                  .fbz = gs.pressure_force.z.data(),
-                                  .radius = props.radius.data(),
-                                  .eps_g = gs.eps_g.data(),
-                                  .fx = fluid.force.x.data(),
-                                  .fy = fluid.force.y.data(),
-                                  .fz = fluid.force.z.data(),
-                                  .sx = gs.pending_force.x.data(),
-                                  .sy = gs.pending_force.y.data(),
-                                  .sz = gs.pending_force.z.data(),
-                                  .px = gs.pending_position.x.data(),
-                                  .py = gs.pending_position.y.data(),
-                                  .pz = gs.pending_position.z.data(),
-                                  .beta_sum = gs.pending_beta.data(),
-                                  .steps = gs.pending_steps.data()};
   const bool simplified = settings.model != GasModel::traditional; // split_gas_force's split
   for_each_range(
       dem.parallel, n,
@@ -306,9 +267,9 @@ void fluid_force(const CouplingSettings& settings, const DemSettings& dem,
         for (std::size_t b0 = b; b0 < e; b0 += block) {
           const std::size_t m = std::min(block, e - b0);
           if (simplified)
-            fluid_force_block<true>(settings, columns, b0, m);
+            fluid_force_block<true>(settings, state, props, gs, fluid, b0, m);
           else
-            fluid_force_block<false>(settings, columns, b0, m);
+            fluid_force_block<false>(settings, state, props, gs, fluid, b0, m);
         }
       },
       1, LoopCost::compute);                          // the drag law (pow, sqrt) per particle
